@@ -1,0 +1,369 @@
+//! The frame checks a careful debugger runs before blaming perception or control.
+//!
+//! Each check is a small function that returns [`Finding`]s: a failed check is data, not
+//! an `Err`. `Err` means the check could not be computed (for example, a chain whose
+//! frames do not connect). A correct transform yields no warning: a false alarm is a bug.
+//!
+//! | check | function | needs |
+//! |---|---|---|
+//! | finite values | [`finite`] | the transform |
+//! | quaternion norm | [`quaternion_norm`] | a transform built from a quaternion |
+//! | determinant / handedness | [`determinant`] | the transform |
+//! | orthonormality | [`orthonormality`] | the transform |
+//! | inverse round trip | [`inverse_round_trip`] | the transform |
+//! | distance preservation | [`distance_preservation`] | the transform (probe points) |
+//! | unit plausibility | [`unit_plausibility`] | the robot's scale ([`Tolerances`]) |
+//! | mixed units | [`mixed_units`] | a chain |
+//! | identity | [`identity`], [`published_pair`], [`two_paths`] | an expectation of identity |
+//! | nominal value | [`nominal`] | a nominal value (URDF, CAD) |
+//! | timestamps | [`timestamps`] | a query time |
+//! | known point | [`known_point`] | one point known in both end frames |
+//! | optical convention | [`optical_convention`] | frame names (`*_optical_frame`) |
+//! | agreement | [`agreement`] | a chain (three implementations) |
+
+mod agreement;
+mod convention;
+mod identity;
+mod known_point;
+mod rigidity;
+mod timing;
+mod units;
+
+use std::fmt;
+
+use serde::Serialize;
+
+use crate::frame::{LengthUnit, Stamp};
+use crate::transform::{EdgeLabel, Transform, TransformError};
+
+pub use agreement::{AgreementReport, agreement};
+pub use convention::optical_convention;
+pub use identity::{identity, nominal, published_pair, two_paths};
+pub use known_point::{HopPoint, KnownPointReport, known_point};
+pub use rigidity::{
+    determinant, distance_preservation, finite, inverse_round_trip, orthonormality,
+    quaternion_norm, rotation_angle_rad,
+};
+pub use timing::timestamps;
+pub use units::{mixed_units, unit_plausibility};
+
+/// How bad a finding is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// Correct, but worth knowing (a chain that mixes declared units).
+    Info,
+    /// Probably wrong; look at it.
+    Warn,
+    /// Wrong: the transform cannot be what it claims to be.
+    Error,
+}
+
+impl fmt::Display for Severity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Severity::Info => "info",
+            Severity::Warn => "warn",
+            Severity::Error => "error",
+        })
+    }
+}
+
+/// Which check produced a finding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum CheckKind {
+    /// A value is NaN or infinite.
+    Finite,
+    /// The quaternion a transform was built from was far from unit length.
+    QuaternionNorm,
+    /// `det(R)` is not +1 (a reflection, or a scale).
+    Determinant,
+    /// `|R^T R - I|` is not zero (a scale or a shear).
+    Orthonormality,
+    /// `T * rigid_inverse(T)` is not the identity.
+    InverseRoundTrip,
+    /// Distances between probe points change under the transform.
+    DistancePreservation,
+    /// A translation fits another unit far better than the declared one.
+    UnitPlausibility,
+    /// A chain composes edges declared in different units (info only).
+    MixedUnits,
+    /// Something expected to be the identity is not.
+    Identity,
+    /// A transform differs from its nominal value.
+    Nominal,
+    /// An edge is older than the query time allows.
+    StampAge,
+    /// An edge is stamped after the query time.
+    StampFuture,
+    /// The edges of one chain were stamped too far apart.
+    StampSkew,
+    /// Stamps that come from different clocks (decades apart).
+    ClockDomain,
+    /// A known point lands away from where it is known to be.
+    KnownPoint,
+    /// An optical frame does not relate to its body frame by the REP 103 rotation.
+    OpticalConvention,
+    /// Three implementations of the same chain disagree.
+    Agreement,
+}
+
+impl CheckKind {
+    /// The snake_case name used in recordings and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            CheckKind::Finite => "finite",
+            CheckKind::QuaternionNorm => "quaternion_norm",
+            CheckKind::Determinant => "determinant",
+            CheckKind::Orthonormality => "orthonormality",
+            CheckKind::InverseRoundTrip => "inverse_round_trip",
+            CheckKind::DistancePreservation => "distance_preservation",
+            CheckKind::UnitPlausibility => "unit_plausibility",
+            CheckKind::MixedUnits => "mixed_units",
+            CheckKind::Identity => "identity",
+            CheckKind::Nominal => "nominal",
+            CheckKind::StampAge => "stamp_age",
+            CheckKind::StampFuture => "stamp_future",
+            CheckKind::StampSkew => "stamp_skew",
+            CheckKind::ClockDomain => "clock_domain",
+            CheckKind::KnownPoint => "known_point",
+            CheckKind::OpticalConvention => "optical_convention",
+            CheckKind::Agreement => "agreement",
+        }
+    }
+}
+
+impl fmt::Display for CheckKind {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A typed hint that goes with a finding, for tools that act on it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub enum Hint {
+    /// The units the translation would be plausible in, best first.
+    CandidateUnits(Vec<LengthUnit>),
+}
+
+/// One result of one check: what was measured, against which threshold, on which edge.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Finding {
+    /// The check that produced it.
+    pub check: CheckKind,
+    /// How bad it is.
+    pub severity: Severity,
+    /// The edge (or, for a chain-level check, the whole chain end to end) it concerns.
+    pub subject: EdgeLabel,
+    /// For a finding about one edge of a chain: the edge's index in the chain as given
+    /// (composition order, `chain[0]` is the leftmost factor).
+    pub hop: Option<usize>,
+    /// The time the finding refers to (the edge's stamp, or the query time).
+    pub stamp: Stamp,
+    /// The measured value, in the unit the message states.
+    pub measured: f64,
+    /// The threshold it was compared with.
+    pub threshold: f64,
+    /// What happened and what to do, in words a person can act on.
+    pub message: String,
+    /// Extra typed information, when the check has any.
+    pub hint: Option<Hint>,
+}
+
+impl Finding {
+    pub(crate) fn new(
+        check: CheckKind,
+        severity: Severity,
+        subject: &Transform,
+        measured: f64,
+        threshold: f64,
+        message: String,
+    ) -> Finding {
+        Finding {
+            check,
+            severity,
+            subject: subject.label(),
+            hop: None,
+            stamp: subject.stamp(),
+            measured,
+            threshold,
+            message,
+            hint: None,
+        }
+    }
+
+    pub(crate) fn at_hop(mut self, hop: usize) -> Finding {
+        self.hop = Some(hop);
+        self
+    }
+
+    /// `true` for warnings and errors.
+    pub fn is_problem(&self) -> bool {
+        self.severity >= Severity::Warn
+    }
+}
+
+impl fmt::Display for Finding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "[{}] {} on {}", self.severity, self.check, self.subject)?;
+        if let Some(hop) = self.hop {
+            write!(f, " (hop {hop})")?;
+        }
+        write!(f, ": {}", self.message)
+    }
+}
+
+/// Every tolerance the checks use, in one place. The defaults suit f64 data and f32 data
+/// converted to f64 (f32 rounding leaves residuals near 1e-7, below every default).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Tolerances {
+    /// Identity check, translation residual (default 1e-6 m).
+    pub identity_m: f64,
+    /// Identity check, rotation residual (default 1e-6 rad).
+    pub identity_rad: f64,
+    /// Nominal check, translation difference from the nominal value (default 1e-3 m).
+    pub nominal_m: f64,
+    /// Nominal check, rotation difference from the nominal value (default 1e-3 rad).
+    pub nominal_rad: f64,
+    /// `|det(R) - 1|` (default 1e-6).
+    pub determinant: f64,
+    /// Frobenius norm of `R^T R - I` (default 1e-6).
+    pub orthonormality: f64,
+    /// Frobenius norm of `T * rigid_inverse(T) - I`, translation in metres (default 1e-6).
+    pub inverse_round_trip: f64,
+    /// Largest relative change of a distance between probe points (default 1e-6).
+    pub distance_relative: f64,
+    /// `| |q| - 1 |` of a quaternion at construction (default 1e-3; tf2 refuses
+    /// `| |q|^2 - 1 | > 0.01`, about 5e-3 here).
+    pub quaternion_norm: f64,
+    /// The largest offset between two frames of the robot itself, for unit plausibility
+    /// (default 2 m). Edges that touch a world frame are exempt.
+    pub robot_extent_m: f64,
+    /// A typical mount offset on the robot, used to rank candidate units (default 0.2 m).
+    pub typical_offset_m: f64,
+    /// Frames a robot moves in, whose edges may be any length (default REP 105's `map`,
+    /// `odom`, `earth`, plus `world`).
+    pub world_frames: Vec<String>,
+    /// Largest age of a dynamic edge at the query time (default 0.5 s).
+    pub max_age_ns: i64,
+    /// Largest amount an edge may be stamped after the query time (default 0).
+    pub max_future_ns: i64,
+    /// Largest spread between the stamps of the dynamic edges of one chain (default 0.1 s).
+    pub max_skew_ns: i64,
+    /// Stamps further apart than this come from different clocks (default 365 days).
+    pub clock_domain_gap_ns: i64,
+    /// Known point residual (default 0.01 m: a physical measurement, not float noise).
+    pub known_point_m: f64,
+    /// Rotation between an optical frame and its body frame away from REP 103 (default
+    /// 0.01 rad).
+    pub convention_rad: f64,
+    /// Largest element difference between implementations (default 1e-9).
+    pub agreement: f64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            identity_m: 1e-6,
+            identity_rad: 1e-6,
+            nominal_m: 1e-3,
+            nominal_rad: 1e-3,
+            determinant: 1e-6,
+            orthonormality: 1e-6,
+            inverse_round_trip: 1e-6,
+            distance_relative: 1e-6,
+            quaternion_norm: 1e-3,
+            robot_extent_m: 2.0,
+            typical_offset_m: 0.2,
+            world_frames: ["map", "odom", "earth", "world"].map(String::from).to_vec(),
+            max_age_ns: 500_000_000,
+            max_future_ns: 0,
+            max_skew_ns: 100_000_000,
+            clock_domain_gap_ns: 365 * 24 * 3600 * 1_000_000_000,
+            known_point_m: 0.01,
+            convention_rad: 0.01,
+            agreement: 1e-9,
+        }
+    }
+}
+
+impl Tolerances {
+    /// Whether `frame` is one the robot moves in (exempt from the robot-scale check).
+    pub fn is_world_frame(&self, frame: &str) -> bool {
+        self.world_frames.iter().any(|w| w == frame)
+    }
+}
+
+/// Warn just past the threshold; error when it is exceeded a hundredfold. Used by the
+/// checks whose measured value grows with how wrong the transform is.
+pub(crate) fn graded(measured: f64, threshold: f64) -> Severity {
+    if !(measured <= threshold * 100.0) {
+        Severity::Error
+    } else {
+        Severity::Warn
+    }
+}
+
+/// Every check that needs nothing but the transform itself (and the robot's scale):
+/// finite values, quaternion norm, determinant, orthonormality, inverse round trip,
+/// distance preservation, unit plausibility and the optical convention.
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let mirrored = Transform::builder("base_link", "camera_link")
+///     .matrix3_row_major([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+///     .build()?;
+/// let findings = check::audit_transform(&mirrored, &check::Tolerances::default());
+/// assert!(findings.iter().any(|f| f.check == check::CheckKind::Determinant));
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
+pub fn audit_transform(transform: &Transform, tolerances: &Tolerances) -> Vec<Finding> {
+    let mut findings = finite(transform);
+    if !findings.is_empty() {
+        // Nothing else means anything once a value is NaN.
+        return findings;
+    }
+    findings.extend(quaternion_norm(transform, tolerances));
+    findings.extend(determinant(transform, tolerances));
+    findings.extend(orthonormality(transform, tolerances));
+    findings.extend(inverse_round_trip(transform, tolerances));
+    findings.extend(distance_preservation(transform, tolerances));
+    findings.extend(unit_plausibility(transform, tolerances));
+    findings.extend(optical_convention(transform, tolerances));
+    findings
+}
+
+/// [`audit_transform`] on every edge of a chain (findings carry the edge's index), plus
+/// the chain-level checks: mixed units, and, given a query time, the timestamps.
+/// The chain is in composition order: `chain[0] * chain[1] * ...`.
+pub fn audit_chain(
+    chain: &[Transform],
+    query: Option<Stamp>,
+    tolerances: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
+    compose_chain(chain)?;
+    let mut findings = Vec::new();
+    for (hop, edge) in chain.iter().enumerate() {
+        findings.extend(
+            audit_transform(edge, tolerances)
+                .into_iter()
+                .map(|f| f.at_hop(hop)),
+        );
+    }
+    findings.extend(mixed_units(chain)?);
+    if let Some(query) = query {
+        findings.extend(timestamps(chain, query, tolerances)?);
+    }
+    Ok(findings)
+}
+
+/// Composes a chain given in composition order (`chain[0] * chain[1] * ...`), checking
+/// that each pair of inner frames matches.
+pub fn compose_chain(chain: &[Transform]) -> Result<Transform, TransformError> {
+    let (first, rest) = chain.split_first().ok_or(TransformError::EmptyChain)?;
+    rest.iter()
+        .try_fold(first.clone(), |acc, next| acc.compose(next))
+}

@@ -1,0 +1,376 @@
+//! Frame names, length units and timestamps: the vocabulary every transform is typed with.
+
+use std::collections::HashMap;
+use std::fmt;
+use std::str::FromStr;
+use std::sync::{OnceLock, RwLock};
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Why a frame name was refused.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum FrameError {
+    /// The name was empty (or only a `/`).
+    #[error(
+        "frame name is empty (given {given:?}); every frame needs a name such as \"base_link\""
+    )]
+    EmptyName {
+        /// The text that was given.
+        given: String,
+    },
+}
+
+/// An interned frame name: copying and comparing is as cheap as a `u32`.
+///
+/// Names are interned process-wide and never freed, which suits frame names (a robot has
+/// tens to thousands of them, not millions).
+///
+/// **Name policy.** One leading `/` is stripped, so `"/base_link"` and `"base_link"` are
+/// the same frame. tf2 strips it when a transform is inserted but refuses it in a lookup;
+/// frame-audit treats both the same way (see the README's list of differences from tf2).
+///
+/// ```
+/// use frame_audit::FrameId;
+/// let a = FrameId::new("/base_link")?;
+/// let b = FrameId::new("base_link")?;
+/// assert_eq!(a, b);
+/// assert_eq!(a.as_str(), "base_link");
+/// # Ok::<(), frame_audit::FrameError>(())
+/// ```
+#[derive(Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FrameId(u32);
+
+#[derive(Default)]
+struct Interner {
+    ids: HashMap<&'static str, u32>,
+    names: Vec<&'static str>,
+}
+
+fn interner() -> &'static RwLock<Interner> {
+    static INTERNER: OnceLock<RwLock<Interner>> = OnceLock::new();
+    INTERNER.get_or_init(|| RwLock::new(Interner::default()))
+}
+
+impl FrameId {
+    /// Interns `name` (after stripping one leading `/`); refuses an empty name.
+    pub fn new(name: &str) -> Result<FrameId, FrameError> {
+        let stripped = name.strip_prefix('/').unwrap_or(name);
+        if stripped.is_empty() {
+            return Err(FrameError::EmptyName {
+                given: name.to_owned(),
+            });
+        }
+        // A poisoned lock only means another thread panicked while holding it; the map
+        // itself is always left consistent (insert happens after the leak), so keep going.
+        if let Some(&id) = interner()
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .ids
+            .get(stripped)
+        {
+            return Ok(FrameId(id));
+        }
+        let mut table = interner().write().unwrap_or_else(|e| e.into_inner());
+        if let Some(&id) = table.ids.get(stripped) {
+            return Ok(FrameId(id));
+        }
+        let id = table.names.len() as u32;
+        let leaked: &'static str = Box::leak(stripped.to_owned().into_boxed_str());
+        table.names.push(leaked);
+        table.ids.insert(leaked, id);
+        Ok(FrameId(id))
+    }
+
+    /// The frame's name, without a leading `/`.
+    pub fn as_str(self) -> &'static str {
+        interner().read().unwrap_or_else(|e| e.into_inner()).names[self.0 as usize]
+    }
+
+    /// The dense process-wide index of this name (stable for the life of the process).
+    pub fn index(self) -> usize {
+        self.0 as usize
+    }
+}
+
+impl fmt::Debug for FrameId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "FrameId({:?})", self.as_str())
+    }
+}
+
+impl fmt::Display for FrameId {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl Serialize for FrameId {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for FrameId {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        FrameId::new(&name).map_err(serde::de::Error::custom)
+    }
+}
+
+/// Anything that names a frame: a [`FrameId`] or a string.
+pub trait FrameRef {
+    /// Resolves to an interned id, refusing an empty name.
+    fn to_frame_id(&self) -> Result<FrameId, FrameError>;
+}
+
+impl FrameRef for FrameId {
+    fn to_frame_id(&self) -> Result<FrameId, FrameError> {
+        Ok(*self)
+    }
+}
+
+impl FrameRef for &str {
+    fn to_frame_id(&self) -> Result<FrameId, FrameError> {
+        FrameId::new(self)
+    }
+}
+
+impl FrameRef for String {
+    fn to_frame_id(&self) -> Result<FrameId, FrameError> {
+        FrameId::new(self)
+    }
+}
+
+impl FrameRef for &String {
+    fn to_frame_id(&self) -> Result<FrameId, FrameError> {
+        FrameId::new(self)
+    }
+}
+
+/// The unit a translation was given in. Internally everything is metres.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[non_exhaustive]
+pub enum LengthUnit {
+    /// Metre, the SI unit and the internal unit.
+    #[default]
+    #[serde(rename = "m")]
+    Meter,
+    /// Centimetre, exactly 0.01 m.
+    #[serde(rename = "cm")]
+    Centimeter,
+    /// Millimetre, exactly 0.001 m.
+    #[serde(rename = "mm")]
+    Millimeter,
+    /// International inch, exactly 0.0254 m.
+    #[serde(rename = "in")]
+    Inch,
+    /// International foot, exactly 0.3048 m.
+    #[serde(rename = "ft")]
+    Foot,
+}
+
+impl LengthUnit {
+    /// Every unit, for code that searches for the unit a value fits best.
+    pub const ALL: [LengthUnit; 5] = [
+        LengthUnit::Meter,
+        LengthUnit::Centimeter,
+        LengthUnit::Millimeter,
+        LengthUnit::Inch,
+        LengthUnit::Foot,
+    ];
+
+    /// Metres in one of this unit (exact by definition of each unit).
+    pub const fn meters_per_unit(self) -> f64 {
+        match self {
+            LengthUnit::Meter => 1.0,
+            LengthUnit::Centimeter => 0.01,
+            LengthUnit::Millimeter => 0.001,
+            LengthUnit::Inch => 0.0254,
+            LengthUnit::Foot => 0.3048,
+        }
+    }
+
+    /// Converts a length in this unit to metres.
+    pub fn to_meters(self, value: f64) -> f64 {
+        // Dividing by the exact reciprocal for the metric units keeps powers of ten exact
+        // more often than multiplying by an inexact 0.001.
+        match self {
+            LengthUnit::Meter => value,
+            LengthUnit::Centimeter => value / 100.0,
+            LengthUnit::Millimeter => value / 1000.0,
+            LengthUnit::Inch | LengthUnit::Foot => value * self.meters_per_unit(),
+        }
+    }
+
+    /// Converts a length in metres to this unit.
+    pub fn from_meters(self, meters: f64) -> f64 {
+        match self {
+            LengthUnit::Meter => meters,
+            LengthUnit::Centimeter => meters * 100.0,
+            LengthUnit::Millimeter => meters * 1000.0,
+            LengthUnit::Inch | LengthUnit::Foot => meters / self.meters_per_unit(),
+        }
+    }
+
+    /// The unit's symbol: `m`, `cm`, `mm`, `in`, `ft`.
+    pub const fn symbol(self) -> &'static str {
+        match self {
+            LengthUnit::Meter => "m",
+            LengthUnit::Centimeter => "cm",
+            LengthUnit::Millimeter => "mm",
+            LengthUnit::Inch => "in",
+            LengthUnit::Foot => "ft",
+        }
+    }
+}
+
+impl fmt::Display for LengthUnit {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.symbol())
+    }
+}
+
+/// A length unit symbol that is not one of `m`, `cm`, `mm`, `in`, `ft`.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[error("unknown length unit {given:?}; expected one of m, cm, mm, in, ft")]
+pub struct UnknownUnit {
+    /// The text that was given.
+    pub given: String,
+}
+
+impl FromStr for LengthUnit {
+    type Err = UnknownUnit;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s.trim() {
+            "m" | "meter" | "meters" | "metre" | "metres" => Ok(LengthUnit::Meter),
+            "cm" | "centimeter" | "centimeters" | "centimetre" | "centimetres" => {
+                Ok(LengthUnit::Centimeter)
+            }
+            "mm" | "millimeter" | "millimeters" | "millimetre" | "millimetres" => {
+                Ok(LengthUnit::Millimeter)
+            }
+            "in" | "inch" | "inches" => Ok(LengthUnit::Inch),
+            "ft" | "foot" | "feet" => Ok(LengthUnit::Foot),
+            other => Err(UnknownUnit {
+                given: other.to_owned(),
+            }),
+        }
+    }
+}
+
+/// A point in time: signed nanoseconds on some clock (wall clock since the Unix epoch,
+/// or simulation time since the simulation started; the clock-domain check tells them
+/// apart).
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize, Default,
+)]
+#[serde(transparent)]
+pub struct Stamp(i64);
+
+impl Stamp {
+    /// Time zero of the clock.
+    pub const ZERO: Stamp = Stamp(0);
+
+    /// A stamp from nanoseconds.
+    pub const fn from_nanos(nanos: i64) -> Stamp {
+        Stamp(nanos)
+    }
+
+    /// A stamp from whole seconds plus nanoseconds (ROS `secs`, `nsecs`).
+    pub const fn from_secs_nanos(secs: i64, nanos: u32) -> Stamp {
+        Stamp(secs * 1_000_000_000 + nanos as i64)
+    }
+
+    /// A stamp from floating-point seconds, rounded to the nearest nanosecond.
+    pub fn from_secs_f64(secs: f64) -> Stamp {
+        Stamp((secs * 1e9).round() as i64)
+    }
+
+    /// Nanoseconds on the clock.
+    pub const fn nanos(self) -> i64 {
+        self.0
+    }
+
+    /// Seconds on the clock, as a float (for display and plotting).
+    pub fn secs_f64(self) -> f64 {
+        self.0 as f64 * 1e-9
+    }
+
+    /// `self - earlier` in nanoseconds, saturating instead of overflowing.
+    pub const fn nanos_since(self, earlier: Stamp) -> i64 {
+        self.0.saturating_sub(earlier.0)
+    }
+
+    /// This stamp moved by `delta_ns` (saturating).
+    pub const fn offset_nanos(self, delta_ns: i64) -> Stamp {
+        Stamp(self.0.saturating_add(delta_ns))
+    }
+}
+
+impl fmt::Display for Stamp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        // Seconds with nine decimals, as tf2 prints times; exact for any i64.
+        let sign = if self.0 < 0 { "-" } else { "" };
+        let abs = self.0.unsigned_abs();
+        write!(
+            f,
+            "{sign}{}.{:09}s",
+            abs / 1_000_000_000,
+            abs % 1_000_000_000
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_interned_and_slash_stripped() {
+        let a = FrameId::new("camera_link").unwrap();
+        let b = FrameId::new("/camera_link").unwrap();
+        let c = FrameId::new("camera_optical_frame").unwrap();
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        assert_eq!(b.as_str(), "camera_link");
+    }
+
+    #[test]
+    fn empty_names_are_refused() {
+        assert!(matches!(
+            FrameId::new(""),
+            Err(FrameError::EmptyName { .. })
+        ));
+        assert!(matches!(
+            FrameId::new("/"),
+            Err(FrameError::EmptyName { .. })
+        ));
+    }
+
+    #[test]
+    fn unit_factors_are_exact_definitions() {
+        assert_eq!(LengthUnit::Millimeter.to_meters(120.75), 0.12075);
+        assert_eq!(LengthUnit::Centimeter.to_meters(12.0), 0.12);
+        assert_eq!(LengthUnit::Inch.to_meters(1.0), 0.0254);
+        assert_eq!(LengthUnit::Foot.to_meters(1.0), 0.3048);
+        assert_eq!(LengthUnit::Foot.from_meters(0.3048), 1.0);
+    }
+
+    #[test]
+    fn unit_symbols_parse_back() {
+        for unit in LengthUnit::ALL {
+            assert_eq!(unit.symbol().parse::<LengthUnit>().unwrap(), unit);
+        }
+        assert!("furlong".parse::<LengthUnit>().is_err());
+    }
+
+    #[test]
+    fn stamps_print_like_tf2() {
+        assert_eq!(Stamp::from_nanos(1_500_000_000).to_string(), "1.500000000s");
+        assert_eq!(Stamp::from_nanos(-1).to_string(), "-0.000000001s");
+        assert_eq!(Stamp::from_secs_nanos(2, 5).nanos(), 2_000_000_005);
+    }
+}
