@@ -12,7 +12,7 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[non_exhaustive]
 pub enum FrameError {
-    /// The name was empty (or only a `/`).
+    /// The name was empty (or only `/`s).
     #[error(
         "frame name is empty (given {given:?}); every frame needs a name such as \"base_link\""
     )]
@@ -27,9 +27,10 @@ pub enum FrameError {
 /// Names are interned process-wide and never freed, which suits frame names (a robot has
 /// tens to thousands of them, not millions).
 ///
-/// **Name policy.** One leading `/` is stripped, so `"/base_link"` and `"base_link"` are
-/// the same frame. tf2 strips it when a transform is inserted but refuses it in a lookup;
-/// frame-audit treats both the same way (see the README's list of differences from tf2).
+/// **Name policy.** Leading `/`s are stripped, so `"/base_link"` and `"base_link"` are
+/// the same frame. tf2 strips one when a transform is inserted but refuses it in a lookup
+/// (so a frame inserted as `//a` can never be looked up there); frame-audit strips them
+/// the same way everywhere (see the README's list of differences from tf2).
 ///
 /// ```
 /// use frame_audit::FrameId;
@@ -54,9 +55,9 @@ fn interner() -> &'static RwLock<Interner> {
 }
 
 impl FrameId {
-    /// Interns `name` (after stripping one leading `/`); refuses an empty name.
+    /// Interns `name` (after stripping leading `/`s); refuses an empty name.
     pub fn new(name: &str) -> Result<FrameId, FrameError> {
-        let stripped = name.strip_prefix('/').unwrap_or(name);
+        let stripped = name.trim_start_matches('/');
         if stripped.is_empty() {
             return Err(FrameError::EmptyName {
                 given: name.to_owned(),
@@ -83,7 +84,7 @@ impl FrameId {
         Ok(FrameId(id))
     }
 
-    /// The frame's name, without a leading `/`.
+    /// The frame's name, without leading `/`s.
     pub fn as_str(self) -> &'static str {
         interner().read().unwrap_or_else(|e| e.into_inner()).names[self.0 as usize]
     }
@@ -331,7 +332,7 @@ mod tests {
     #[test]
     fn names_are_interned_and_slash_stripped() {
         let a = FrameId::new("camera_link").unwrap();
-        let b = FrameId::new("/camera_link").unwrap();
+        let b = FrameId::new("//camera_link").unwrap();
         let c = FrameId::new("camera_optical_frame").unwrap();
         assert_eq!(a, b);
         assert_ne!(a, c);

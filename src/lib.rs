@@ -30,6 +30,7 @@ pub mod check;
 pub mod convention;
 pub mod frame;
 pub mod transform;
+pub mod tree;
 
 pub use check::{CheckKind, Finding, Severity, Tolerances};
 pub use frame::{FrameError, FrameId, FrameRef, LengthUnit, Stamp};

@@ -763,7 +763,7 @@ impl TransformBuilder {
                 }
                 let [x, y, z, w] = q;
                 let norm = (x * x + y * y + z * z + w * w).sqrt();
-                if !(norm > 1e-12) {
+                if norm <= 1e-12 {
                     return Err(TransformError::ZeroRotation {
                         into,
                         from,
@@ -789,7 +789,7 @@ impl TransformBuilder {
                 }
                 let axis = Vector3::from(axis);
                 let norm = axis.norm();
-                if !(norm > 1e-12) {
+                if norm <= 1e-12 {
                     return Err(TransformError::ZeroRotation {
                         into,
                         from,
@@ -826,7 +826,7 @@ impl TransformBuilder {
             }
         }
         let determinant = linear.determinant();
-        if !(determinant.abs() >= SINGULAR_DETERMINANT) {
+        if determinant.abs() < SINGULAR_DETERMINANT {
             return Err(TransformError::Singular {
                 into,
                 from,

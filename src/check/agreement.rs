@@ -70,7 +70,7 @@ pub fn agreement(chain: &[Transform], tol: &Tolerances) -> Result<AgreementRepor
         }
     }
     let mut findings = Vec::new();
-    if !(max_difference <= tol.agreement) {
+    if max_difference.is_nan() || max_difference > tol.agreement {
         findings.push(Finding::new(
             CheckKind::Agreement,
             Severity::Error,
@@ -117,10 +117,12 @@ mod tests {
         assert!(report.findings.is_empty());
         assert!(report.max_difference < 1e-14);
         let composed = compose_chain(&chain).unwrap().to_rows4();
-        for r in 0..4 {
-            for c in 0..4 {
-                assert!((composed[r][c] - report.glam[r][c]).abs() < 1e-14);
-            }
-        }
+        let largest = composed
+            .iter()
+            .flatten()
+            .zip(report.glam.iter().flatten())
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(largest < 1e-14);
     }
 }

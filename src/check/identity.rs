@@ -158,6 +158,26 @@ pub fn nominal(
     ))
 }
 
+/// [`nominal`] edge by edge: `measured[i]` against `nominal[i]`, findings tagged with the
+/// edge's index. Edges with no nominal value (odometry, say) are `None` in `nominal`.
+pub fn nominal_chain(
+    measured: &[Transform],
+    nominal_values: &[Option<Transform>],
+    tol: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
+    let mut findings = Vec::new();
+    for (hop, (edge, expected)) in measured.iter().zip(nominal_values).enumerate() {
+        if let Some(expected) = expected {
+            findings.extend(
+                nominal(edge, expected, tol)?
+                    .into_iter()
+                    .map(|f| f.at_hop(hop)),
+            );
+        }
+    }
+    Ok(findings)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

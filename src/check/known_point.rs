@@ -124,7 +124,7 @@ pub fn known_point(
     }
     let residual_m = distance(point, expected_in_target_m);
     let mut findings = Vec::new();
-    let lands_wrong = !(residual_m <= tol.known_point_m);
+    let lands_wrong = residual_m.is_nan() || residual_m > tol.known_point_m;
     if lands_wrong || first_divergent_hop.is_some() {
         let trail: Vec<String> = hops
             .iter()

@@ -15,7 +15,7 @@
 //! | unit plausibility | [`unit_plausibility`] | the robot's scale ([`Tolerances`]) |
 //! | mixed units | [`mixed_units`] | a chain |
 //! | identity | [`identity`], [`published_pair`], [`two_paths`] | an expectation of identity |
-//! | nominal value | [`nominal`] | a nominal value (URDF, CAD) |
+//! | nominal value | [`nominal`], [`nominal_chain`] | a nominal value (URDF, CAD) |
 //! | timestamps | [`timestamps`] | a query time |
 //! | known point | [`known_point`] | one point known in both end frames |
 //! | optical convention | [`optical_convention`] | frame names (`*_optical_frame`) |
@@ -38,7 +38,7 @@ use crate::transform::{EdgeLabel, Transform, TransformError};
 
 pub use agreement::{AgreementReport, agreement};
 pub use convention::optical_convention;
-pub use identity::{identity, nominal, published_pair, two_paths};
+pub use identity::{identity, nominal, nominal_chain, published_pair, two_paths};
 pub use known_point::{HopPoint, KnownPointReport, known_point};
 pub use rigidity::{
     determinant, distance_preservation, finite, inverse_round_trip, orthonormality,
@@ -300,7 +300,7 @@ impl Tolerances {
 /// Warn just past the threshold; error when it is exceeded a hundredfold. Used by the
 /// checks whose measured value grows with how wrong the transform is.
 pub(crate) fn graded(measured: f64, threshold: f64) -> Severity {
-    if !(measured <= threshold * 100.0) {
+    if measured.is_nan() || measured > threshold * 100.0 {
         Severity::Error
     } else {
         Severity::Warn

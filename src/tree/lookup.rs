@@ -1,0 +1,697 @@
+//! Lookups: the walk through the lowest common ancestor, latest common time, traced
+//! lookups, time travel through a fixed frame, and waiting for data.
+
+use std::sync::atomic::Ordering;
+use std::time::{Duration, Instant};
+
+use serde::Serialize;
+
+use super::buffer::{Bracket, Miss};
+use super::pose::Pose;
+use super::{FrameTree, Inner, LookupTime, NONE, Side, TreeError};
+use crate::frame::{FrameId, FrameRef, LengthUnit, Stamp};
+use crate::transform::{Authority, EdgeLabel, Transform};
+
+/// Which way a hop crosses its edge.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HopDirection {
+    /// From the child up to the parent: applies `parent_from_child`.
+    Up,
+    /// From the parent down to the child: applies `child_from_parent`.
+    Down,
+}
+
+/// Which samples a hop's value came from.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum HopSamples {
+    /// A static edge's one value.
+    Static {
+        /// The stamp it was inserted with.
+        stamp: Stamp,
+    },
+    /// A sample at exactly the lookup time.
+    Exact {
+        /// Its stamp.
+        stamp: Stamp,
+    },
+    /// Interpolated between two samples.
+    Between {
+        /// The earlier sample's stamp.
+        earlier: Stamp,
+        /// The later sample's stamp.
+        later: Stamp,
+        /// Position between them, 0 at `earlier`, 1 at `later`.
+        factor: f64,
+        /// The earlier sample.
+        earlier_pose: Pose,
+        /// The later sample.
+        later_pose: Pose,
+    },
+}
+
+/// One hop of a traced lookup.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Hop {
+    /// The edge's parent frame.
+    pub parent: FrameId,
+    /// The edge's child frame.
+    pub child: FrameId,
+    /// Which way the hop crosses the edge.
+    pub direction: HopDirection,
+    /// The edge's declared unit.
+    pub unit: LengthUnit,
+    /// The edge's authority.
+    pub authority: Option<Authority>,
+    /// Whether the edge is static.
+    pub is_static: bool,
+    /// The samples used.
+    pub samples: HopSamples,
+    /// The edge's value `parent_from_child` at the lookup time.
+    pub parent_from_child: Pose,
+    /// The time the hop was evaluated at.
+    pub stamp: Stamp,
+}
+
+impl Hop {
+    /// The frame the hop maps into.
+    pub fn into_frame(&self) -> FrameId {
+        match self.direction {
+            HopDirection::Up => self.parent,
+            HopDirection::Down => self.child,
+        }
+    }
+
+    /// The frame the hop maps from.
+    pub fn from_frame(&self) -> FrameId {
+        match self.direction {
+            HopDirection::Up => self.child,
+            HopDirection::Down => self.parent,
+        }
+    }
+
+    /// The hop as a typed transform in the direction it is applied
+    /// (`into_frame_from_from_frame`), labelled with the edge's unit and authority.
+    pub fn transform(&self) -> Transform {
+        let pose = match self.direction {
+            HopDirection::Up => self.parent_from_child,
+            HopDirection::Down => self.parent_from_child.inverse(),
+        };
+        let label = EdgeLabel {
+            into: self.into_frame(),
+            from: self.from_frame(),
+            unit: self.unit,
+            stamp: self.stamp,
+            is_static: self.is_static,
+            authority: self.authority.clone(),
+        };
+        Transform::from_rigid_parts(&label, &pose.unit_quaternion(), pose.translation_vector())
+    }
+}
+
+/// A lookup's answer with the chain that produced it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LookupTrace {
+    /// `target_from_source`, as [`FrameTree::lookup`] returns it.
+    pub transform: Transform,
+    /// The time the chain was evaluated at (the latest common time for
+    /// [`LookupTime::Latest`]).
+    pub stamp: Stamp,
+    /// The hops from the source frame to the target frame, in the order they are applied.
+    pub hops: Vec<Hop>,
+}
+
+impl LookupTrace {
+    /// The hops as typed transforms in composition order (`chain[0]` is the hop into the
+    /// target frame), ready for [`crate::check::audit_chain`].
+    pub fn chain(&self) -> Vec<Transform> {
+        self.hops.iter().rev().map(Hop::transform).collect()
+    }
+}
+
+/// When each edge is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Eval {
+    /// Every edge at its newest sample (tf2's time 0 when the path has no dynamic edge
+    /// with a stamp).
+    Newest,
+    /// Every edge at this time.
+    At(i64),
+}
+
+impl Eval {
+    fn stamp(self) -> Stamp {
+        match self {
+            Eval::Newest => Stamp::ZERO,
+            Eval::At(t) => Stamp::from_nanos(t),
+        }
+    }
+}
+
+/// A hop as the walk reports it to a tracer.
+struct WalkStep {
+    node: u32,
+    direction: HopDirection,
+    pose: Pose,
+    bracket: Bracket,
+}
+
+/// The levenshtein distance, for "did you mean" suggestions.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut previous = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let substitution = previous + usize::from(ca != cb);
+            previous = row[j + 1];
+            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
+        }
+    }
+    row[b.len()]
+}
+
+impl Inner {
+    fn resolve(&self, frame: FrameId) -> Result<u32, TreeError> {
+        self.node(frame).ok_or_else(|| {
+            let wanted = frame.as_str();
+            let limit = (wanted.chars().count() / 3).max(2);
+            let mut near: Vec<(usize, &str)> = self
+                .nodes
+                .iter()
+                .map(|n| n.frame.as_str())
+                .map(|name| {
+                    let contains = name.contains(wanted) || wanted.contains(name);
+                    (
+                        if contains {
+                            0
+                        } else {
+                            edit_distance(wanted, name)
+                        },
+                        name,
+                    )
+                })
+                .filter(|&(d, _)| d <= limit)
+                .collect();
+            near.sort();
+            TreeError::UnknownFrame {
+                frame: wanted.to_owned(),
+                suggestions: near
+                    .into_iter()
+                    .take(3)
+                    .map(|(_, n)| n.to_owned())
+                    .collect(),
+            }
+        })
+    }
+
+    fn root_of(&self, node: u32) -> FrameId {
+        let top = *self.ancestors(node).last().expect("a path holds its start");
+        self.nodes[top as usize].frame
+    }
+
+    fn no_path(&self, target: u32, source: u32) -> TreeError {
+        TreeError::NoPath {
+            target: self.nodes[target as usize].frame,
+            source_frame: self.nodes[source as usize].frame,
+            target_root: self.root_of(target),
+            source_root: self.root_of(source),
+        }
+    }
+
+    /// The edge above `node` at `eval`, and which samples gave it.
+    #[inline]
+    fn edge_pose(&self, node: u32, eval: Eval) -> Result<(Pose, Bracket), TreeError> {
+        let n = &self.nodes[node as usize];
+        let edge = n
+            .edge
+            .as_ref()
+            .expect("walk only asks for nodes with a parent");
+        let buffer = &edge.buffer;
+        let bracket = if edge.is_static {
+            (!buffer.is_empty())
+                .then_some(Bracket::Exact(0))
+                .ok_or(Miss::Empty)
+        } else {
+            match eval {
+                Eval::At(t) => buffer.bracket(t),
+                Eval::Newest => buffer
+                    .len()
+                    .checked_sub(1)
+                    .map(Bracket::Exact)
+                    .ok_or(Miss::Empty),
+            }
+        };
+        match bracket {
+            Ok(bracket) => Ok((buffer.pose_at(bracket), bracket)),
+            Err(miss) => Err(self.miss_error(node, miss, eval)),
+        }
+    }
+
+    #[cold]
+    fn miss_error(&self, node: u32, miss: Miss, eval: Eval) -> TreeError {
+        let n = &self.nodes[node as usize];
+        let edge = n.edge.as_ref().expect("only edges miss");
+        let parent = self.nodes[edge.parent as usize].frame;
+        let child = n.frame;
+        let (oldest, newest) = (edge.buffer.oldest_ns(), edge.buffer.newest_ns());
+        match (miss, oldest, newest) {
+            (Miss::Past | Miss::Future, Some(oldest), Some(newest)) => TreeError::Extrapolation {
+                parent,
+                child,
+                side: if miss == Miss::Past {
+                    Side::Past
+                } else {
+                    Side::Future
+                },
+                requested: eval.stamp(),
+                oldest: Stamp::from_nanos(oldest),
+                newest: Stamp::from_nanos(newest),
+            },
+            _ => TreeError::NoData { parent, child },
+        }
+    }
+
+    /// tf2's latest common time on the path between two nodes: the earliest newest stamp
+    /// of the dynamic edges (a newest stamp of zero counts as none, as in tf2).
+    fn common_time(&self, target: u32, source: u32) -> Result<Eval, TreeError> {
+        let nodes = &self.nodes;
+        let mut earliest = i64::MAX;
+        let mut note = |node: u32| -> Result<(), TreeError> {
+            let n = &nodes[node as usize];
+            let edge = n
+                .edge
+                .as_ref()
+                .expect("walk only visits nodes with a parent");
+            if edge.is_static {
+                return Ok(());
+            }
+            match edge.buffer.newest_ns() {
+                Some(0) => Ok(()),
+                Some(newest) => {
+                    earliest = earliest.min(newest);
+                    Ok(())
+                }
+                None => Err(TreeError::NoData {
+                    parent: nodes[edge.parent as usize].frame,
+                    child: n.frame,
+                }),
+            }
+        };
+        let (mut s, mut t) = (source, target);
+        while nodes[s as usize].depth > nodes[t as usize].depth {
+            note(s)?;
+            s = nodes[s as usize].parent();
+        }
+        while nodes[t as usize].depth > nodes[s as usize].depth {
+            note(t)?;
+            t = nodes[t as usize].parent();
+        }
+        while s != t {
+            if nodes[s as usize].parent() == NONE {
+                return Err(self.no_path(target, source));
+            }
+            note(s)?;
+            note(t)?;
+            s = nodes[s as usize].parent();
+            t = nodes[t as usize].parent();
+        }
+        Ok(if earliest == i64::MAX {
+            Eval::Newest
+        } else {
+            Eval::At(earliest)
+        })
+    }
+
+    /// `target_from_source` at `eval`, through the lowest common ancestor; nothing above
+    /// it is composed. `on_hop` sees each edge (source side in order, target side from
+    /// the target upwards). Returns the pose and whether every edge was static.
+    #[inline]
+    fn walk(
+        &self,
+        target: u32,
+        source: u32,
+        eval: Eval,
+        mut on_hop: impl FnMut(WalkStep),
+    ) -> Result<(Pose, bool), TreeError> {
+        let nodes = &self.nodes;
+        let mut all_static = true;
+        let mut lca_from_source: Option<Pose> = None;
+        let mut lca_from_target: Option<Pose> = None;
+        let mut step = |node: u32,
+                        direction: HopDirection,
+                        acc: &mut Option<Pose>|
+         -> Result<u32, TreeError> {
+            let (pose, bracket) = self.edge_pose(node, eval)?;
+            let n = &nodes[node as usize];
+            let edge = n
+                .edge
+                .as_ref()
+                .expect("walk only visits nodes with a parent");
+            all_static &= edge.is_static;
+            *acc = Some(match acc {
+                Some(below) => pose.compose(below),
+                None => pose,
+            });
+            on_hop(WalkStep {
+                node,
+                direction,
+                pose,
+                bracket,
+            });
+            Ok(edge.parent)
+        };
+        let (mut s, mut t) = (source, target);
+        while nodes[s as usize].depth > nodes[t as usize].depth {
+            s = step(s, HopDirection::Up, &mut lca_from_source)?;
+        }
+        while nodes[t as usize].depth > nodes[s as usize].depth {
+            t = step(t, HopDirection::Down, &mut lca_from_target)?;
+        }
+        while s != t {
+            if nodes[s as usize].parent() == NONE {
+                return Err(self.no_path(target, source));
+            }
+            s = step(s, HopDirection::Up, &mut lca_from_source)?;
+            t = step(t, HopDirection::Down, &mut lca_from_target)?;
+        }
+        let pose = match (lca_from_target, lca_from_source) {
+            (None, None) => Pose::IDENTITY,
+            (None, Some(source_side)) => source_side,
+            (Some(target_side), None) => target_side.inverse(),
+            (Some(target_side), Some(source_side)) => target_side.inverse().compose(&source_side),
+        };
+        Ok((pose, all_static))
+    }
+
+    /// Resolves the time and walks. A frame against itself is the identity, stamped with
+    /// its newest sample for [`LookupTime::Latest`] (as tf2 does).
+    fn evaluate(
+        &self,
+        target: u32,
+        source: u32,
+        at: LookupTime,
+        on_hop: impl FnMut(WalkStep),
+    ) -> Result<(Pose, Stamp, bool), TreeError> {
+        if target == source {
+            let stamp = match at {
+                LookupTime::At(stamp) => stamp,
+                LookupTime::Latest => self.nodes[target as usize]
+                    .edge
+                    .as_ref()
+                    .filter(|e| !e.is_static)
+                    .and_then(|e| e.buffer.newest_ns())
+                    .map_or(Stamp::ZERO, Stamp::from_nanos),
+            };
+            return Ok((Pose::IDENTITY, stamp, true));
+        }
+        let eval = match at {
+            LookupTime::At(stamp) => Eval::At(stamp.nanos()),
+            LookupTime::Latest => self.common_time(target, source)?,
+        };
+        let (pose, all_static) = self.walk(target, source, eval, on_hop)?;
+        Ok((pose, eval.stamp(), all_static))
+    }
+
+    fn hop(&self, step: &WalkStep, stamp: Stamp) -> Hop {
+        let n = &self.nodes[step.node as usize];
+        let edge = n.edge.as_ref().expect("hops cross edges");
+        let stamps = edge.buffer.stamps_ns();
+        let poses = edge.buffer.poses();
+        let samples = match step.bracket {
+            _ if edge.is_static => HopSamples::Static {
+                stamp: Stamp::from_nanos(stamps[0]),
+            },
+            Bracket::Exact(i) => HopSamples::Exact {
+                stamp: Stamp::from_nanos(stamps[i]),
+            },
+            Bracket::Between(i, j, factor) => HopSamples::Between {
+                earlier: Stamp::from_nanos(stamps[i]),
+                later: Stamp::from_nanos(stamps[j]),
+                factor,
+                earlier_pose: poses[i],
+                later_pose: poses[j],
+            },
+        };
+        let hop_stamp = match samples {
+            HopSamples::Static { stamp } | HopSamples::Exact { stamp } => stamp,
+            HopSamples::Between { .. } => stamp,
+        };
+        Hop {
+            parent: self.nodes[edge.parent as usize].frame,
+            child: n.frame,
+            direction: step.direction,
+            unit: edge.unit,
+            authority: edge.authority.clone(),
+            is_static: edge.is_static,
+            samples,
+            parent_from_child: step.pose,
+            stamp: hop_stamp,
+        }
+    }
+}
+
+fn result_transform(
+    target: FrameId,
+    source: FrameId,
+    stamp: Stamp,
+    pose: &Pose,
+    is_static: bool,
+) -> Transform {
+    let label = EdgeLabel {
+        into: target,
+        from: source,
+        unit: LengthUnit::Meter,
+        stamp,
+        is_static,
+        authority: None,
+    };
+    Transform::from_rigid_parts(&label, &pose.unit_quaternion(), pose.translation_vector())
+}
+
+impl FrameTree {
+    /// `target_from_source` at `at`: maps points in `source` into `target`, as tf2's
+    /// `lookupTransform(target, source, time)`. Rotations are slerped and translations
+    /// interpolated linearly between the two samples around the time; static edges hold
+    /// at every time. Allocates nothing (pass [`FrameId`]s to skip the name interner).
+    pub fn lookup(
+        &self,
+        target: impl FrameRef,
+        source: impl FrameRef,
+        at: impl Into<LookupTime>,
+    ) -> Result<Transform, TreeError> {
+        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        let inner = self.read();
+        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
+        let (pose, stamp, is_static) = inner.evaluate(t, s, at.into(), |_| {})?;
+        Ok(result_transform(target, source, stamp, &pose, is_static))
+    }
+
+    /// [`FrameTree::lookup`] as a bare pose (rotation and translation in metres) with the
+    /// time it was evaluated at: the cheapest form of a lookup.
+    pub fn lookup_pose(
+        &self,
+        target: FrameId,
+        source: FrameId,
+        at: LookupTime,
+    ) -> Result<(Pose, Stamp), TreeError> {
+        let inner = self.read();
+        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
+        let (pose, stamp, _) = inner.evaluate(t, s, at, |_| {})?;
+        Ok((pose, stamp))
+    }
+
+    /// The same answer as [`FrameTree::lookup`], with every hop: the edge, its unit and
+    /// authority, the samples interpolated between, the factor and the stamps.
+    pub fn lookup_traced(
+        &self,
+        target: impl FrameRef,
+        source: impl FrameRef,
+        at: impl Into<LookupTime>,
+    ) -> Result<LookupTrace, TreeError> {
+        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        let inner = self.read();
+        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
+        let mut up = Vec::new();
+        let mut down = Vec::new();
+        let (pose, stamp, is_static) =
+            inner.evaluate(t, s, at.into(), |step| match step.direction {
+                HopDirection::Up => up.push(step),
+                HopDirection::Down => down.push(step),
+            })?;
+        let hops = up
+            .iter()
+            .chain(down.iter().rev())
+            .map(|step| inner.hop(step, stamp))
+            .collect();
+        Ok(LookupTrace {
+            transform: result_transform(target, source, stamp, &pose, is_static),
+            stamp,
+            hops,
+        })
+    }
+
+    /// Time travel, as tf2's advanced `lookupTransform`: `fixed_from_source` at
+    /// `source_time`, then `target_from_fixed` at `target_time`. Use it to compare where
+    /// something seen at one time is at another, through a frame that does not move
+    /// (`odom`, `map`). The answer is stamped with the target side's time.
+    pub fn lookup_at_times(
+        &self,
+        target: impl FrameRef,
+        target_time: impl Into<LookupTime>,
+        source: impl FrameRef,
+        source_time: impl Into<LookupTime>,
+        fixed: impl FrameRef,
+    ) -> Result<Transform, TreeError> {
+        let (target, source, fixed) = (
+            target.to_frame_id()?,
+            source.to_frame_id()?,
+            fixed.to_frame_id()?,
+        );
+        let inner = self.read();
+        let (t, s, f) = (
+            inner.resolve(target)?,
+            inner.resolve(source)?,
+            inner.resolve(fixed)?,
+        );
+        let (fixed_from_source, _, source_static) =
+            inner.evaluate(f, s, source_time.into(), |_| {})?;
+        let (target_from_fixed, stamp, target_static) =
+            inner.evaluate(t, f, target_time.into(), |_| {})?;
+        Ok(result_transform(
+            target,
+            source,
+            stamp,
+            &target_from_fixed.compose(&fixed_from_source),
+            source_static && target_static,
+        ))
+    }
+
+    /// Whether [`FrameTree::lookup`] would succeed now.
+    pub fn can_transform(
+        &self,
+        target: impl FrameRef,
+        source: impl FrameRef,
+        at: impl Into<LookupTime>,
+    ) -> bool {
+        let (Ok(target), Ok(source)) = (target.to_frame_id(), source.to_frame_id()) else {
+            return false;
+        };
+        let inner = self.read();
+        let (Ok(t), Ok(s)) = (inner.resolve(target), inner.resolve(source)) else {
+            return false;
+        };
+        inner.evaluate(t, s, at.into(), |_| {}).is_ok()
+    }
+
+    /// [`FrameTree::lookup`], waiting up to `timeout` for data another thread is about to
+    /// insert (as tf2_ros's `lookupTransform` with a timeout). Errors that more data cannot
+    /// fix (extrapolation into the past, say) return at once.
+    pub fn lookup_wait(
+        &self,
+        target: impl FrameRef,
+        source: impl FrameRef,
+        at: impl Into<LookupTime>,
+        timeout: Duration,
+    ) -> Result<Transform, TreeError> {
+        let (target, source, at) = (target.to_frame_id()?, source.to_frame_id()?, at.into());
+        let started = Instant::now();
+        self.waiters.fetch_add(1, Ordering::SeqCst);
+        let result = loop {
+            let seen = *self.generation.lock().unwrap_or_else(|e| e.into_inner());
+            let error = match self.lookup(target, source, at) {
+                Ok(found) => break Ok(found),
+                Err(e) => e,
+            };
+            let elapsed = started.elapsed();
+            if !error.may_resolve_with_more_data() {
+                break Err(error);
+            }
+            if elapsed >= timeout {
+                break Err(TreeError::Timeout {
+                    waited_ns: i64::try_from(elapsed.as_nanos()).unwrap_or(i64::MAX),
+                    last: Box::new(error),
+                });
+            }
+            let guard = self.generation.lock().unwrap_or_else(|e| e.into_inner());
+            if *guard == seen {
+                let _ = self
+                    .changed
+                    .wait_timeout(guard, timeout - elapsed)
+                    .unwrap_or_else(|e| e.into_inner());
+            }
+        };
+        self.waiters.fetch_sub(1, Ordering::SeqCst);
+        result
+    }
+
+    /// tf2's latest common time between two frames (see [`LookupTime::Latest`]); zero
+    /// when every edge on the path is static.
+    pub fn latest_common_time(
+        &self,
+        target: impl FrameRef,
+        source: impl FrameRef,
+    ) -> Result<Stamp, TreeError> {
+        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        let inner = self.read();
+        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
+        if t == s {
+            let (_, stamp, _) = inner.evaluate(t, s, LookupTime::Latest, |_| {})?;
+            return Ok(stamp);
+        }
+        Ok(inner.common_time(t, s)?.stamp())
+    }
+
+    /// The frames a lookup passes through, from `source` to `target`.
+    pub fn chain(
+        &self,
+        target: impl FrameRef,
+        source: impl FrameRef,
+    ) -> Result<Vec<FrameId>, TreeError> {
+        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        let inner = self.read();
+        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
+        let up = inner.ancestors(s);
+        let down = inner.ancestors(t);
+        let Some(lca_in_up) = up.iter().position(|n| down.contains(n)) else {
+            return Err(inner.no_path(t, s));
+        };
+        let lca = up[lca_in_up];
+        let lca_in_down = down.iter().position(|&n| n == lca).expect("found above");
+        Ok(up[..=lca_in_up]
+            .iter()
+            .chain(down[..lca_in_down].iter().rev())
+            .map(|&n| inner.nodes[n as usize].frame)
+            .collect())
+    }
+
+    /// Every frame the tree knows, parents that never had an edge of their own included.
+    pub fn frames(&self) -> Vec<FrameId> {
+        self.read().nodes.iter().map(|n| n.frame).collect()
+    }
+
+    /// The parent of `frame`, `None` for a root.
+    pub fn parent_of(&self, frame: impl FrameRef) -> Result<Option<FrameId>, TreeError> {
+        let frame = frame.to_frame_id()?;
+        let inner = self.read();
+        let n = inner.resolve(frame)?;
+        Ok(inner.nodes[n as usize]
+            .edge
+            .as_ref()
+            .map(|e| inner.nodes[e.parent as usize].frame))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edit_distance_counts_edits() {
+        assert_eq!(edit_distance("base_link", "base_link"), 0);
+        assert_eq!(edit_distance("base_lnk", "base_link"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}

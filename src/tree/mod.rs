@@ -1,0 +1,719 @@
+//! A time-buffered frame tree with ROS tf2 semantics, where every edge is typed: parent,
+//! child, length unit, authority, static or dynamic, and its samples' stamps.
+//!
+//! ```
+//! use frame_audit::tree::{FrameTree, LookupTime};
+//! use frame_audit::{LengthUnit, Stamp, Transform};
+//!
+//! let tree = FrameTree::new();
+//! tree.set_static_transform(
+//!     &Transform::builder("base_link", "camera_link")
+//!         .translation([120.0, 0.0, 300.0], LengthUnit::Millimeter)
+//!         .authority("robot.urdf")
+//!         .build()?,
+//! )?;
+//! for (t_s, x) in [(1.0, 0.0), (2.0, 1.0)] {
+//!     tree.set_transform(
+//!         &Transform::builder("odom", "base_link")
+//!             .translation_m([x, 0.0, 0.0])
+//!             .stamp(Stamp::from_secs_f64(t_s))
+//!             .authority("wheel_odometry")
+//!             .build()?,
+//!     )?;
+//! }
+//! let odom_from_camera = tree.lookup("odom", "camera_link", Stamp::from_secs_f64(1.5))?;
+//! let p = odom_from_camera.apply_point([0.0; 3]);
+//! assert!((p[0] - 0.62).abs() < 1e-12 && (p[2] - 0.3).abs() < 1e-12);
+//! assert_eq!(tree.latest_common_time("odom", "camera_link")?, Stamp::from_secs_f64(2.0));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Policies where frame-audit deliberately differs from tf2 are listed in the README and
+//! on [`FrameTree`].
+
+mod buffer;
+mod error;
+mod lookup;
+pub mod pose;
+mod summary;
+
+use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::{Condvar, Mutex, RwLock, RwLockReadGuard, RwLockWriteGuard};
+
+use serde::Serialize;
+
+use crate::check::{self, Tolerances};
+use crate::frame::{FrameId, FrameRef, LengthUnit, Stamp};
+use crate::transform::{Authority, Transform};
+use buffer::{EdgeBuffer, Refusal};
+
+pub use error::{Side, TreeError};
+pub use lookup::{Hop, HopDirection, HopSamples, LookupTrace};
+pub use pose::Pose;
+pub use summary::EdgeSummary;
+
+const NONE: u32 = u32::MAX;
+
+/// tf2's `QUATERNION_NORMALIZATION_TOLERANCE`, on the squared norm.
+const QUATERNION_SQUARED_NORM_TOLERANCE: f64 = 0.01;
+
+/// How much history the tree keeps.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TreeConfig {
+    /// Samples older than an edge's newest sample by more than this are pruned, and older
+    /// inserts refused (default 10 s, as tf2).
+    pub cache_window_ns: i64,
+    /// At most this many samples per edge (default: no cap beyond the window).
+    pub max_samples_per_edge: Option<usize>,
+}
+
+impl Default for TreeConfig {
+    fn default() -> Self {
+        TreeConfig {
+            cache_window_ns: 10_000_000_000,
+            max_samples_per_edge: None,
+        }
+    }
+}
+
+/// When a lookup is evaluated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LookupTime {
+    /// tf2's latest common time: the earliest of the newest stamps of the dynamic edges on
+    /// the path (static edges hold at every time). tf2 spells this as time 0.
+    Latest,
+    /// At this stamp. Zero is an ordinary time here, not "latest".
+    At(Stamp),
+}
+
+impl From<Stamp> for LookupTime {
+    fn from(stamp: Stamp) -> Self {
+        LookupTime::At(stamp)
+    }
+}
+
+/// What an edge is declared as, for [`FrameTree::edge_handle`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EdgeSpec {
+    /// The unit its samples' translations are given in.
+    pub unit: LengthUnit,
+    /// Who publishes it.
+    pub authority: Option<Authority>,
+    /// Whether it holds at every time.
+    pub is_static: bool,
+}
+
+/// A sample for an edge handle: rotation and translation (in the edge's unit) at a stamp.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EdgeSample {
+    /// When it was measured.
+    pub stamp: Stamp,
+    /// Rotation `parent_from_child`, `[x, y, z, w]`.
+    pub rotation_xyzw: [f64; 4],
+    /// Translation `parent_from_child`, in the edge's unit.
+    pub translation: [f64; 3],
+}
+
+/// A pre-resolved edge: inserting through it skips every name lookup.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EdgeHandle {
+    tree_id: u64,
+    node: u32,
+    parent_node: u32,
+    epoch: u32,
+    parent: FrameId,
+    child: FrameId,
+}
+
+impl EdgeHandle {
+    /// The edge's parent frame.
+    pub fn parent(&self) -> FrameId {
+        self.parent
+    }
+
+    /// The edge's child frame.
+    pub fn child(&self) -> FrameId {
+        self.child
+    }
+}
+
+/// The samples inserted in a batch and those refused, each with its reason.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct BatchReport {
+    /// How many samples were stored.
+    pub inserted: usize,
+    /// The refused samples' errors, in input order.
+    pub refused: Vec<TreeError>,
+}
+
+#[derive(Debug)]
+pub(crate) struct Edge {
+    pub(crate) parent: u32,
+    pub(crate) unit: LengthUnit,
+    pub(crate) is_static: bool,
+    pub(crate) authority: Option<Authority>,
+    pub(crate) buffer: EdgeBuffer,
+    pub(crate) first_stamp: Option<Stamp>,
+    pub(crate) inserted: u64,
+    pub(crate) refused: u64,
+    pub(crate) epoch: u32,
+}
+
+impl Edge {
+    /// Seconds between the oldest and newest buffered samples (zero for a static edge).
+    pub(crate) fn span_s(&self) -> f64 {
+        match (
+            self.is_static,
+            self.buffer.oldest_ns(),
+            self.buffer.newest_ns(),
+        ) {
+            (false, Some(oldest), Some(newest)) => (newest - oldest) as f64 * 1e-9,
+            _ => 0.0,
+        }
+    }
+
+    /// tf2's rate: buffered samples over the span, the span floored at 0.1 ms (so a single
+    /// sample reads as 10 kHz, as in tf2's summary).
+    pub(crate) fn rate_hz(&self) -> f64 {
+        self.buffer.len() as f64 / self.span_s().max(0.0001)
+    }
+}
+
+#[derive(Debug)]
+pub(crate) struct Node {
+    pub(crate) frame: FrameId,
+    pub(crate) depth: u32,
+    pub(crate) children: Vec<u32>,
+    pub(crate) edge: Option<Edge>,
+}
+
+impl Node {
+    pub(crate) fn parent(&self) -> u32 {
+        self.edge.as_ref().map_or(NONE, |e| e.parent)
+    }
+}
+
+#[derive(Debug, Default)]
+pub(crate) struct Inner {
+    pub(crate) nodes: Vec<Node>,
+    // Indexed by `FrameId::index()`; NONE where this tree does not know the frame.
+    node_of: Vec<u32>,
+}
+
+impl Inner {
+    pub(crate) fn node(&self, frame: FrameId) -> Option<u32> {
+        self.node_of
+            .get(frame.index())
+            .copied()
+            .filter(|&n| n != NONE)
+    }
+
+    fn node_or_insert(&mut self, frame: FrameId) -> u32 {
+        if let Some(n) = self.node(frame) {
+            return n;
+        }
+        let n = self.nodes.len() as u32;
+        self.nodes.push(Node {
+            frame,
+            depth: 0,
+            children: Vec::new(),
+            edge: None,
+        });
+        if self.node_of.len() <= frame.index() {
+            self.node_of.resize(frame.index() + 1, NONE);
+        }
+        self.node_of[frame.index()] = n;
+        n
+    }
+
+    /// The frames from `node` up to its root, `node` first.
+    pub(crate) fn ancestors(&self, mut node: u32) -> Vec<u32> {
+        let mut path = vec![node];
+        while let Some(edge) = &self.nodes[node as usize].edge {
+            node = edge.parent;
+            path.push(node);
+        }
+        path
+    }
+
+    fn set_depths_below(&mut self, node: u32) {
+        let mut stack = vec![node];
+        while let Some(n) = stack.pop() {
+            let depth = self.nodes[n as usize].depth;
+            for i in 0..self.nodes[n as usize].children.len() {
+                let child = self.nodes[n as usize].children[i];
+                self.nodes[child as usize].depth = depth + 1;
+                stack.push(child);
+            }
+        }
+    }
+
+    fn attach(&mut self, parent: u32, child: u32) {
+        self.nodes[parent as usize].children.push(child);
+        self.nodes[child as usize].depth = self.nodes[parent as usize].depth + 1;
+        self.set_depths_below(child);
+    }
+
+    fn detach(&mut self, child: u32) {
+        let parent = self.nodes[child as usize].parent();
+        if parent != NONE {
+            self.nodes[parent as usize].children.retain(|&c| c != child);
+        }
+        self.nodes[child as usize].depth = 0;
+        self.set_depths_below(child);
+    }
+}
+
+/// The frame tree. `Send + Sync`: share it behind an `Arc`; lookups take a read lock and
+/// proceed in parallel, inserts take the write lock briefly.
+///
+/// Where it deliberately differs from tf2 (each has a test):
+/// - an edge that would close a cycle is refused on insert (tf2 finds cycles only at
+///   lookup, by a depth limit of 1000);
+/// - a child keeps one parent: a sample naming another parent is refused with
+///   [`TreeError::Reparent`] (tf2 stores a parent per sample); [`FrameTree::reparent`]
+///   moves a frame on purpose and starts its history afresh;
+/// - an edge is static or dynamic for life ([`TreeError::StaticDynamicConflict`]), and its
+///   unit is fixed ([`TreeError::UnitConflict`]);
+/// - quaternions are normalised on insert (tf2 stores them unnormalised, so its answers for
+///   a quaternion of norm 1.005 carry that error into every rotation and translation);
+///   both refuse `| |q|^2 - 1 | > 0.01`;
+/// - infinities are refused like NaN (tf2 accepts them and answers NaN);
+/// - leading `/`s are stripped everywhere, lookups included (tf2 strips one on insert and
+///   refuses it in lookups);
+/// - a frame looked up against itself is the identity only if the tree knows the frame (tf2
+///   returns the identity for any name);
+/// - [`LookupTime::Latest`] is explicit; a stamp of zero is an ordinary time.
+#[derive(Debug)]
+pub struct FrameTree {
+    id: u64,
+    config: TreeConfig,
+    inner: RwLock<Inner>,
+    waiters: AtomicUsize,
+    generation: Mutex<u64>,
+    changed: Condvar,
+}
+
+impl Default for FrameTree {
+    fn default() -> Self {
+        FrameTree::new()
+    }
+}
+
+fn next_tree_id() -> u64 {
+    static NEXT: AtomicU64 = AtomicU64::new(1);
+    NEXT.fetch_add(1, Ordering::Relaxed)
+}
+
+/// Validates and normalises a sample's numbers into a pose in metres.
+fn validated_pose(
+    parent: FrameId,
+    child: FrameId,
+    stamp: Stamp,
+    rotation_xyzw: [f64; 4],
+    translation: [f64; 3],
+    unit: LengthUnit,
+) -> Result<Pose, TreeError> {
+    if rotation_xyzw.iter().any(|v| !v.is_finite()) {
+        return Err(TreeError::NonFinite {
+            parent,
+            child,
+            stamp,
+            field: "rotation",
+            values: rotation_xyzw.to_vec(),
+        });
+    }
+    if translation.iter().any(|v| !v.is_finite()) {
+        return Err(TreeError::NonFinite {
+            parent,
+            child,
+            stamp,
+            field: "translation",
+            values: translation.to_vec(),
+        });
+    }
+    let [x, y, z, w] = rotation_xyzw;
+    let squared_norm = x * x + y * y + z * z + w * w;
+    if (squared_norm - 1.0).abs() > QUATERNION_SQUARED_NORM_TOLERANCE {
+        return Err(TreeError::DenormalizedQuaternion {
+            parent,
+            child,
+            stamp,
+            norm: squared_norm.sqrt(),
+        });
+    }
+    // Skip the square root for quaternions that are already unit to rounding.
+    let rotation_xyzw = if (squared_norm - 1.0).abs() <= 4.0 * f64::EPSILON {
+        rotation_xyzw
+    } else {
+        let norm = squared_norm.sqrt();
+        rotation_xyzw.map(|v| v / norm)
+    };
+    let translation_m = match unit {
+        LengthUnit::Meter => translation,
+        other => translation.map(|v| other.to_meters(v)),
+    };
+    Ok(Pose {
+        rotation_xyzw,
+        translation_m,
+    })
+}
+
+impl FrameTree {
+    /// An empty tree with the default 10 s window.
+    pub fn new() -> FrameTree {
+        FrameTree::with_config(TreeConfig::default())
+    }
+
+    /// An empty tree with the given window and cap.
+    pub fn with_config(config: TreeConfig) -> FrameTree {
+        FrameTree {
+            id: next_tree_id(),
+            config,
+            inner: RwLock::new(Inner::default()),
+            waiters: AtomicUsize::new(0),
+            generation: Mutex::new(0),
+            changed: Condvar::new(),
+        }
+    }
+
+    /// The window and cap.
+    pub fn config(&self) -> &TreeConfig {
+        &self.config
+    }
+
+    pub(crate) fn read(&self) -> RwLockReadGuard<'_, Inner> {
+        // Nothing panics while holding the lock, so a poisoned lock still holds a
+        // consistent tree.
+        self.inner.read().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn write(&self) -> RwLockWriteGuard<'_, Inner> {
+        self.inner.write().unwrap_or_else(|e| e.into_inner())
+    }
+
+    fn notify_waiters(&self) {
+        if self.waiters.load(Ordering::SeqCst) > 0 {
+            *self.generation.lock().unwrap_or_else(|e| e.into_inner()) += 1;
+            self.changed.notify_all();
+        }
+    }
+
+    /// Inserts a dynamic sample of the edge `parent_from_child` (the transform's into- and
+    /// from-frames). The edge takes the transform's unit and authority.
+    pub fn set_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
+        self.set_from_transform(parent_from_child, false)
+    }
+
+    /// Inserts or replaces a static edge: one value that holds at every time.
+    pub fn set_static_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
+        self.set_from_transform(parent_from_child, true)
+    }
+
+    fn set_from_transform(&self, t: &Transform, is_static: bool) -> Result<(), TreeError> {
+        let (parent, child) = (t.into_frame(), t.from_frame());
+        let rigidity = Tolerances::default();
+        let mut findings = check::finite(t);
+        findings.extend(check::determinant(t, &rigidity));
+        findings.extend(check::orthonormality(t, &rigidity));
+        if let Some(finding) = findings.into_iter().next() {
+            return Err(TreeError::NotRigid {
+                parent,
+                child,
+                finding: Box::new(finding),
+            });
+        }
+        if let Some(norm) = t.quaternion_norm()
+            && (norm * norm - 1.0).abs() > QUATERNION_SQUARED_NORM_TOLERANCE
+        {
+            return Err(TreeError::DenormalizedQuaternion {
+                parent,
+                child,
+                stamp: t.stamp(),
+                norm,
+            });
+        }
+        // Re-derive the quaternion from the (rigid) matrix: exact to rounding.
+        let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+            &nalgebra::Rotation3::from_matrix_unchecked(*t.linear()),
+        );
+        let spec = EdgeSpec {
+            unit: t.unit(),
+            authority: t.authority().cloned(),
+            is_static,
+        };
+        let handle = self.edge_handle_ids(parent, child, &spec)?;
+        let sample = EdgeSample {
+            stamp: t.stamp(),
+            rotation_xyzw: [q.i, q.j, q.k, q.w],
+            translation: t.translation_given(),
+        };
+        let result = {
+            let mut inner = self.write();
+            self.insert_locked(&mut inner, &handle, &sample, t.authority())
+        };
+        self.notify_waiters();
+        result
+    }
+
+    /// Resolves (creating if needed) the edge `parent -> child` and returns a handle that
+    /// inserts without name lookups. Fails like an insert would: self-parent, cycle,
+    /// another parent, static/dynamic or unit conflict.
+    pub fn edge_handle(
+        &self,
+        parent: impl FrameRef,
+        child: impl FrameRef,
+        spec: EdgeSpec,
+    ) -> Result<EdgeHandle, TreeError> {
+        self.edge_handle_ids(parent.to_frame_id()?, child.to_frame_id()?, &spec)
+    }
+
+    fn edge_handle_ids(
+        &self,
+        parent: FrameId,
+        child: FrameId,
+        spec: &EdgeSpec,
+    ) -> Result<EdgeHandle, TreeError> {
+        if parent == child {
+            return Err(TreeError::SelfParent { frame: parent });
+        }
+        // Fast path: the edge exists as declared.
+        {
+            let inner = self.read();
+            if let (Some(p), Some(c)) = (inner.node(parent), inner.node(child))
+                && let Some(edge) = &inner.nodes[c as usize].edge
+                && edge.parent == p
+            {
+                check_spec(parent, child, edge, spec)?;
+                return Ok(self.handle(c, edge, parent, child));
+            }
+        }
+        let mut inner = self.write();
+        let p = inner.node_or_insert(parent);
+        let c = inner.node_or_insert(child);
+        if let Some(edge) = &inner.nodes[c as usize].edge {
+            if edge.parent != p {
+                return Err(TreeError::Reparent {
+                    child,
+                    current_parent: inner.nodes[edge.parent as usize].frame,
+                    new_parent: parent,
+                });
+            }
+            check_spec(parent, child, edge, spec)?;
+            return Ok(self.handle(c, edge, parent, child));
+        }
+        refuse_cycle(&inner, p, c, parent, child)?;
+        inner.nodes[c as usize].edge = Some(Edge {
+            parent: p,
+            unit: spec.unit,
+            is_static: spec.is_static,
+            authority: spec.authority.clone(),
+            buffer: EdgeBuffer::default(),
+            first_stamp: None,
+            inserted: 0,
+            refused: 0,
+            epoch: 0,
+        });
+        inner.attach(p, c);
+        let edge = inner.nodes[c as usize].edge.as_ref().expect("just set");
+        Ok(self.handle(c, edge, parent, child))
+    }
+
+    fn handle(&self, node: u32, edge: &Edge, parent: FrameId, child: FrameId) -> EdgeHandle {
+        EdgeHandle {
+            tree_id: self.id,
+            node,
+            parent_node: edge.parent,
+            epoch: edge.epoch,
+            parent,
+            child,
+        }
+    }
+
+    /// Inserts one sample through a handle (the hot path for a publisher).
+    pub fn insert(&self, handle: &EdgeHandle, sample: &EdgeSample) -> Result<(), TreeError> {
+        let result = {
+            let mut inner = self.write();
+            self.insert_locked(&mut inner, handle, sample, None)
+        };
+        self.notify_waiters();
+        result
+    }
+
+    /// Inserts many samples through a handle under one lock. Refused samples are reported,
+    /// not fatal: every valid sample is stored.
+    pub fn insert_batch(&self, handle: &EdgeHandle, samples: &[EdgeSample]) -> BatchReport {
+        let mut report = BatchReport::default();
+        {
+            let mut inner = self.write();
+            for sample in samples {
+                match self.insert_locked(&mut inner, handle, sample, None) {
+                    Ok(()) => report.inserted += 1,
+                    Err(e) => report.refused.push(e),
+                }
+            }
+        }
+        self.notify_waiters();
+        report
+    }
+
+    fn insert_locked(
+        &self,
+        inner: &mut Inner,
+        handle: &EdgeHandle,
+        sample: &EdgeSample,
+        authority: Option<&Authority>,
+    ) -> Result<(), TreeError> {
+        let invalid = || TreeError::InvalidHandle {
+            parent: handle.parent,
+            child: handle.child,
+        };
+        if handle.tree_id != self.id {
+            return Err(invalid());
+        }
+        let edge = inner
+            .nodes
+            .get_mut(handle.node as usize)
+            .and_then(|n| n.edge.as_mut())
+            .filter(|e| e.parent == handle.parent_node && e.epoch == handle.epoch)
+            .ok_or_else(invalid)?;
+        let pose = match validated_pose(
+            handle.parent,
+            handle.child,
+            sample.stamp,
+            sample.rotation_xyzw,
+            sample.translation,
+            edge.unit,
+        ) {
+            Ok(pose) => pose,
+            Err(e) => {
+                edge.refused += 1;
+                return Err(e);
+            }
+        };
+        let stamp_ns = sample.stamp.nanos();
+        let stored = if edge.is_static {
+            edge.buffer.set_only(stamp_ns, pose);
+            Ok(())
+        } else {
+            let cap = self.config.max_samples_per_edge.unwrap_or(usize::MAX);
+            edge.buffer
+                .insert(stamp_ns, pose, self.config.cache_window_ns, cap)
+        };
+        match stored {
+            Ok(()) => {
+                edge.inserted += 1;
+                // Like tf2, the edge reports the authority of its latest sample.
+                if let Some(authority) = authority
+                    && edge.authority.as_ref() != Some(authority)
+                {
+                    edge.authority = Some(authority.clone());
+                }
+                edge.first_stamp = Some(
+                    edge.first_stamp
+                        .map_or(sample.stamp, |f| f.min(sample.stamp)),
+                );
+                Ok(())
+            }
+            Err(refusal) => {
+                edge.refused += 1;
+                Err(match refusal {
+                    Refusal::Repeated { kept } => TreeError::RepeatedStamp {
+                        parent: handle.parent,
+                        child: handle.child,
+                        stamp: sample.stamp,
+                        kept: Box::new(kept),
+                        refused: Box::new(pose),
+                    },
+                    Refusal::OutsideWindow { newest_ns } => TreeError::OutsideWindow {
+                        parent: handle.parent,
+                        child: handle.child,
+                        stamp: sample.stamp,
+                        newest: Stamp::from_nanos(newest_ns),
+                        window_ns: self.config.cache_window_ns,
+                    },
+                })
+            }
+        }
+    }
+
+    /// Moves `child` under the transform's into-frame on purpose: its old edge and samples
+    /// are dropped, and the new edge starts with this sample. Refuses a cycle.
+    pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
+        let (parent, child) = (
+            new_parent_from_child.into_frame(),
+            new_parent_from_child.from_frame(),
+        );
+        {
+            let mut inner = self.write();
+            let p = inner.node_or_insert(parent);
+            let c = inner.node_or_insert(child);
+            refuse_cycle(&inner, p, c, parent, child)?;
+            let old_epoch = inner.nodes[c as usize].edge.as_ref().map(|e| e.epoch);
+            if old_epoch.is_some() {
+                inner.detach(c);
+            }
+            inner.nodes[c as usize].edge = Some(Edge {
+                parent: p,
+                unit: new_parent_from_child.unit(),
+                is_static: new_parent_from_child.is_static(),
+                authority: new_parent_from_child.authority().cloned(),
+                buffer: EdgeBuffer::default(),
+                first_stamp: None,
+                inserted: 0,
+                refused: 0,
+                epoch: old_epoch.map_or(0, |e| e.wrapping_add(1)),
+            });
+            inner.attach(p, c);
+        }
+        self.set_from_transform(new_parent_from_child, new_parent_from_child.is_static())
+    }
+}
+
+fn check_spec(
+    parent: FrameId,
+    child: FrameId,
+    edge: &Edge,
+    spec: &EdgeSpec,
+) -> Result<(), TreeError> {
+    if edge.is_static != spec.is_static {
+        return Err(TreeError::StaticDynamicConflict {
+            parent,
+            child,
+            edge_is_static: edge.is_static,
+        });
+    }
+    if edge.unit != spec.unit {
+        return Err(TreeError::UnitConflict {
+            parent,
+            child,
+            edge_unit: edge.unit,
+            given_unit: spec.unit,
+        });
+    }
+    Ok(())
+}
+
+/// Refuses `parent -> child` when `child` is `parent` or one of its ancestors.
+fn refuse_cycle(
+    inner: &Inner,
+    p: u32,
+    c: u32,
+    parent: FrameId,
+    child: FrameId,
+) -> Result<(), TreeError> {
+    let ancestors = inner.ancestors(p);
+    if let Some(at) = ancestors.iter().position(|&a| a == c) {
+        let mut path: Vec<FrameId> = ancestors[..=at]
+            .iter()
+            .map(|&n| inner.nodes[n as usize].frame)
+            .collect();
+        path.reverse();
+        return Err(TreeError::Cycle {
+            parent,
+            child,
+            path,
+        });
+    }
+    Ok(())
+}
