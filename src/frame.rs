@@ -90,6 +90,7 @@ impl FrameId {
     }
 
     /// The dense process-wide index of this name (stable for the life of the process).
+    #[inline]
     pub fn index(self) -> usize {
         self.0 as usize
     }

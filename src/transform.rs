@@ -235,24 +235,43 @@ impl Transform {
         }
     }
 
-    /// Builds a transform from parts that are already validated and in metres. Used by
-    /// the tree, whose samples are rigid and finite by construction.
+    /// Builds a transform from a unit quaternion `[x, y, z, w]` and a translation in
+    /// metres that are already validated (the tree's samples are rigid and finite). The
+    /// translation is stored in the label's unit.
+    #[inline]
     pub(crate) fn from_rigid_parts(
-        label: &EdgeLabel,
-        rotation: &UnitQuaternion<f64>,
-        translation_m: Vector3<f64>,
+        label: EdgeLabel,
+        rotation_xyzw: [f64; 4],
+        translation_m: [f64; 3],
     ) -> Transform {
+        let [x, y, z, w] = rotation_xyzw;
+        let (xx, yy, zz) = (x * x, y * y, z * z);
+        let (xy, xz, yz) = (x * y, x * z, y * z);
+        let (wx, wy, wz) = (w * x, w * y, w * z);
+        let linear = Matrix3::new(
+            1.0 - 2.0 * (yy + zz),
+            2.0 * (xy - wz),
+            2.0 * (xz + wy),
+            2.0 * (xy + wz),
+            1.0 - 2.0 * (xx + zz),
+            2.0 * (yz - wx),
+            2.0 * (xz - wy),
+            2.0 * (yz + wx),
+            1.0 - 2.0 * (xx + yy),
+        );
+        let translation = match label.unit {
+            LengthUnit::Meter => Vector3::from(translation_m),
+            unit => Vector3::from(translation_m.map(|m| unit.from_meters(m))),
+        };
         Transform {
             into: label.into,
             from: label.from,
-            linear: *rotation.to_rotation_matrix().matrix(),
-            translation: Vector3::from_iterator(
-                translation_m.iter().map(|&m| label.unit.from_meters(m)),
-            ),
+            linear,
+            translation,
             unit: label.unit,
             stamp: label.stamp,
             is_static: label.is_static,
-            authority: label.authority.clone(),
+            authority: label.authority,
             quaternion_norm: None,
         }
     }

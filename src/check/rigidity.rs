@@ -74,8 +74,8 @@ pub fn quaternion_norm(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// reflection (a left-handed frame, one axis flipped); any other value is a scale.
 pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let det = t.linear().determinant();
-    let name = t.label().name();
     if det < 0.0 {
+        let name = t.label().name();
         return vec![Finding::new(
             CheckKind::Determinant,
             Severity::Error,
@@ -92,6 +92,7 @@ pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     if off <= tol.determinant {
         return Vec::new();
     }
+    let name = t.label().name();
     vec![Finding::new(
         CheckKind::Determinant,
         graded(off, tol.determinant),

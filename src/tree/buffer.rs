@@ -31,51 +31,66 @@ pub(crate) enum Refusal {
     OutsideWindow { newest_ns: i64 },
 }
 
+/// One stored sample: its stamp and pose in one 64-byte cache line, so a lookup that has
+/// found the stamp already holds the pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[repr(C, align(64))]
+pub(crate) struct Sample {
+    pub(crate) stamp_ns: i64,
+    pub(crate) pose: Pose,
+}
+
 #[derive(Debug, Clone, Default)]
 pub(crate) struct EdgeBuffer {
-    // Parallel arrays: the binary search touches only the dense stamps.
-    stamps_ns: Vec<i64>,
-    poses: Vec<Pose>,
+    samples: Vec<Sample>,
     // Samples before `start` were pruned; they are compacted away in bulk.
     start: usize,
+    // (live samples - 1) / (newest - oldest): where the search guesses a time falls.
+    // Kept up to date on insert so a lookup needs no division to make the guess.
+    samples_per_ns: f64,
 }
 
 impl EdgeBuffer {
-    pub(crate) fn stamps_ns(&self) -> &[i64] {
-        &self.stamps_ns[self.start..]
+    #[inline]
+    pub(crate) fn samples(&self) -> &[Sample] {
+        &self.samples[self.start..]
     }
 
-    pub(crate) fn poses(&self) -> &[Pose] {
-        &self.poses[self.start..]
-    }
-
+    #[inline]
     pub(crate) fn len(&self) -> usize {
-        self.stamps_ns.len() - self.start
+        self.samples.len() - self.start
     }
 
-    pub(crate) fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
-
+    #[inline]
     pub(crate) fn oldest_ns(&self) -> Option<i64> {
-        self.stamps_ns().first().copied()
+        self.samples().first().map(|s| s.stamp_ns)
     }
 
+    #[inline]
     pub(crate) fn newest_ns(&self) -> Option<i64> {
-        self.stamps_ns.last().copied().filter(|_| !self.is_empty())
+        self.samples().last().map(|s| s.stamp_ns)
     }
 
     pub(crate) fn clear(&mut self) {
-        self.stamps_ns.clear();
-        self.poses.clear();
+        self.samples.clear();
         self.start = 0;
+        self.samples_per_ns = 0.0;
+    }
+
+    fn refresh_rate(&mut self) {
+        let live = self.samples();
+        self.samples_per_ns = match (live.first(), live.last()) {
+            (Some(first), Some(last)) if last.stamp_ns > first.stamp_ns => {
+                (live.len() - 1) as f64 / (last.stamp_ns - first.stamp_ns) as f64
+            }
+            _ => 0.0,
+        };
     }
 
     /// Replaces everything with one sample (a static edge holds one value).
     pub(crate) fn set_only(&mut self, stamp_ns: i64, pose: Pose) {
         self.clear();
-        self.stamps_ns.push(stamp_ns);
-        self.poses.push(pose);
+        self.samples.push(Sample { stamp_ns, pose });
     }
 
     /// Stores a sample in stamp order; refuses a repeated stamp and data older than the
@@ -87,61 +102,86 @@ impl EdgeBuffer {
         window_ns: i64,
         cap: usize,
     ) -> Result<(), Refusal> {
+        let sample = Sample { stamp_ns, pose };
         match self.newest_ns() {
-            None => {
-                self.stamps_ns.push(stamp_ns);
-                self.poses.push(pose);
-            }
-            Some(newest_ns) if stamp_ns > newest_ns => {
-                self.stamps_ns.push(stamp_ns);
-                self.poses.push(pose);
-            }
+            None => self.samples.push(sample),
+            Some(newest_ns) if stamp_ns > newest_ns => self.samples.push(sample),
             Some(newest_ns) => {
                 if stamp_ns < newest_ns.saturating_sub(window_ns) {
                     return Err(Refusal::OutsideWindow { newest_ns });
                 }
-                let live = self.stamps_ns();
-                let at = live.partition_point(|&s| s < stamp_ns);
-                if live.get(at) == Some(&stamp_ns) {
+                let live = self.samples();
+                let at = live.partition_point(|s| s.stamp_ns < stamp_ns);
+                if let Some(existing) = live.get(at).filter(|s| s.stamp_ns == stamp_ns) {
                     return Err(Refusal::Repeated {
-                        kept: self.poses()[at],
+                        kept: existing.pose,
                     });
                 }
-                self.stamps_ns.insert(self.start + at, stamp_ns);
-                self.poses.insert(self.start + at, pose);
+                self.samples.insert(self.start + at, sample);
             }
         }
         self.prune(window_ns, cap);
+        self.refresh_rate();
         Ok(())
     }
 
     fn prune(&mut self, window_ns: i64, cap: usize) {
-        let Some(newest_ns) = self.newest_ns() else {
+        let live = self.samples();
+        let (Some(oldest), Some(newest)) = (live.first(), live.last()) else {
             return;
         };
-        let oldest_kept_ns = newest_ns.saturating_sub(window_ns);
-        let live = self.stamps_ns();
+        let oldest_kept_ns = newest.stamp_ns.saturating_sub(window_ns);
+        if oldest.stamp_ns >= oldest_kept_ns && live.len() <= cap {
+            return; // the common case: nothing to prune
+        }
         // tf2 keeps a sample exactly one window older than the newest.
-        let mut drop = live.partition_point(|&s| s < oldest_kept_ns);
-        drop = drop.max(live.len().saturating_sub(cap));
+        let drop = live
+            .partition_point(|s| s.stamp_ns < oldest_kept_ns)
+            .max(live.len().saturating_sub(cap));
         self.start += drop;
-        if self.start > 64 && self.start * 2 > self.stamps_ns.len() {
-            self.stamps_ns.drain(..self.start);
-            self.poses.drain(..self.start);
+        if self.start > 64 && self.start * 2 > self.samples.len() {
+            self.samples.drain(..self.start);
             self.start = 0;
         }
     }
 
+    /// The newest sample (a static edge's only one).
+    #[inline]
+    pub(crate) fn newest(&self) -> Result<(Pose, Bracket), Miss> {
+        let samples = self.samples();
+        match samples.last() {
+            Some(last) => Ok((last.pose, Bracket::Exact(samples.len() - 1))),
+            None => Err(Miss::Empty),
+        }
+    }
+
+    /// The pose at `t_ns` and the samples it came from.
+    #[inline]
+    pub(crate) fn sample_at(&self, t_ns: i64) -> Result<(Pose, Bracket), Miss> {
+        let bracket = self.bracket(t_ns)?;
+        let samples = self.samples();
+        let pose = match bracket {
+            Bracket::Exact(i) => samples[i].pose,
+            Bracket::Between(i, j, factor) => samples[i].pose.interpolate(&samples[j].pose, factor),
+        };
+        Ok((pose, bracket))
+    }
+
     /// Where `t_ns` falls. One sample answers only at its own stamp.
+    ///
+    /// Samples usually arrive at a steady rate, so the search starts where linear
+    /// interpolation of the stamps puts `t_ns`, looks at a few neighbours, and only then
+    /// falls back to binary search: one or two cache lines instead of ten dependent loads.
     #[inline]
     pub(crate) fn bracket(&self, t_ns: i64) -> Result<Bracket, Miss> {
-        let stamps = self.stamps_ns();
-        let (Some(&oldest), Some(&newest)) = (stamps.first(), stamps.last()) else {
+        let samples = self.samples();
+        let (Some(oldest), Some(newest)) = (samples.first(), samples.last()) else {
             return Err(Miss::Empty);
         };
+        let (oldest, newest) = (oldest.stamp_ns, newest.stamp_ns);
         if t_ns >= newest {
             return if t_ns == newest {
-                Ok(Bracket::Exact(stamps.len() - 1))
+                Ok(Bracket::Exact(samples.len() - 1))
             } else {
                 Err(Miss::Future)
             };
@@ -153,24 +193,27 @@ impl EdgeBuffer {
                 Err(Miss::Past)
             };
         }
-        // oldest < t < newest: at least two samples, and 0 < later < len.
-        let later = stamps.partition_point(|&s| s <= t_ns);
-        let earlier = later - 1;
-        if stamps[earlier] == t_ns {
+        // oldest < t < newest: at least two samples. Find `earlier` with
+        // stamps[earlier] <= t < stamps[earlier + 1]: first at the guess and its
+        // neighbours (jittered stamps land one off), then by binary search.
+        let last = samples.len() - 1;
+        let guess = (((t_ns - oldest) as f64 * self.samples_per_ns) as usize).min(last - 1);
+        let brackets = |i: usize| samples[i].stamp_ns <= t_ns && t_ns < samples[i + 1].stamp_ns;
+        let earlier = if brackets(guess) {
+            guess
+        } else if guess + 1 < last && brackets(guess + 1) {
+            guess + 1
+        } else if guess > 0 && brackets(guess - 1) {
+            guess - 1
+        } else {
+            samples.partition_point(|s| s.stamp_ns <= t_ns) - 1
+        };
+        let (a, b) = (&samples[earlier], &samples[earlier + 1]);
+        if a.stamp_ns == t_ns {
             return Ok(Bracket::Exact(earlier));
         }
-        let factor = (t_ns - stamps[earlier]) as f64 / (stamps[later] - stamps[earlier]) as f64;
-        Ok(Bracket::Between(earlier, later, factor))
-    }
-
-    /// The pose at a bracket.
-    #[inline]
-    pub(crate) fn pose_at(&self, bracket: Bracket) -> Pose {
-        let poses = self.poses();
-        match bracket {
-            Bracket::Exact(i) => poses[i],
-            Bracket::Between(i, j, factor) => poses[i].interpolate(&poses[j], factor),
-        }
+        let factor = (t_ns - a.stamp_ns) as f64 / (b.stamp_ns - a.stamp_ns) as f64;
+        Ok(Bracket::Between(earlier, earlier + 1, factor))
     }
 }
 
@@ -193,10 +236,13 @@ mod tests {
         for t in [30, 10, 20, 40] {
             b.insert(t, pose(t as f64), WINDOW, usize::MAX).unwrap();
         }
-        assert_eq!(b.stamps_ns(), &[10, 20, 30, 40]);
+        assert_eq!(
+            b.samples().iter().map(|s| s.stamp_ns).collect::<Vec<_>>(),
+            [10, 20, 30, 40]
+        );
         let refused = b.insert(20, pose(99.0), WINDOW, usize::MAX).unwrap_err();
         assert_eq!(refused, Refusal::Repeated { kept: pose(20.0) });
-        assert_eq!(b.pose_at(Bracket::Exact(1)), pose(20.0));
+        assert_eq!(b.sample_at(20).unwrap().0, pose(20.0));
     }
 
     #[test]
@@ -208,7 +254,7 @@ mod tests {
         b.insert(200, pose(1.0), WINDOW, usize::MAX).unwrap();
         assert_eq!(b.bracket(150), Ok(Bracket::Between(0, 1, 0.5)));
         assert_eq!(b.bracket(99), Err(Miss::Past));
-        assert_eq!(b.pose_at(b.bracket(175).unwrap()), pose(0.75));
+        assert_eq!(b.sample_at(175).unwrap().0, pose(0.75));
         assert_eq!(EdgeBuffer::default().bracket(0), Err(Miss::Empty));
     }
 
@@ -227,6 +273,29 @@ mod tests {
     }
 
     #[test]
+    fn the_search_finds_every_bracket_on_uneven_stamps() {
+        let mut b = EdgeBuffer::default();
+        // Uneven spacing defeats the interpolated guess; the fallback must still be exact.
+        let stamps: Vec<i64> = (0..200).map(|k| k * k * k).collect();
+        for &t in &stamps {
+            b.insert(t, pose(t as f64), i64::MAX, usize::MAX).unwrap();
+        }
+        for t in 1..stamps[199] {
+            if t % 997 != 0 && t != stamps[199] - 1 {
+                continue;
+            }
+            let later = stamps.partition_point(|&s| s <= t);
+            let expected = if stamps[later - 1] == t {
+                Bracket::Exact(later - 1)
+            } else {
+                let f = (t - stamps[later - 1]) as f64 / (stamps[later] - stamps[later - 1]) as f64;
+                Bracket::Between(later - 1, later, f)
+            };
+            assert_eq!(b.bracket(t), Ok(expected), "t = {t}");
+        }
+    }
+
+    #[test]
     fn the_cap_bounds_the_count_and_compaction_keeps_order() {
         let mut b = EdgeBuffer::default();
         for t in 0..1000 {
@@ -234,7 +303,7 @@ mod tests {
         }
         assert_eq!(b.len(), 100);
         assert_eq!(b.oldest_ns(), Some(900));
-        assert!(b.stamps_ns.len() < 300, "compaction keeps storage bounded");
-        assert_eq!(b.pose_at(b.bracket(950).unwrap()), pose(950.0));
+        assert!(b.samples.len() < 300, "compaction keeps storage bounded");
+        assert_eq!(b.sample_at(950).unwrap().0, pose(950.0));
     }
 }

@@ -105,7 +105,7 @@ impl Hop {
             is_static: self.is_static,
             authority: self.authority.clone(),
         };
-        Transform::from_rigid_parts(&label, &pose.unit_quaternion(), pose.translation_vector())
+        Transform::from_rigid_parts(label, pose.rotation_xyzw, pose.translation_m)
     }
 }
 
@@ -173,37 +173,41 @@ fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 impl Inner {
+    #[inline]
     fn resolve(&self, frame: FrameId) -> Result<u32, TreeError> {
-        self.node(frame).ok_or_else(|| {
-            let wanted = frame.as_str();
-            let limit = (wanted.chars().count() / 3).max(2);
-            let mut near: Vec<(usize, &str)> = self
-                .nodes
-                .iter()
-                .map(|n| n.frame.as_str())
-                .map(|name| {
-                    let contains = name.contains(wanted) || wanted.contains(name);
-                    (
-                        if contains {
-                            0
-                        } else {
-                            edit_distance(wanted, name)
-                        },
-                        name,
-                    )
-                })
-                .filter(|&(d, _)| d <= limit)
-                .collect();
-            near.sort();
-            TreeError::UnknownFrame {
-                frame: wanted.to_owned(),
-                suggestions: near
-                    .into_iter()
-                    .take(3)
-                    .map(|(_, n)| n.to_owned())
-                    .collect(),
-            }
-        })
+        self.node(frame).ok_or_else(|| self.unknown_frame(frame))
+    }
+
+    #[cold]
+    fn unknown_frame(&self, frame: FrameId) -> TreeError {
+        let wanted = frame.as_str();
+        let limit = (wanted.chars().count() / 3).max(2);
+        let mut near: Vec<(usize, &str)> = self
+            .nodes
+            .iter()
+            .map(|n| n.frame.as_str())
+            .map(|name| {
+                let contains = name.contains(wanted) || wanted.contains(name);
+                (
+                    if contains {
+                        0
+                    } else {
+                        edit_distance(wanted, name)
+                    },
+                    name,
+                )
+            })
+            .filter(|&(d, _)| d <= limit)
+            .collect();
+        near.sort();
+        TreeError::UnknownFrame {
+            frame: wanted.to_owned(),
+            suggestions: near
+                .into_iter()
+                .take(3)
+                .map(|(_, n)| n.to_owned())
+                .collect(),
+        }
     }
 
     fn root_of(&self, node: u32) -> FrameId {
@@ -220,31 +224,26 @@ impl Inner {
         }
     }
 
-    /// The edge above `node` at `eval`, and which samples gave it.
-    #[inline]
-    fn edge_pose(&self, node: u32, eval: Eval) -> Result<(Pose, Bracket), TreeError> {
-        let n = &self.nodes[node as usize];
-        let edge = n
-            .edge
-            .as_ref()
-            .expect("walk only asks for nodes with a parent");
-        let buffer = &edge.buffer;
-        let bracket = if edge.is_static {
-            (!buffer.is_empty())
-                .then_some(Bracket::Exact(0))
-                .ok_or(Miss::Empty)
-        } else {
-            match eval {
-                Eval::At(t) => buffer.bracket(t),
-                Eval::Newest => buffer
-                    .len()
-                    .checked_sub(1)
-                    .map(Bracket::Exact)
-                    .ok_or(Miss::Empty),
-            }
+    /// The edge above `node` at `eval`: its value, the samples it came from, its parent
+    /// and whether it is static. A root here means the walk ran out of tree.
+    #[inline(always)]
+    fn hop_at(
+        &self,
+        node: u32,
+        eval: Eval,
+        target: u32,
+        source: u32,
+    ) -> Result<(Pose, Bracket, u32, bool), TreeError> {
+        let Some(edge) = &self.nodes[node as usize].edge else {
+            // Two roots at the same depth: the frames are in different trees.
+            return Err(self.no_path(target, source));
         };
-        match bracket {
-            Ok(bracket) => Ok((buffer.pose_at(bracket), bracket)),
+        let sampled = match (edge.is_static, eval) {
+            (false, Eval::At(t_ns)) => edge.buffer.sample_at(t_ns),
+            _ => edge.buffer.newest(),
+        };
+        match sampled {
+            Ok((pose, bracket)) => Ok((pose, bracket, edge.parent, edge.is_static)),
             Err(miss) => Err(self.miss_error(node, miss, eval)),
         }
     }
@@ -335,46 +334,43 @@ impl Inner {
         eval: Eval,
         mut on_hop: impl FnMut(WalkStep),
     ) -> Result<(Pose, bool), TreeError> {
-        let nodes = &self.nodes;
+        let nodes = &self.nodes[..];
         let mut all_static = true;
         let mut lca_from_source: Option<Pose> = None;
         let mut lca_from_target: Option<Pose> = None;
-        let mut step = |node: u32,
-                        direction: HopDirection,
-                        acc: &mut Option<Pose>|
-         -> Result<u32, TreeError> {
-            let (pose, bracket) = self.edge_pose(node, eval)?;
-            let n = &nodes[node as usize];
-            let edge = n
-                .edge
-                .as_ref()
-                .expect("walk only visits nodes with a parent");
-            all_static &= edge.is_static;
-            *acc = Some(match acc {
-                Some(below) => pose.compose(below),
-                None => pose,
-            });
-            on_hop(WalkStep {
-                node,
-                direction,
-                pose,
-                bracket,
-            });
-            Ok(edge.parent)
-        };
         let (mut s, mut t) = (source, target);
-        while nodes[s as usize].depth > nodes[t as usize].depth {
-            s = step(s, HopDirection::Up, &mut lca_from_source)?;
-        }
-        while nodes[t as usize].depth > nodes[s as usize].depth {
-            t = step(t, HopDirection::Down, &mut lca_from_target)?;
-        }
+        // Climb whichever side is deeper (the source side on ties) until the two meet.
+        // The two arms are spelled out so each accumulator stays in registers.
         while s != t {
-            if nodes[s as usize].parent() == NONE {
-                return Err(self.no_path(target, source));
+            if nodes[s as usize].depth >= nodes[t as usize].depth {
+                let (pose, bracket, parent, is_static) = self.hop_at(s, eval, target, source)?;
+                all_static &= is_static;
+                lca_from_source = Some(match lca_from_source {
+                    Some(below) => pose.compose(&below),
+                    None => pose,
+                });
+                on_hop(WalkStep {
+                    node: s,
+                    direction: HopDirection::Up,
+                    pose,
+                    bracket,
+                });
+                s = parent;
+            } else {
+                let (pose, bracket, parent, is_static) = self.hop_at(t, eval, target, source)?;
+                all_static &= is_static;
+                lca_from_target = Some(match lca_from_target {
+                    Some(below) => pose.compose(&below),
+                    None => pose,
+                });
+                on_hop(WalkStep {
+                    node: t,
+                    direction: HopDirection::Down,
+                    pose,
+                    bracket,
+                });
+                t = parent;
             }
-            s = step(s, HopDirection::Up, &mut lca_from_source)?;
-            t = step(t, HopDirection::Down, &mut lca_from_target)?;
         }
         let pose = match (lca_from_target, lca_from_source) {
             (None, None) => Pose::IDENTITY,
@@ -387,6 +383,7 @@ impl Inner {
 
     /// Resolves the time and walks. A frame against itself is the identity, stamped with
     /// its newest sample for [`LookupTime::Latest`] (as tf2 does).
+    #[inline]
     fn evaluate(
         &self,
         target: u32,
@@ -417,21 +414,17 @@ impl Inner {
     fn hop(&self, step: &WalkStep, stamp: Stamp) -> Hop {
         let n = &self.nodes[step.node as usize];
         let edge = n.edge.as_ref().expect("hops cross edges");
-        let stamps = edge.buffer.stamps_ns();
-        let poses = edge.buffer.poses();
+        let stored = edge.buffer.samples();
+        let stamp_of = |i: usize| Stamp::from_nanos(stored[i].stamp_ns);
         let samples = match step.bracket {
-            _ if edge.is_static => HopSamples::Static {
-                stamp: Stamp::from_nanos(stamps[0]),
-            },
-            Bracket::Exact(i) => HopSamples::Exact {
-                stamp: Stamp::from_nanos(stamps[i]),
-            },
+            _ if edge.is_static => HopSamples::Static { stamp: stamp_of(0) },
+            Bracket::Exact(i) => HopSamples::Exact { stamp: stamp_of(i) },
             Bracket::Between(i, j, factor) => HopSamples::Between {
-                earlier: Stamp::from_nanos(stamps[i]),
-                later: Stamp::from_nanos(stamps[j]),
+                earlier: stamp_of(i),
+                later: stamp_of(j),
                 factor,
-                earlier_pose: poses[i],
-                later_pose: poses[j],
+                earlier_pose: stored[i].pose,
+                later_pose: stored[j].pose,
             },
         };
         let hop_stamp = match samples {
@@ -452,6 +445,7 @@ impl Inner {
     }
 }
 
+#[inline]
 fn result_transform(
     target: FrameId,
     source: FrameId,
@@ -467,7 +461,7 @@ fn result_transform(
         is_static,
         authority: None,
     };
-    Transform::from_rigid_parts(&label, &pose.unit_quaternion(), pose.translation_vector())
+    Transform::from_rigid_parts(label, pose.rotation_xyzw, pose.translation_m)
 }
 
 impl FrameTree {
@@ -475,16 +469,28 @@ impl FrameTree {
     /// `lookupTransform(target, source, time)`. Rotations are slerped and translations
     /// interpolated linearly between the two samples around the time; static edges hold
     /// at every time. Allocates nothing (pass [`FrameId`]s to skip the name interner).
+    #[inline]
     pub fn lookup(
         &self,
         target: impl FrameRef,
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
-        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        self.lookup_ids(target.to_frame_id()?, source.to_frame_id()?, at.into())
+    }
+
+    // The generic wrapper only converts its arguments: the walk is compiled here, in this
+    // crate (instantiated in each caller's crate it was measurably slower).
+    fn lookup_ids(
+        &self,
+        target: FrameId,
+        source: FrameId,
+        at: LookupTime,
+    ) -> Result<Transform, TreeError> {
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
-        let (pose, stamp, is_static) = inner.evaluate(t, s, at.into(), |_| {})?;
+        let (pose, stamp, is_static) = inner.evaluate(t, s, at, |_| {})?;
+        drop(inner);
         Ok(result_transform(target, source, stamp, &pose, is_static))
     }
 

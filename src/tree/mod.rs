@@ -188,6 +188,7 @@ pub(crate) struct Node {
 }
 
 impl Node {
+    #[inline]
     pub(crate) fn parent(&self) -> u32 {
         self.edge.as_ref().map_or(NONE, |e| e.parent)
     }
@@ -201,6 +202,7 @@ pub(crate) struct Inner {
 }
 
 impl Inner {
+    #[inline]
     pub(crate) fn node(&self, frame: FrameId) -> Option<u32> {
         self.node_of
             .get(frame.index())
@@ -382,6 +384,7 @@ impl FrameTree {
         &self.config
     }
 
+    #[inline]
     pub(crate) fn read(&self) -> RwLockReadGuard<'_, Inner> {
         // Nothing panics while holding the lock, so a poisoned lock still holds a
         // consistent tree.
@@ -411,46 +414,17 @@ impl FrameTree {
     }
 
     fn set_from_transform(&self, t: &Transform, is_static: bool) -> Result<(), TreeError> {
-        let (parent, child) = (t.into_frame(), t.from_frame());
-        let rigidity = Tolerances::default();
-        let mut findings = check::finite(t);
-        findings.extend(check::determinant(t, &rigidity));
-        findings.extend(check::orthonormality(t, &rigidity));
-        if let Some(finding) = findings.into_iter().next() {
-            return Err(TreeError::NotRigid {
-                parent,
-                child,
-                finding: Box::new(finding),
-            });
-        }
-        if let Some(norm) = t.quaternion_norm()
-            && (norm * norm - 1.0).abs() > QUATERNION_SQUARED_NORM_TOLERANCE
-        {
-            return Err(TreeError::DenormalizedQuaternion {
-                parent,
-                child,
-                stamp: t.stamp(),
-                norm,
-            });
-        }
-        // Re-derive the quaternion from the (rigid) matrix: exact to rounding.
-        let q = nalgebra::UnitQuaternion::from_rotation_matrix(
-            &nalgebra::Rotation3::from_matrix_unchecked(*t.linear()),
-        );
-        let spec = EdgeSpec {
+        let sample = rigid_sample(t)?;
+        let declared = Declared {
             unit: t.unit(),
-            authority: t.authority().cloned(),
             is_static,
-        };
-        let handle = self.edge_handle_ids(parent, child, &spec)?;
-        let sample = EdgeSample {
-            stamp: t.stamp(),
-            rotation_xyzw: [q.i, q.j, q.k, q.w],
-            translation: t.translation_given(),
+            authority: t.authority(),
         };
         let result = {
+            // One lock for both finding the edge and inserting into it.
             let mut inner = self.write();
-            self.insert_locked(&mut inner, &handle, &sample, t.authority())
+            self.resolve_edge_locked(&mut inner, t.into_frame(), t.from_frame(), &declared)
+                .and_then(|handle| self.insert_locked(&mut inner, &handle, &sample, t.authority()))
         };
         self.notify_waiters();
         result
@@ -465,30 +439,28 @@ impl FrameTree {
         child: impl FrameRef,
         spec: EdgeSpec,
     ) -> Result<EdgeHandle, TreeError> {
-        self.edge_handle_ids(parent.to_frame_id()?, child.to_frame_id()?, &spec)
+        let (parent, child) = (parent.to_frame_id()?, child.to_frame_id()?);
+        let declared = Declared {
+            unit: spec.unit,
+            is_static: spec.is_static,
+            authority: spec.authority.as_ref(),
+        };
+        let mut inner = self.write();
+        self.resolve_edge_locked(&mut inner, parent, child, &declared)
     }
 
-    fn edge_handle_ids(
+    /// Finds the edge `parent -> child` as declared, or creates it; refuses a self-parent,
+    /// a cycle, a second parent and a conflicting declaration.
+    fn resolve_edge_locked(
         &self,
+        inner: &mut Inner,
         parent: FrameId,
         child: FrameId,
-        spec: &EdgeSpec,
+        declared: &Declared<'_>,
     ) -> Result<EdgeHandle, TreeError> {
         if parent == child {
             return Err(TreeError::SelfParent { frame: parent });
         }
-        // Fast path: the edge exists as declared.
-        {
-            let inner = self.read();
-            if let (Some(p), Some(c)) = (inner.node(parent), inner.node(child))
-                && let Some(edge) = &inner.nodes[c as usize].edge
-                && edge.parent == p
-            {
-                check_spec(parent, child, edge, spec)?;
-                return Ok(self.handle(c, edge, parent, child));
-            }
-        }
-        let mut inner = self.write();
         let p = inner.node_or_insert(parent);
         let c = inner.node_or_insert(child);
         if let Some(edge) = &inner.nodes[c as usize].edge {
@@ -499,15 +471,15 @@ impl FrameTree {
                     new_parent: parent,
                 });
             }
-            check_spec(parent, child, edge, spec)?;
+            check_declared(parent, child, edge, declared)?;
             return Ok(self.handle(c, edge, parent, child));
         }
-        refuse_cycle(&inner, p, c, parent, child)?;
+        refuse_cycle(inner, p, c, parent, child)?;
         inner.nodes[c as usize].edge = Some(Edge {
             parent: p,
-            unit: spec.unit,
-            is_static: spec.is_static,
-            authority: spec.authority.clone(),
+            unit: declared.unit,
+            is_static: declared.is_static,
+            authority: declared.authority.cloned(),
             buffer: EdgeBuffer::default(),
             first_stamp: None,
             inserted: 0,
@@ -640,11 +612,14 @@ impl FrameTree {
     /// Moves `child` under the transform's into-frame on purpose: its old edge and samples
     /// are dropped, and the new edge starts with this sample. Refuses a cycle.
     pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
-        let (parent, child) = (
-            new_parent_from_child.into_frame(),
-            new_parent_from_child.from_frame(),
-        );
-        {
+        let t = new_parent_from_child;
+        let (parent, child) = (t.into_frame(), t.from_frame());
+        if parent == child {
+            return Err(TreeError::SelfParent { frame: parent });
+        }
+        // Refuse a bad sample before changing the tree.
+        let sample = rigid_sample(t)?;
+        let result = {
             let mut inner = self.write();
             let p = inner.node_or_insert(parent);
             let c = inner.node_or_insert(child);
@@ -653,42 +628,90 @@ impl FrameTree {
             if old_epoch.is_some() {
                 inner.detach(c);
             }
-            inner.nodes[c as usize].edge = Some(Edge {
+            let edge = Edge {
                 parent: p,
-                unit: new_parent_from_child.unit(),
-                is_static: new_parent_from_child.is_static(),
-                authority: new_parent_from_child.authority().cloned(),
+                unit: t.unit(),
+                is_static: t.is_static(),
+                authority: t.authority().cloned(),
                 buffer: EdgeBuffer::default(),
                 first_stamp: None,
                 inserted: 0,
                 refused: 0,
                 epoch: old_epoch.map_or(0, |e| e.wrapping_add(1)),
-            });
+            };
+            let handle = self.handle(c, &edge, parent, child);
+            inner.nodes[c as usize].edge = Some(edge);
             inner.attach(p, c);
-        }
-        self.set_from_transform(new_parent_from_child, new_parent_from_child.is_static())
+            self.insert_locked(&mut inner, &handle, &sample, t.authority())
+        };
+        self.notify_waiters();
+        result
     }
 }
 
-fn check_spec(
+/// The sample a rigid transform contributes to its edge, or why it cannot be one: a
+/// linear part that is not a rotation (with the check's finding), or a quaternion that tf2
+/// would refuse.
+fn rigid_sample(t: &Transform) -> Result<EdgeSample, TreeError> {
+    let (parent, child) = (t.into_frame(), t.from_frame());
+    let rigidity = Tolerances::default();
+    let mut findings = check::finite(t);
+    findings.extend(check::determinant(t, &rigidity));
+    findings.extend(check::orthonormality(t, &rigidity));
+    if let Some(finding) = findings.into_iter().next() {
+        return Err(TreeError::NotRigid {
+            parent,
+            child,
+            finding: Box::new(finding),
+        });
+    }
+    if let Some(norm) = t.quaternion_norm()
+        && (norm * norm - 1.0).abs() > QUATERNION_SQUARED_NORM_TOLERANCE
+    {
+        return Err(TreeError::DenormalizedQuaternion {
+            parent,
+            child,
+            stamp: t.stamp(),
+            norm,
+        });
+    }
+    // Re-derive the quaternion from the (rigid) matrix: exact to rounding.
+    let q = nalgebra::UnitQuaternion::from_rotation_matrix(
+        &nalgebra::Rotation3::from_matrix_unchecked(*t.linear()),
+    );
+    Ok(EdgeSample {
+        stamp: t.stamp(),
+        rotation_xyzw: [q.i, q.j, q.k, q.w],
+        translation: t.translation_given(),
+    })
+}
+
+/// How an insert declares its edge.
+struct Declared<'a> {
+    unit: LengthUnit,
+    is_static: bool,
+    authority: Option<&'a Authority>,
+}
+
+fn check_declared(
     parent: FrameId,
     child: FrameId,
     edge: &Edge,
-    spec: &EdgeSpec,
+    declared: &Declared<'_>,
 ) -> Result<(), TreeError> {
-    if edge.is_static != spec.is_static {
+    if edge.is_static != declared.is_static {
         return Err(TreeError::StaticDynamicConflict {
             parent,
             child,
             edge_is_static: edge.is_static,
         });
     }
-    if edge.unit != spec.unit {
+    if edge.unit != declared.unit {
         return Err(TreeError::UnitConflict {
             parent,
             child,
             edge_unit: edge.unit,
-            given_unit: spec.unit,
+            given_unit: declared.unit,
         });
     }
     Ok(())
