@@ -29,6 +29,8 @@
 pub mod check;
 pub mod convention;
 pub mod frame;
+#[cfg(feature = "rerun")]
+pub mod record;
 pub mod transform;
 pub mod tree;
 

@@ -1,10 +1,72 @@
-//! The `frame-audit` command line. Later issues fill it; for now it runs the worked
-//! fragments example's checks on a built-in case.
+//! The `frame-audit` command line.
+//!
+//! `frame-audit demo` runs the instrumented robot loop of `examples/robot_loop.rs` with one
+//! injected frame mistake and writes a Rerun recording that shows at which hop it appears.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+#[cfg(feature = "rerun")]
+#[path = "../examples/robot_loop.rs"]
+#[allow(dead_code)]
+mod robot_loop;
+
+#[path = "../examples/worked_fragments.rs"]
+#[allow(dead_code)]
+mod worked_fragments;
+
+#[derive(Parser)]
+#[command(
+    name = "frame-audit",
+    version,
+    about = "Find coordinate-frame bugs in robotics code"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Audit a simulated robot (camera mount, optical frame, odometry) with one injected
+    /// mistake, and write a recording to open in the Rerun viewer.
+    #[cfg(feature = "rerun")]
+    Demo {
+        /// The mistake to inject.
+        #[arg(long, value_enum, default_value = "mm")]
+        mistake: robot_loop::Mistake,
+        /// Where to write the recording.
+        #[arg(long, default_value = "recordings/demo.rrd")]
+        out: PathBuf,
+    },
+    /// Print the worked fragments of the frame-debugging checklist.
+    Fragments,
+}
 
 fn main() -> anyhow::Result<()> {
-    println!(
-        "frame-audit {}: run `cargo run --example worked_fragments`",
-        env!("CARGO_PKG_VERSION")
-    );
+    match Cli::parse().command {
+        #[cfg(feature = "rerun")]
+        Command::Demo { mistake, out } => {
+            let worst_m = robot_loop::run(mistake, &out)?;
+            println!(
+                "demo: injected mistake {mistake:?}; the gripper misses the cup by up to {worst_m:.3} m"
+            );
+            println!(
+                "recording: {} (open it with `rerun {}`)",
+                out.display(),
+                out.display()
+            );
+        }
+        Command::Fragments => fragments()?,
+    }
+    Ok(())
+}
+
+/// The two worked fragments of the checklist, as `examples/worked_fragments.rs` prints them.
+fn fragments() -> anyhow::Result<()> {
+    for line in worked_fragments::report()? {
+        println!("{line}");
+    }
     Ok(())
 }

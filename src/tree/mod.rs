@@ -38,7 +38,7 @@ pub mod pose;
 mod summary;
 
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Condvar, Mutex, RwLock, RwLockReadGuard, RwLockWriteGuard};
+use std::sync::{Condvar, Mutex, OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 use serde::Serialize;
 
@@ -654,10 +654,12 @@ impl FrameTree {
 /// would refuse.
 fn rigid_sample(t: &Transform) -> Result<EdgeSample, TreeError> {
     let (parent, child) = (t.into_frame(), t.from_frame());
-    let rigidity = Tolerances::default();
+    // The default tolerances own heap data: build them once, not per insert.
+    static RIGIDITY: OnceLock<Tolerances> = OnceLock::new();
+    let rigidity = RIGIDITY.get_or_init(Tolerances::default);
     let mut findings = check::finite(t);
-    findings.extend(check::determinant(t, &rigidity));
-    findings.extend(check::orthonormality(t, &rigidity));
+    findings.extend(check::determinant(t, rigidity));
+    findings.extend(check::orthonormality(t, rigidity));
     if let Some(finding) = findings.into_iter().next() {
         return Err(TreeError::NotRigid {
             parent,

@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""Prints the benchmark targets as ratios, from the estimates criterion saved in the last
+`cargo bench` run (target/criterion/<group>/<bench>/<param>/new/estimates.json).
+
+    cargo bench --bench tree && python3 benches/ratios.py
+    cargo bench --bench recorder && python3 benches/ratios.py
+
+Each line shows the mean time with its 95% confidence interval, the ratio to the floor
+measured in the same run, and the target.
+"""
+import json
+import os
+import sys
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "target", "criterion")
+
+
+def estimate(*path):
+    file = os.path.join(ROOT, *path, "new", "estimates.json")
+    if not os.path.exists(file):
+        return None
+    mean = json.load(open(file))["mean"]
+    ci = mean["confidence_interval"]
+    return mean["point_estimate"], ci["lower_bound"], ci["upper_bound"]
+
+
+def fmt(e):
+    value, low, high = e
+    return f"{value:9.1f} ns [{low:.1f}, {high:.1f}]"
+
+
+def ratio_line(label, measured, floor, target):
+    if measured is None or floor is None:
+        return f"{label:44} (not measured in this run)"
+    ratio = measured[0] / floor[0]
+    verdict = "meets" if ratio <= target else "MISSES"
+    return f"{label:44} {fmt(measured)}  floor {floor[0]:8.1f} ns  ratio {ratio:5.2f}x  target <= {target}x  {verdict}"
+
+
+def main():
+    lines = []
+    for n in (2, 5, 10, 20):
+        target = 1.5 if n == 2 else 1.3
+        floor = estimate("lookup_random", "interpolation_floor", str(n))
+        for bench in ("lookup", "lookup_pose"):
+            lines.append(ratio_line(f"random-time {bench}, {n} edges", estimate("lookup_random", bench, str(n)), floor, target))
+    for n in (2, 5, 10, 20):
+        floor = estimate("lookup_latest", "composition_floor", str(n))
+        for bench in ("lookup", "lookup_pose"):
+            lines.append(ratio_line(f"latest-time {bench}, {n} edges", estimate("lookup_latest", bench, str(n)), floor, 4.0))
+    floor = estimate("wide_tree", "interpolation_floor")
+    for bench in ("lookup", "lookup_pose"):
+        lines.append(ratio_line(f"wide tree {bench}", estimate("wide_tree", bench), floor, 1.5))
+    for n in (5, 20):
+        samples = n * 1000
+        for bench in ("by_handle", "by_handle_batch", "by_name", "by_name_resolve_only"):
+            e = estimate("insert", bench, str(n))
+            if e is None:
+                continue
+            per = e[0] / samples
+            note = ""
+            if bench.startswith("by_handle"):
+                note = "  target <= 20 ns  " + ("meets" if per <= 20 else "MISSES")
+            lines.append(f"insert {bench:22} {n:2} edges  {per:7.1f} ns per sample [{e[1] / samples:.1f}, {e[2] / samples:.1f}]{note}")
+    base = estimate("recorder", "no_recorder")
+    if base is not None:
+        for bench in ("disabled", "memory", "file"):
+            e = estimate("recorder", bench)
+            if e is None:
+                continue
+            extra = e[0] - base[0]
+            line = f"recorder {bench:10} {fmt(e)}  +{extra:7.1f} ns over no recorder ({e[0] / base[0]:.3f}x)"
+            if bench == "disabled":
+                allowed = max(0.02 * base[0], 2.0)
+                line += f"  target <= +{allowed:.1f} ns  " + ("meets" if extra <= allowed else "MISSES")
+            else:
+                per_second = 1e9 / e[0]
+                line += f"  {per_second:,.0f} audited lookups/s"
+                if bench == "file":
+                    line += "  target >= 100,000/s  " + ("meets" if per_second >= 100_000 else "MISSES")
+            lines.append(line)
+        lines.append(f"recorder no_recorder  {fmt(base)}")
+    print("\n".join(lines))
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,648 @@
+//! Recording: every audited lookup, composition and check result logged to a Rerun
+//! recording, hop by hop, with each edge's parent, child, unit, stamp and order.
+//!
+//! [`Recorder`] is a facade in the spirit of `tracing`: cheap to clone, and
+//! [`Recorder::disabled`] costs one branch per call, allocates nothing and runs no checks.
+//! Instrument code by swapping `tree.lookup(..)` for `recorder.lookup(&tree, ..)` and
+//! `tree.set_transform(..)` for `recorder.set_transform(&tree, ..)`, or wrap your own
+//! transforms with [`Recorder::audit_chain`], [`Recorder::compose`] and
+//! [`Recorder::check`].
+//!
+//! ```no_run
+//! use frame_audit::record::{Recorder, RecorderOptions};
+//! use frame_audit::tree::{FrameTree, LookupTime};
+//!
+//! let recorder = Recorder::to_file("audit.rrd", RecorderOptions::default())?;
+//! let tree = FrameTree::new();
+//! // ... recorder.set_transform(&tree, &edge)?; ...
+//! let result = recorder.lookup(&tree, "base_link", "camera_optical_frame", LookupTime::Latest);
+//! recorder.flush()?; // also done when the last clone is dropped
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Rows go through a bounded queue to a writer thread that sends them to Rerun as columns
+//! at least every 100 ms; when the sink falls behind, rows are dropped and counted instead
+//! of blocking the caller, and a failing sink is reported once and never changes control
+//! flow. The environment variable [`ENV_RRD`] turns recording on without touching code
+//! (see [`global`]).
+
+mod layout;
+mod model;
+mod writer;
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicI64, Ordering};
+use std::sync::mpsc::{self, SyncSender, TrySendError};
+use std::sync::{Arc, Mutex, OnceLock};
+use std::thread::JoinHandle;
+use std::time::Duration;
+
+use thiserror::Error;
+
+use crate::check::{self, Finding, KnownPointReport, Tolerances};
+use crate::frame::{FrameId, FrameRef, Stamp};
+use crate::transform::{Transform, TransformError};
+use crate::tree::{FrameTree, LookupTime, TreeError};
+use model::Record;
+use writer::{Message, Shared, Writer, WriterOptions};
+
+pub use layout::{TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint};
+pub use writer::Trigger;
+
+/// The environment variable that points the global recorder at an `.rrd` path.
+pub const ENV_RRD: &str = "FRAME_AUDIT_RRD";
+
+/// Why a recorder could not be opened or flushed.
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+#[non_exhaustive]
+pub enum RecordError {
+    /// Rerun refused to open the sink (an unwritable path, a bad address).
+    #[error("cannot open the recording sink {target}: {reason}")]
+    Open {
+        /// The path or address.
+        target: String,
+        /// Rerun's reason.
+        reason: String,
+    },
+    /// The sink failed while recording (disk full, viewer gone).
+    #[error("the recording sink failed: {reason}")]
+    SinkFailed {
+        /// What failed.
+        reason: String,
+    },
+    /// The writer thread is gone.
+    #[error("the recorder's writer thread has stopped")]
+    WriterGone,
+}
+
+/// How a recorder audits and writes.
+#[derive(Debug, Clone)]
+pub struct RecorderOptions {
+    /// The checks' tolerances.
+    pub tolerances: Tolerances,
+    /// The point pushed through every chain, in the chain's source frame, metres
+    /// (default `[0.5, 0.4, 1.0]`: off every axis, so no rotation leaves it in place).
+    pub probe_m: [f64; 3],
+    /// The reference for the residual per hop: the nominal tree (URDF, CAD). Edges it does
+    /// not hold count as correct. Without it no residual is recorded.
+    pub nominal: Option<Arc<FrameTree>>,
+    /// Records the queue holds before new ones are dropped (default 16384).
+    pub queue_capacity: usize,
+    /// How often buffered rows are sent (default 100 ms, and Rerun's batcher matches).
+    pub flush_interval: Duration,
+    /// Keep only the records around problems (default: write everything).
+    pub trigger: Option<Trigger>,
+    /// Stop writing (and count what is dropped) once the file reaches this size.
+    pub max_file_bytes: Option<u64>,
+    /// The frame the 3D view renders in (default: the first parent frame recorded).
+    pub world_frame: Option<FrameId>,
+    /// Where the 3D view looks from and at, in the world frame (default: the viewer's
+    /// choice, which can miss a scene that a mistake stretched far).
+    pub view_eye: Option<ViewEye>,
+    /// The Rerun application id.
+    pub application_id: String,
+}
+
+impl Default for RecorderOptions {
+    fn default() -> Self {
+        RecorderOptions {
+            tolerances: Tolerances::default(),
+            probe_m: [0.5, 0.4, 1.0],
+            nominal: None,
+            queue_capacity: 16_384,
+            flush_interval: Duration::from_millis(100),
+            trigger: None,
+            max_file_bytes: None,
+            world_frame: None,
+            view_eye: None,
+            application_id: "frame_audit".to_owned(),
+        }
+    }
+}
+
+/// How much the recorder wrote and dropped.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct RecorderStats {
+    /// Records handed to Rerun.
+    pub written_records: u64,
+    /// Records dropped because the queue was full, the sink failed or the cap was hit.
+    pub dropped_records: u64,
+    /// Rows those dropped records would have produced.
+    pub dropped_rows: u64,
+    /// The sink's failure, if it failed.
+    pub sink_error: Option<String>,
+}
+
+struct Inner {
+    queue: SyncSender<Message>,
+    shared: Arc<Shared>,
+    options: RecorderOptions,
+    lookups: AtomicI64,
+    steps: AtomicI64,
+    writer: Mutex<Option<JoinHandle<()>>>,
+}
+
+impl Drop for Inner {
+    fn drop(&mut self) {
+        // Closing the queue ends the writer, which sends what is left and flushes.
+        let (closed, _) = mpsc::sync_channel(1);
+        drop(std::mem::replace(&mut self.queue, closed));
+        if let Some(writer) = self.writer.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            let _ = writer.join();
+        }
+    }
+}
+
+/// The recording facade. Clones share one writer; the last clone to go flushes it.
+#[derive(Clone, Default)]
+pub struct Recorder {
+    inner: Option<Arc<Inner>>,
+}
+
+impl std::fmt::Debug for Recorder {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Recorder")
+            .field("enabled", &self.is_enabled())
+            .finish()
+    }
+}
+
+fn batcher(options: &RecorderOptions) -> rerun::log::ChunkBatcherConfig {
+    rerun::log::ChunkBatcherConfig {
+        flush_tick: options.flush_interval,
+        ..rerun::log::ChunkBatcherConfig::DEFAULT
+    }
+}
+
+fn builder(options: &RecorderOptions) -> rerun::RecordingStreamBuilder {
+    rerun::RecordingStreamBuilder::new(rerun::ApplicationId::new_or_unknown(
+        options.application_id.clone(),
+    ))
+    .batcher_config(batcher(options))
+}
+
+impl Recorder {
+    /// A recorder that records nothing: one branch per call, no allocation, no checks.
+    pub const fn disabled() -> Recorder {
+        Recorder { inner: None }
+    }
+
+    /// Whether this recorder records.
+    #[inline]
+    pub fn is_enabled(&self) -> bool {
+        self.inner.is_some()
+    }
+
+    /// Records to an `.rrd` file. With Rerun's `RERUN=off` set, returns a disabled
+    /// recorder and creates no file.
+    pub fn to_file(
+        path: impl AsRef<Path>,
+        options: RecorderOptions,
+    ) -> Result<Recorder, RecordError> {
+        let path = path.as_ref().to_path_buf();
+        let rec = builder(&options)
+            .save(&path)
+            .map_err(|e| RecordError::Open {
+                target: path.display().to_string(),
+                reason: e.to_string(),
+            })?;
+        Ok(Recorder::start(rec, options, Some(path)))
+    }
+
+    /// Streams to a Rerun viewer or server over gRPC: `host:port` or a full
+    /// `rerun+http://host:port/proxy` URL. Connecting happens in the background; a viewer
+    /// that never answers is reported once, as a sink failure.
+    pub fn connect(address: &str, options: RecorderOptions) -> Result<Recorder, RecordError> {
+        let url = if address.contains("://") {
+            address.to_owned()
+        } else {
+            format!("rerun+http://{address}/proxy")
+        };
+        let rec = builder(&options)
+            .connect_grpc_opts(url.clone())
+            .map_err(|e| RecordError::Open {
+                target: url,
+                reason: e.to_string(),
+            })?;
+        Ok(Recorder::start(rec, options, None))
+    }
+
+    /// Spawns a local Rerun viewer (the `rerun` executable on `PATH`) and streams to it.
+    pub fn spawn_viewer(options: RecorderOptions) -> Result<Recorder, RecordError> {
+        let rec = builder(&options).spawn().map_err(|e| RecordError::Open {
+            target: "a spawned viewer".to_owned(),
+            reason: e.to_string(),
+        })?;
+        Ok(Recorder::start(rec, options, None))
+    }
+
+    /// Records into memory (for tests): read it back from the storage after [`Recorder::flush`].
+    pub fn in_memory(
+        options: RecorderOptions,
+    ) -> Result<(Recorder, rerun::sink::MemorySinkStorage), RecordError> {
+        let (rec, storage) = builder(&options).memory().map_err(|e| RecordError::Open {
+            target: "memory".to_owned(),
+            reason: e.to_string(),
+        })?;
+        Ok((Recorder::start(rec, options, None), storage))
+    }
+
+    /// Records into a stream made with Rerun's own builder (any sink it supports). The
+    /// blueprint is sent; set the stream's batcher `flush_tick` to 100 ms to match.
+    pub fn from_stream(rec: rerun::RecordingStream, options: RecorderOptions) -> Recorder {
+        Recorder::start(rec, options, None)
+    }
+
+    fn start(
+        rec: rerun::RecordingStream,
+        options: RecorderOptions,
+        file_path: Option<PathBuf>,
+    ) -> Recorder {
+        if !rec.is_enabled() {
+            return Recorder::disabled();
+        }
+        let shared = Arc::new(Shared::default());
+        let (queue, messages) = mpsc::sync_channel(options.queue_capacity.max(1));
+        let writer = Writer::new(
+            rec,
+            Arc::clone(&shared),
+            WriterOptions {
+                flush_interval: options.flush_interval,
+                health_interval: Duration::from_secs(1),
+                trigger: options.trigger,
+                max_file_bytes: options.max_file_bytes,
+                file_path,
+                world_frame: options.world_frame,
+                application_id: options.application_id.clone(),
+                view_eye: options.view_eye,
+            },
+        );
+        let handle = std::thread::Builder::new()
+            .name("frame-audit-recorder".to_owned())
+            .spawn(move || writer.run(messages));
+        match handle {
+            Ok(handle) => Recorder {
+                inner: Some(Arc::new(Inner {
+                    queue,
+                    shared,
+                    options,
+                    lookups: AtomicI64::new(0),
+                    steps: AtomicI64::new(0),
+                    writer: Mutex::new(Some(handle)),
+                })),
+            },
+            Err(error) => {
+                eprintln!(
+                    "frame-audit: cannot start the recorder thread ({error}); recording is off"
+                );
+                Recorder::disabled()
+            }
+        }
+    }
+
+    /// The options this recorder audits with (`None` when disabled).
+    pub fn options(&self) -> Option<&RecorderOptions> {
+        self.inner.as_ref().map(|i| &i.options)
+    }
+
+    /// Counts of what was written and dropped, and the sink's failure if any.
+    pub fn stats(&self) -> RecorderStats {
+        let Some(inner) = &self.inner else {
+            return RecorderStats::default();
+        };
+        RecorderStats {
+            written_records: inner.shared.written_records.load(Ordering::Relaxed),
+            dropped_records: inner.shared.dropped_records.load(Ordering::Relaxed),
+            dropped_rows: inner.shared.dropped_rows.load(Ordering::Relaxed),
+            sink_error: inner
+                .shared
+                .sink_error
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .clone(),
+        }
+    }
+
+    /// Sends everything queued to Rerun and waits until the sink has it. Done
+    /// automatically at least every 100 ms and when the last clone is dropped.
+    pub fn flush(&self) -> Result<(), RecordError> {
+        let Some(inner) = &self.inner else {
+            return Ok(());
+        };
+        let (reply, answer) = mpsc::sync_channel(1);
+        inner
+            .queue
+            .send(Message::Flush(reply))
+            .map_err(|_| RecordError::WriterGone)?;
+        match answer.recv() {
+            Ok(Ok(())) => Ok(()),
+            Ok(Err(reason)) => Err(RecordError::SinkFailed { reason }),
+            Err(_) => Err(RecordError::WriterGone),
+        }
+    }
+
+    fn push(inner: &Inner, record: Record) {
+        let rows = record.row_count();
+        match inner.queue.try_send(Message::Record(record)) {
+            Ok(()) => {}
+            Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {
+                inner.shared.drop_record(rows);
+            }
+        }
+    }
+
+    fn push_chain(inner: &Inner, mut chain: model::ChainRecord) {
+        chain.lookup_seq = inner.lookups.fetch_add(1, Ordering::Relaxed) + 1;
+        // The hops of one lookup occupy consecutive steps.
+        let steps = chain.hops.len().max(1) as i64;
+        chain.first_step = inner.steps.fetch_add(steps, Ordering::Relaxed) + 1;
+        Recorder::push(inner, Record::Chain(Box::new(chain)));
+    }
+
+    fn push_insert(inner: &Inner, mut insert: model::InsertRecord) {
+        insert.lookup_seq = inner.lookups.load(Ordering::Relaxed);
+        insert.step = inner.steps.load(Ordering::Relaxed);
+        Recorder::push(inner, Record::Insert(Box::new(insert)));
+    }
+
+    /// [`FrameTree::lookup`], audited: the chain hop by hop, the probe point after each
+    /// hop, the residual per hop against the nominal tree, every check, and the findings.
+    /// The answer is the tree's, recorded or not.
+    pub fn lookup(
+        &self,
+        tree: &FrameTree,
+        target: impl FrameRef,
+        source: impl FrameRef,
+        at: impl Into<LookupTime>,
+    ) -> Result<Transform, TreeError> {
+        let Some(inner) = &self.inner else {
+            return tree.lookup(target, source, at);
+        };
+        let (target, source, at) = (target.to_frame_id()?, source.to_frame_id()?, at.into());
+        match tree.lookup_traced(target, source, at) {
+            Ok(trace) => {
+                let record = model::lookup_record(
+                    &trace,
+                    target,
+                    source,
+                    inner.options.nominal.as_deref(),
+                    inner.options.probe_m,
+                    &inner.options.tolerances,
+                );
+                Recorder::push_chain(inner, record);
+                Ok(trace.transform)
+            }
+            Err(error) => {
+                let query = match at {
+                    LookupTime::At(stamp) => stamp,
+                    LookupTime::Latest => Stamp::ZERO,
+                };
+                Recorder::push_chain(
+                    inner,
+                    model::failure_record("lookup", target, source, query, error.to_string()),
+                );
+                Err(error)
+            }
+        }
+    }
+
+    /// [`FrameTree::set_transform`], recorded: the edge as a `Transform3D` with its
+    /// parent and child frames, or the refusal with its reason and finding.
+    pub fn set_transform(
+        &self,
+        tree: &FrameTree,
+        parent_from_child: &Transform,
+    ) -> Result<(), TreeError> {
+        self.insert(tree, parent_from_child, false)
+    }
+
+    /// [`FrameTree::set_static_transform`], recorded.
+    pub fn set_static_transform(
+        &self,
+        tree: &FrameTree,
+        parent_from_child: &Transform,
+    ) -> Result<(), TreeError> {
+        self.insert(tree, parent_from_child, true)
+    }
+
+    fn insert(&self, tree: &FrameTree, t: &Transform, is_static: bool) -> Result<(), TreeError> {
+        let result = if is_static {
+            tree.set_static_transform(t)
+        } else {
+            tree.set_transform(t)
+        };
+        if let Some(inner) = &self.inner {
+            let refused = result.as_ref().err().map(|e| {
+                let finding = match e {
+                    TreeError::NotRigid { finding, .. } => Some((**finding).clone()),
+                    _ => None,
+                };
+                (e.to_string(), finding)
+            });
+            Recorder::push_insert(inner, model::insert_record(t, is_static, refused));
+        }
+        result
+    }
+
+    /// Audits a chain of your own transforms (composition order: `chain[0] * chain[1] *
+    /// ...`) exactly as a lookup is audited: every check, the timestamps at `query`, the
+    /// probe point after each hop and, with a `reference` chain of the same frames, the
+    /// residual per hop. Returns the findings.
+    pub fn audit_chain(
+        &self,
+        chain: &[Transform],
+        query: Option<Stamp>,
+        reference: Option<&[Transform]>,
+    ) -> Result<Vec<Finding>, TransformError> {
+        let composed = check::compose_chain(chain)?;
+        if let Some(reference) = reference {
+            same_frames(chain, reference)?;
+        }
+        let Some(inner) = &self.inner else {
+            return self.findings_unrecorded(chain, query, reference);
+        };
+        let record = model::chain_record(
+            model::OwnChain {
+                kind: "chain",
+                composed: &composed,
+                chain,
+                reference,
+                query,
+                probe_m: inner.options.probe_m,
+            },
+            Vec::new(),
+            &inner.options.tolerances,
+        );
+        let findings = record.findings.clone();
+        Recorder::push_chain(inner, record);
+        Ok(findings)
+    }
+
+    fn findings_unrecorded(
+        &self,
+        chain: &[Transform],
+        query: Option<Stamp>,
+        reference: Option<&[Transform]>,
+    ) -> Result<Vec<Finding>, TransformError> {
+        let tolerances = Tolerances::default();
+        let mut findings = check::audit_chain(chain, query, &tolerances)?;
+        if let Some(reference) = reference {
+            let nominal: Vec<Option<Transform>> = reference.iter().cloned().map(Some).collect();
+            findings.extend(check::nominal_chain(chain, &nominal, &tolerances)?);
+        }
+        Ok(findings)
+    }
+
+    /// `a_from_b.compose(b_from_c)`, recorded as a two-hop chain with its checks.
+    pub fn compose(
+        &self,
+        a_from_b: &Transform,
+        b_from_c: &Transform,
+    ) -> Result<Transform, TransformError> {
+        let composed = a_from_b.compose(b_from_c)?;
+        if let Some(inner) = &self.inner {
+            let chain = [a_from_b.clone(), b_from_c.clone()];
+            let record = model::chain_record(
+                model::OwnChain {
+                    kind: "compose",
+                    composed: &composed,
+                    chain: &chain,
+                    reference: None,
+                    query: None,
+                    probe_m: inner.options.probe_m,
+                },
+                Vec::new(),
+                &inner.options.tolerances,
+            );
+            Recorder::push_chain(inner, record);
+        }
+        Ok(composed)
+    }
+
+    /// Every single-transform check on one transform, recorded as a one-hop chain.
+    pub fn check(&self, transform: &Transform) -> Vec<Finding> {
+        let Some(inner) = &self.inner else {
+            return check::audit_transform(transform, &Tolerances::default());
+        };
+        let record = model::chain_record(
+            model::OwnChain {
+                kind: "check",
+                composed: transform,
+                chain: std::slice::from_ref(transform),
+                reference: None,
+                query: None,
+                probe_m: inner.options.probe_m,
+            },
+            Vec::new(),
+            &inner.options.tolerances,
+        );
+        let findings = record.findings.clone();
+        Recorder::push_chain(inner, record);
+        findings
+    }
+
+    /// [`check::known_point`], recorded: the known point is the probe, so the recording
+    /// shows it after each hop, and the finding names the edge where it departs from the
+    /// reference.
+    pub fn known_point(
+        &self,
+        chain: &[Transform],
+        point_in_source_m: [f64; 3],
+        expected_in_target_m: [f64; 3],
+        reference: Option<&[Transform]>,
+    ) -> Result<KnownPointReport, TransformError> {
+        let tolerances = self
+            .options()
+            .map_or_else(Tolerances::default, |o| o.tolerances.clone());
+        let report = check::known_point(
+            chain,
+            point_in_source_m,
+            expected_in_target_m,
+            reference,
+            &tolerances,
+        )?;
+        if let Some(inner) = &self.inner {
+            let composed = check::compose_chain(chain)?;
+            let record = model::chain_record(
+                model::OwnChain {
+                    kind: "known_point",
+                    composed: &composed,
+                    chain,
+                    reference,
+                    query: None,
+                    probe_m: point_in_source_m,
+                },
+                report.findings.clone(),
+                &inner.options.tolerances,
+            );
+            Recorder::push_chain(inner, record);
+        }
+        Ok(report)
+    }
+}
+
+fn same_frames(chain: &[Transform], reference: &[Transform]) -> Result<(), TransformError> {
+    let same = chain.len() == reference.len()
+        && chain
+            .iter()
+            .zip(reference)
+            .all(|(c, r)| c.into_frame() == r.into_frame() && c.from_frame() == r.from_frame());
+    if same {
+        return Ok(());
+    }
+    let (c, r) = (
+        check::compose_chain(chain)?,
+        check::compose_chain(reference)?,
+    );
+    Err(TransformError::FrameMismatch {
+        left_into: c.into_frame(),
+        left_from: c.from_frame(),
+        right_into: r.into_frame(),
+        right_from: r.from_frame(),
+    })
+}
+
+/// The process-wide recorder, for code that wants to be auditable without passing a
+/// recorder around. It records to the path in [`ENV_RRD`] (`FRAME_AUDIT_RRD=audit.rrd`)
+/// and is disabled when the variable is unset or empty, or when Rerun's own `RERUN=off`
+/// is set (which wins: no file is created). Opened on first use; a path that cannot be
+/// opened is reported once on stderr and leaves recording off. Libraries use it; only
+/// the environment turns it on. Hold [`flush_on_exit`]'s guard in `main` so the end of
+/// the run is written; without it the recording is still flushed every 100 ms.
+pub fn global() -> &'static Recorder {
+    static GLOBAL: OnceLock<Recorder> = OnceLock::new();
+    GLOBAL.get_or_init(|| match std::env::var(ENV_RRD) {
+        Ok(path) if !path.trim().is_empty() => {
+            match Recorder::to_file(path.trim(), RecorderOptions::default()) {
+                Ok(recorder) => recorder,
+                Err(error) => {
+                    eprintln!("frame-audit: {ENV_RRD} is set but recording is off: {error}");
+                    Recorder::disabled()
+                }
+            }
+        }
+        _ => Recorder::disabled(),
+    })
+}
+
+/// Flushes the [`global`] recorder when dropped.
+#[derive(Debug)]
+#[must_use = "hold the guard until the end of main"]
+pub struct FlushGuard {
+    _private: (),
+}
+
+impl Drop for FlushGuard {
+    fn drop(&mut self) {
+        if let Err(error) = global().flush() {
+            eprintln!("frame-audit: final flush of the recording failed: {error}");
+        }
+    }
+}
+
+/// Opens the [`global`] recorder from the environment now, and returns a guard that
+/// flushes it when `main` returns.
+pub fn flush_on_exit() -> FlushGuard {
+    let _ = global();
+    FlushGuard { _private: () }
+}

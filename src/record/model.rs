@@ -1,0 +1,423 @@
+//! What one audited operation leaves behind, built on the calling thread after the
+//! recorder's enabled branch, and turned into Rerun rows on the writer thread.
+//!
+//! Records hold frame ids and numbers, not strings, so building one is cheap; the only
+//! strings are the findings' messages, which exist only when something was found.
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::check::{self, Finding, Severity, Tolerances};
+use crate::frame::{FrameId, LengthUnit, Stamp};
+use crate::transform::{Authority, Transform};
+use crate::tree::{FrameTree, HopDirection, HopSamples, LookupTime, LookupTrace};
+
+/// One hop of an audited chain, in the order the hops are applied (source side first).
+#[derive(Debug, Clone)]
+pub(crate) struct HopRecord {
+    /// The frame the hop maps into and the frame it maps from.
+    pub(crate) into: FrameId,
+    pub(crate) from: FrameId,
+    /// The underlying edge, `parent_from_child` (for a tree hop it may be crossed Down).
+    pub(crate) parent: FrameId,
+    pub(crate) child: FrameId,
+    pub(crate) direction: HopDirection,
+    pub(crate) unit: LengthUnit,
+    pub(crate) authority: Option<Authority>,
+    pub(crate) is_static: bool,
+    /// The stamp of the sample(s) used (the lookup time when interpolated).
+    pub(crate) edge_stamp: Stamp,
+    /// The interpolation factor, when the hop was interpolated.
+    pub(crate) factor: Option<f64>,
+    /// The edge's value `parent_from_child`: rotation (row-major) and translation (m).
+    pub(crate) parent_from_child_rows: [[f64; 3]; 3],
+    pub(crate) parent_from_child_m: [f64; 3],
+    /// The probe point after this hop, in `into`, and the reference's.
+    pub(crate) point_m: [f64; 3],
+    pub(crate) reference_m: Option<[f64; 3]>,
+    pub(crate) residual_m: Option<f64>,
+    /// Where the source frame's origin and axes are, seen from `into`, after this hop.
+    pub(crate) partial_origin_m: [f64; 3],
+    pub(crate) partial_axes: [[f64; 3]; 3],
+    /// Per-edge check values.
+    pub(crate) determinant: f64,
+    pub(crate) orthonormality: f64,
+    pub(crate) translation_length_m: f64,
+    pub(crate) age_s: Option<f64>,
+}
+
+/// An audited lookup, chain, composition or check.
+#[derive(Debug, Clone)]
+pub(crate) struct ChainRecord {
+    pub(crate) kind: &'static str,
+    pub(crate) target: FrameId,
+    pub(crate) source: FrameId,
+    pub(crate) query: Stamp,
+    pub(crate) hops: Vec<HopRecord>,
+    pub(crate) findings: Vec<Finding>,
+    /// Why the operation failed, when it did (an extrapolation, an unknown frame).
+    pub(crate) error: Option<String>,
+    /// Assigned on the calling thread so lookups and steps follow call order.
+    pub(crate) lookup_seq: i64,
+    pub(crate) first_step: i64,
+}
+
+impl ChainRecord {
+    pub(crate) fn worst(&self) -> Option<Severity> {
+        let worst_finding = self.findings.iter().map(|f| f.severity).max();
+        if self.error.is_some() {
+            return Some(Severity::Error);
+        }
+        worst_finding
+    }
+
+    /// Rows this record becomes, for the dropped-row count.
+    pub(crate) fn row_count(&self) -> u64 {
+        (2 + self.findings.len() * 2 + self.hops.len() * 7) as u64
+    }
+}
+
+/// An insert into a tree, accepted or refused.
+#[derive(Debug, Clone)]
+pub(crate) struct InsertRecord {
+    pub(crate) parent: FrameId,
+    pub(crate) child: FrameId,
+    pub(crate) unit: LengthUnit,
+    pub(crate) authority: Option<Authority>,
+    pub(crate) is_static: bool,
+    pub(crate) stamp: Stamp,
+    pub(crate) rotation_xyzw: [f64; 4],
+    pub(crate) translation_m: [f64; 3],
+    /// Why it was refused, and the check's finding when a check refused it.
+    pub(crate) refused: Option<(String, Option<Finding>)>,
+    pub(crate) lookup_seq: i64,
+    pub(crate) step: i64,
+}
+
+impl InsertRecord {
+    pub(crate) fn row_count(&self) -> u64 {
+        if self.refused.is_some() { 3 } else { 1 }
+    }
+}
+
+/// What the writer thread receives.
+#[derive(Debug, Clone)]
+pub(crate) enum Record {
+    Chain(Box<ChainRecord>),
+    Insert(Box<InsertRecord>),
+}
+
+impl Record {
+    pub(crate) fn row_count(&self) -> u64 {
+        match self {
+            Record::Chain(c) => c.row_count(),
+            Record::Insert(i) => i.row_count(),
+        }
+    }
+
+    pub(crate) fn is_problem(&self) -> bool {
+        match self {
+            Record::Chain(c) => c.worst().is_some_and(|s| s >= Severity::Warn),
+            Record::Insert(i) => i.refused.is_some(),
+        }
+    }
+}
+
+fn rows_of(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (Vector3::from(a) - Vector3::from(b)).norm()
+}
+
+/// The hop's view of one edge of a chain, with its check values.
+struct HopInput<'a> {
+    transform: &'a Transform,
+    parent: FrameId,
+    child: FrameId,
+    direction: HopDirection,
+    edge_stamp: Stamp,
+    factor: Option<f64>,
+    parent_from_child: Transform,
+}
+
+/// Pushes the probe through `hops` (application order) and through `reference` (same
+/// frames), and measures each edge.
+fn hop_records(
+    hops: &[HopInput<'_>],
+    reference: Option<&[Transform]>,
+    probe_m: [f64; 3],
+    query: Stamp,
+) -> Vec<HopRecord> {
+    let mut point = probe_m;
+    let mut reference_point = reference.map(|_| probe_m);
+    let mut partial: Option<Transform> = None;
+    hops.iter()
+        .enumerate()
+        .map(|(k, hop)| {
+            let t = hop.transform;
+            point = t.apply_point(point);
+            if let (Some(r), Some(reference)) = (reference_point.as_mut(), reference) {
+                *r = reference[k].apply_point(*r);
+            }
+            // The partial transform into_k_from_source, composed in metres.
+            partial = Some(match partial.take() {
+                None => t.clone(),
+                Some(below) => t.compose(&below).unwrap_or_else(|_| t.clone()),
+            });
+            let partial_ref = partial.as_ref().expect("just set");
+            let origin = partial_ref.apply_point([0.0; 3]);
+            let axes = [
+                partial_ref.apply_vector([1.0, 0.0, 0.0]),
+                partial_ref.apply_vector([0.0, 1.0, 0.0]),
+                partial_ref.apply_vector([0.0, 0.0, 1.0]),
+            ];
+            let r = t.linear();
+            HopRecord {
+                into: t.into_frame(),
+                from: t.from_frame(),
+                parent: hop.parent,
+                child: hop.child,
+                direction: hop.direction,
+                unit: t.unit(),
+                authority: t.authority().cloned(),
+                is_static: t.is_static(),
+                edge_stamp: hop.edge_stamp,
+                factor: hop.factor,
+                parent_from_child_rows: rows_of(hop.parent_from_child.linear()),
+                parent_from_child_m: hop.parent_from_child.translation_m().into(),
+                point_m: point,
+                reference_m: reference_point,
+                residual_m: reference_point.map(|r| distance(point, r)),
+                partial_origin_m: origin,
+                partial_axes: axes,
+                determinant: r.determinant(),
+                orthonormality: (r.transpose() * r - Matrix3::identity()).norm(),
+                translation_length_m: t.translation_m().norm(),
+                age_s: (!t.is_static()).then(|| query.nanos_since(t.stamp()) as f64 * 1e-9),
+            }
+        })
+        .collect()
+}
+
+/// The reference hop for each hop of a trace: the nominal tree's value of the same edge
+/// when it has one, else the hop itself (an edge with no nominal value is assumed right,
+/// so the residual jumps only where an edge departs from its nominal value).
+fn reference_hops(trace: &LookupTrace, nominal: Option<&FrameTree>) -> Option<Vec<Transform>> {
+    let nominal = nominal?;
+    Some(
+        trace
+            .hops
+            .iter()
+            .map(|hop| {
+                let own = hop.transform();
+                let nominal_edge = nominal
+                    .parent_of(hop.child)
+                    .ok()
+                    .flatten()
+                    .filter(|&p| p == hop.parent)
+                    .and_then(|_| {
+                        nominal
+                            .lookup(hop.into_frame(), hop.from_frame(), LookupTime::Latest)
+                            .ok()
+                    });
+                match nominal_edge {
+                    Some(n) => n.with_stamp(own.stamp()).with_static(own.is_static()),
+                    None => own,
+                }
+            })
+            .collect(),
+    )
+}
+
+/// The findings for an audited chain: every check on every edge, the chain checks at the
+/// query time, and each edge against its reference where the reference differs from it.
+fn chain_findings(
+    chain_in_composition_order: &[Transform],
+    reference_in_application_order: Option<&[Transform]>,
+    query: Option<Stamp>,
+    tolerances: &Tolerances,
+) -> Vec<Finding> {
+    let mut findings =
+        check::audit_chain(chain_in_composition_order, query, tolerances).unwrap_or_default();
+    if let Some(reference) = reference_in_application_order {
+        let n = chain_in_composition_order.len();
+        for (k, expected) in reference.iter().enumerate() {
+            let hop = n - 1 - k;
+            let edge = &chain_in_composition_order[hop];
+            if let Ok(found) = check::nominal(edge, expected, tolerances) {
+                findings.extend(found.into_iter().map(|mut f| {
+                    f.hop = Some(hop);
+                    f
+                }));
+            }
+        }
+    }
+    findings
+}
+
+/// Builds the record of a traced tree lookup.
+pub(crate) fn lookup_record(
+    trace: &LookupTrace,
+    target: FrameId,
+    source: FrameId,
+    nominal: Option<&FrameTree>,
+    probe_m: [f64; 3],
+    tolerances: &Tolerances,
+) -> ChainRecord {
+    let applied: Vec<Transform> = trace.hops.iter().map(|h| h.transform()).collect();
+    let inputs: Vec<HopInput<'_>> = trace
+        .hops
+        .iter()
+        .zip(&applied)
+        .map(|(hop, transform)| {
+            let (edge_stamp, factor) = match hop.samples {
+                HopSamples::Static { stamp } | HopSamples::Exact { stamp } => (stamp, None),
+                HopSamples::Between { factor, .. } => (hop.stamp, Some(factor)),
+            };
+            let parent_from_child = match hop.direction {
+                HopDirection::Up => transform.clone(),
+                HopDirection::Down => transform.rigid_inverse(),
+            };
+            HopInput {
+                transform,
+                parent: hop.parent,
+                child: hop.child,
+                direction: hop.direction,
+                edge_stamp,
+                factor,
+                parent_from_child,
+            }
+        })
+        .collect();
+    let reference = reference_hops(trace, nominal);
+    let hops = hop_records(&inputs, reference.as_deref(), probe_m, trace.stamp);
+    let composition_order: Vec<Transform> = applied.into_iter().rev().collect();
+    let findings = if composition_order.is_empty() {
+        Vec::new()
+    } else {
+        chain_findings(
+            &composition_order,
+            reference.as_deref(),
+            Some(trace.stamp),
+            tolerances,
+        )
+    };
+    ChainRecord {
+        kind: "lookup",
+        target,
+        source,
+        query: trace.stamp,
+        hops,
+        findings,
+        error: None,
+        lookup_seq: 0,
+        first_step: 0,
+    }
+}
+
+/// A chain of the caller's own transforms to record.
+pub(crate) struct OwnChain<'a> {
+    /// `"chain"`, `"compose"`, `"check"` or `"known_point"`.
+    pub(crate) kind: &'static str,
+    /// The chain, composed (the caller has checked that it composes).
+    pub(crate) composed: &'a Transform,
+    /// The chain in composition order.
+    pub(crate) chain: &'a [Transform],
+    /// A reference chain with the same frames, for the residual per hop.
+    pub(crate) reference: Option<&'a [Transform]>,
+    /// The time to check the stamps against.
+    pub(crate) query: Option<Stamp>,
+    /// The point pushed through, in the chain's source frame.
+    pub(crate) probe_m: [f64; 3],
+}
+
+/// Builds the record of a chain of the caller's own transforms.
+pub(crate) fn chain_record(
+    own: OwnChain<'_>,
+    extra_findings: Vec<Finding>,
+    tolerances: &Tolerances,
+) -> ChainRecord {
+    let OwnChain {
+        kind,
+        composed,
+        chain,
+        reference,
+        query,
+        probe_m,
+    } = own;
+    let inputs: Vec<HopInput<'_>> = chain
+        .iter()
+        .rev()
+        .map(|t| HopInput {
+            transform: t,
+            parent: t.into_frame(),
+            child: t.from_frame(),
+            direction: HopDirection::Up,
+            edge_stamp: t.stamp(),
+            factor: None,
+            parent_from_child: t.clone(),
+        })
+        .collect();
+    let reference_applied: Option<Vec<Transform>> =
+        reference.map(|r| r.iter().rev().cloned().collect());
+    let query_stamp =
+        query.unwrap_or_else(|| chain.iter().map(Transform::stamp).max().unwrap_or_default());
+    let hops = hop_records(&inputs, reference_applied.as_deref(), probe_m, query_stamp);
+    let mut findings = chain_findings(chain, reference_applied.as_deref(), query, tolerances);
+    findings.extend(extra_findings);
+    ChainRecord {
+        kind,
+        target: composed.into_frame(),
+        source: composed.from_frame(),
+        query: query_stamp,
+        hops,
+        findings,
+        error: None,
+        lookup_seq: 0,
+        first_step: 0,
+    }
+}
+
+/// The record of an operation that failed before producing a chain.
+pub(crate) fn failure_record(
+    kind: &'static str,
+    target: FrameId,
+    source: FrameId,
+    query: Stamp,
+    error: String,
+) -> ChainRecord {
+    ChainRecord {
+        kind,
+        target,
+        source,
+        query,
+        hops: Vec::new(),
+        findings: Vec::new(),
+        error: Some(error),
+        lookup_seq: 0,
+        first_step: 0,
+    }
+}
+
+/// The record of an insert; `refused` carries the error text and its finding, if any.
+pub(crate) fn insert_record(
+    t: &Transform,
+    is_static: bool,
+    refused: Option<(String, Option<Finding>)>,
+) -> InsertRecord {
+    let rotation_xyzw = t.quat_xyzw().unwrap_or([0.0, 0.0, 0.0, 1.0]);
+    InsertRecord {
+        parent: t.into_frame(),
+        child: t.from_frame(),
+        unit: t.unit(),
+        authority: t.authority().cloned(),
+        is_static,
+        stamp: t.stamp(),
+        rotation_xyzw,
+        translation_m: t.translation_m().into(),
+        refused,
+        lookup_seq: 0,
+        step: 0,
+    }
+}
