@@ -3,8 +3,6 @@
 //! `frame-audit demo` runs the instrumented robot loop of `examples/robot_loop.rs` with one
 //! injected frame mistake and writes a Rerun recording that shows at which hop it appears.
 
-use std::path::PathBuf;
-
 use clap::{Parser, Subcommand};
 
 #[cfg(feature = "rerun")]
@@ -38,7 +36,7 @@ enum Command {
         mistake: robot_loop::Mistake,
         /// Where to write the recording.
         #[arg(long, default_value = "recordings/demo.rrd")]
-        out: PathBuf,
+        out: std::path::PathBuf,
     },
     /// Print the worked fragments of the frame-debugging checklist.
     Fragments,
