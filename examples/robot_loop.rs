@@ -156,13 +156,19 @@ pub fn run(mistake: Mistake, out: &Path) -> anyhow::Result<f64> {
             recorder.set_transform(&tree, &odom_from_base(tick, stamp(tick))?)?;
         }
         let seen_in_optical = detect(tick)?;
-        let at = if mistake == Mistake::Stale {
-            LookupTime::Latest
+        // Instrumentation, line 3: the lookup goes through the recorder. The stale variant
+        // uses the latest transform for an image stamped now: the bug that passes silently
+        // in tf2; the recorder checks the edges' ages against the image's stamp.
+        let odom_from_optical = if mistake == Mistake::Stale {
+            recorder.lookup_latest_for(&tree, "odom", "camera_optical_frame", stamp(tick))?
         } else {
-            LookupTime::At(stamp(tick))
+            recorder.lookup(
+                &tree,
+                "odom",
+                "camera_optical_frame",
+                LookupTime::At(stamp(tick)),
+            )?
         };
-        // Instrumentation, line 3: the lookup goes through the recorder.
-        let odom_from_optical = recorder.lookup(&tree, "odom", "camera_optical_frame", at)?;
         let target = odom_from_optical.apply_point(seen_in_optical);
         let miss_m = target
             .iter()

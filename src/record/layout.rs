@@ -39,14 +39,9 @@ pub const RESIDUAL_BARS: &str = "lookup/residual_per_hop";
 pub const LOOKUPS: &str = "lookups";
 /// Residual per hop against the reference, metres.
 pub const RESIDUAL: &str = "checks/residual_m";
-/// Per-edge determinant.
-pub const DETERMINANT: &str = "checks/determinant";
-/// Per-edge `|R^T R - I|`.
-pub const ORTHONORMALITY: &str = "checks/orthonormality";
-/// Per-edge translation length, metres (unit plausibility).
-pub const TRANSLATION: &str = "checks/translation_m";
-/// Per-edge age at the query time, seconds.
-pub const AGE: &str = "checks/age_s";
+/// Per-edge check values, four series per row: determinant, `|R^T R - I|`, translation
+/// length in metres (unit plausibility) and age at the query time in seconds.
+pub const EDGE_CHECKS: &str = "checks/edge";
 /// One text line per finding.
 pub const FINDINGS: &str = "findings";
 /// One row per finding, with parent, child, unit, stamp, order, measured and threshold.
@@ -98,20 +93,9 @@ fn blueprint_and_3d_view() -> (Blueprint, Option<EntityPath>) {
         .with_origin(format!("/{RESIDUAL}"));
     let bars = BarChartView::new("this lookup: residual at each hop [m]")
         .with_origin(format!("/{RESIDUAL_BARS}"));
-    let checks = Horizontal::new([
-        TimeSeriesView::new("determinant")
-            .with_origin(format!("/{DETERMINANT}"))
-            .into(),
-        TimeSeriesView::new("|R^T R - I|")
-            .with_origin(format!("/{ORTHONORMALITY}"))
-            .into(),
-        TimeSeriesView::new("translation [m]")
-            .with_origin(format!("/{TRANSLATION}"))
-            .into(),
-        TimeSeriesView::new("age [s]")
-            .with_origin(format!("/{AGE}"))
-            .into(),
-    ]);
+    let checks =
+        TimeSeriesView::new("per edge: determinant, |R^T R - I|, translation [m], age [s]")
+            .with_origin(format!("/{EDGE_CHECKS}"));
     let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
     let hops = DataframeView::new("edges: parent, child, unit, stamp, order")
         .with_origin(format!("/{HOPS}"))

@@ -28,6 +28,7 @@
 
 mod layout;
 mod model;
+mod rows;
 mod writer;
 
 use std::path::{Path, PathBuf};
@@ -379,12 +380,49 @@ impl Recorder {
             return tree.lookup(target, source, at);
         };
         let (target, source, at) = (target.to_frame_id()?, source.to_frame_id()?, at.into());
+        Recorder::audited_lookup(inner, tree, target, source, at, None)
+    }
+
+    /// A lookup at [`LookupTime::Latest`] used for data stamped `data_time` (an image, a
+    /// scan): the answer is the tree's latest, and the stamps are checked against
+    /// `data_time`, so a publisher that stopped shows as a stale edge instead of passing
+    /// silently.
+    pub fn lookup_latest_for(
+        &self,
+        tree: &FrameTree,
+        target: impl FrameRef,
+        source: impl FrameRef,
+        data_time: Stamp,
+    ) -> Result<Transform, TreeError> {
+        let Some(inner) = &self.inner else {
+            return tree.lookup(target, source, LookupTime::Latest);
+        };
+        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        Recorder::audited_lookup(
+            inner,
+            tree,
+            target,
+            source,
+            LookupTime::Latest,
+            Some(data_time),
+        )
+    }
+
+    fn audited_lookup(
+        inner: &Inner,
+        tree: &FrameTree,
+        target: FrameId,
+        source: FrameId,
+        at: LookupTime,
+        data_time: Option<Stamp>,
+    ) -> Result<Transform, TreeError> {
         match tree.lookup_traced(target, source, at) {
             Ok(trace) => {
                 let record = model::lookup_record(
                     &trace,
                     target,
                     source,
+                    data_time.unwrap_or(trace.stamp),
                     inner.options.nominal.as_deref(),
                     inner.options.probe_m,
                     &inner.options.tolerances,
@@ -393,9 +431,9 @@ impl Recorder {
                 Ok(trace.transform)
             }
             Err(error) => {
-                let query = match at {
-                    LookupTime::At(stamp) => stamp,
-                    LookupTime::Latest => Stamp::ZERO,
+                let query = match (data_time, at) {
+                    (Some(stamp), _) | (None, LookupTime::At(stamp)) => stamp,
+                    (None, LookupTime::Latest) => Stamp::ZERO,
                 };
                 Recorder::push_chain(
                     inner,

@@ -201,29 +201,36 @@ fn hop_records(
 }
 
 /// The reference hop for each hop of a trace: the nominal tree's value of the same edge
-/// when it has one, else the hop itself (an edge with no nominal value is assumed right,
-/// so the residual jumps only where an edge departs from its nominal value).
-fn reference_hops(trace: &LookupTrace, nominal: Option<&FrameTree>) -> Option<Vec<Transform>> {
+/// (same parent and child) at the lookup's time when it has one, else the hop itself. An
+/// edge with no nominal value is assumed right, so the residual jumps only where an edge
+/// departs from its nominal value.
+fn reference_hops(
+    trace: &LookupTrace,
+    applied: &[Transform],
+    nominal: Option<&FrameTree>,
+) -> Option<Vec<Transform>> {
     let nominal = nominal?;
     Some(
         trace
             .hops
             .iter()
-            .map(|hop| {
-                let own = hop.transform();
-                let nominal_edge = nominal
-                    .parent_of(hop.child)
-                    .ok()
-                    .flatten()
-                    .filter(|&p| p == hop.parent)
-                    .and_then(|_| {
+            .zip(applied)
+            .map(|(hop, own)| {
+                let same_edge = nominal.parent_of(hop.child).ok().flatten() == Some(hop.parent);
+                let nominal_edge = same_edge
+                    .then(|| {
                         nominal
-                            .lookup(hop.into_frame(), hop.from_frame(), LookupTime::Latest)
+                            .lookup(
+                                hop.into_frame(),
+                                hop.from_frame(),
+                                LookupTime::At(trace.stamp),
+                            )
                             .ok()
-                    });
+                    })
+                    .flatten();
                 match nominal_edge {
                     Some(n) => n.with_stamp(own.stamp()).with_static(own.is_static()),
-                    None => own,
+                    None => own.clone(),
                 }
             })
             .collect(),
@@ -256,11 +263,13 @@ fn chain_findings(
     findings
 }
 
-/// Builds the record of a traced tree lookup.
+/// Builds the record of a traced tree lookup; stamps are checked against `data_time` (the
+/// lookup's own time, or the time of the data a latest lookup was used for).
 pub(crate) fn lookup_record(
     trace: &LookupTrace,
     target: FrameId,
     source: FrameId,
+    data_time: Stamp,
     nominal: Option<&FrameTree>,
     probe_m: [f64; 3],
     tolerances: &Tolerances,
@@ -290,8 +299,8 @@ pub(crate) fn lookup_record(
             }
         })
         .collect();
-    let reference = reference_hops(trace, nominal);
-    let hops = hop_records(&inputs, reference.as_deref(), probe_m, trace.stamp);
+    let reference = reference_hops(trace, &applied, nominal);
+    let hops = hop_records(&inputs, reference.as_deref(), probe_m, data_time);
     let composition_order: Vec<Transform> = applied.into_iter().rev().collect();
     let findings = if composition_order.is_empty() {
         Vec::new()
@@ -299,7 +308,7 @@ pub(crate) fn lookup_record(
         chain_findings(
             &composition_order,
             reference.as_deref(),
-            Some(trace.stamp),
+            Some(data_time),
             tolerances,
         )
     };
@@ -307,7 +316,7 @@ pub(crate) fn lookup_record(
         kind: "lookup",
         target,
         source,
-        query: trace.stamp,
+        query: data_time,
         hops,
         findings,
         error: None,

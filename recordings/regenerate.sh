@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Regenerates the example recordings from examples/robot_loop.rs.
+#   bash recordings/regenerate.sh            # into recordings/
+#   bash recordings/regenerate.sh /tmp/out   # somewhere else (CI does this)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-recordings}
+mkdir -p "$out"
+cargo build --quiet --release --example robot_loop
+run() { ./target/release/examples/robot_loop --mistake "$1" --out "$out/$2"; }
+run mm demo.rrd
+run none correct.rrd
+run optical optical_as_body.rrd
+run inverted inverted_mount.rrd
+run stale stale_odometry.rrd

@@ -1,0 +1,490 @@
+//! Rows waiting to be sent, grouped by entity as columns, and their conversion into
+//! Rerun `send_columns` calls. Frame names are `&'static str` (interned), so buffering a
+//! row allocates only for the few strings that are built per row.
+
+use std::collections::HashMap;
+use std::sync::Arc;
+
+use rerun::components::{Scalar, Text};
+use rerun::external::arrow::array::Int64Array;
+use rerun::{AsComponents as _, RecordingStream, TimeColumn};
+
+use super::layout::{self, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};
+use crate::frame::FrameId;
+
+/// The series of the per-edge check plot, in the order of each row's values.
+pub(crate) const EDGE_CHECK_SERIES: [&str; 4] =
+    ["determinant", "|R^T R - I|", "translation [m]", "age [s]"];
+
+/// Stamps are timestamps when they look like wall-clock time, durations otherwise
+/// (simulation time counts from zero).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum StampKind {
+    WallClock,
+    Elapsed,
+}
+
+impl StampKind {
+    pub(crate) fn of(stamp_ns: i64) -> StampKind {
+        // 1e17 ns is early 1973: later stamps are wall-clock time.
+        if stamp_ns >= 100_000_000_000_000_000 {
+            StampKind::WallClock
+        } else {
+            StampKind::Elapsed
+        }
+    }
+}
+
+/// A row's place on the three timelines: (stamp ns, lookup, step).
+pub(crate) type TimePoint = (i64, i64, i64);
+
+#[derive(Default)]
+pub(crate) struct Times {
+    stamp: Vec<i64>,
+    lookup: Vec<i64>,
+    step: Vec<i64>,
+}
+
+impl Times {
+    pub(crate) fn push(&mut self, (stamp, lookup, step): TimePoint) {
+        self.stamp.push(stamp);
+        self.lookup.push(lookup);
+        self.step.push(step);
+    }
+
+    pub(crate) fn len(&self) -> usize {
+        self.step.len()
+    }
+
+    fn is_empty(&self) -> bool {
+        self.step.is_empty()
+    }
+
+    fn columns(&self, kind: StampKind) -> [TimeColumn; 3] {
+        let stamp = match kind {
+            StampKind::WallClock => {
+                TimeColumn::new_timestamp_nanos_since_epoch(TIMELINE_STAMP, self.stamp.clone())
+            }
+            StampKind::Elapsed => {
+                TimeColumn::new_duration_nanos(TIMELINE_STAMP, self.stamp.clone())
+            }
+        };
+        [
+            stamp,
+            TimeColumn::new_sequence(TIMELINE_LOOKUP, self.lookup.clone()),
+            TimeColumn::new_sequence(TIMELINE_STEP, self.step.clone()),
+        ]
+    }
+}
+
+/// An edge's `Transform3D` rows (from inserts and from lookup hops), and the metadata rows
+/// of its inserts (a hop's metadata is in the hop table already).
+#[derive(Default)]
+pub(crate) struct EdgeRows {
+    pub(crate) times: Times,
+    pub(crate) parent: Vec<&'static str>,
+    pub(crate) child: Vec<&'static str>,
+    pub(crate) translation: Vec<[f32; 3]>,
+    pub(crate) columns_major: Vec<[f32; 9]>,
+    pub(crate) inserts: Times,
+    pub(crate) insert_parent: Vec<&'static str>,
+    pub(crate) unit: Vec<&'static str>,
+    pub(crate) authority: Vec<String>,
+    pub(crate) kind: Vec<&'static str>,
+    pub(crate) edge_stamp_ns: Vec<i64>,
+}
+
+#[derive(Default)]
+pub(crate) struct PointRows {
+    pub(crate) times: Times,
+    pub(crate) frame: Vec<&'static str>,
+    pub(crate) position: Vec<[f32; 3]>,
+    pub(crate) label: Vec<String>,
+    pub(crate) color: Vec<[u8; 3]>,
+}
+
+#[derive(Default)]
+pub(crate) struct ArrowRows {
+    pub(crate) times: Times,
+    pub(crate) frame: Vec<&'static str>,
+    pub(crate) origins: Vec<[f32; 3]>,
+    pub(crate) vectors: Vec<[f32; 3]>,
+}
+
+#[derive(Default)]
+pub(crate) struct ScalarRows {
+    pub(crate) times: Times,
+    pub(crate) values: Vec<f64>,
+}
+
+#[derive(Default)]
+pub(crate) struct BarRows {
+    pub(crate) times: Times,
+    pub(crate) values: Vec<Vec<f64>>,
+}
+
+#[derive(Default)]
+pub(crate) struct HopTable {
+    pub(crate) times: Times,
+    pub(crate) lookup: Vec<i64>,
+    pub(crate) hop: Vec<i64>,
+    pub(crate) order: Vec<String>,
+    pub(crate) parent: Vec<&'static str>,
+    pub(crate) child: Vec<&'static str>,
+    pub(crate) direction: Vec<&'static str>,
+    pub(crate) unit: Vec<&'static str>,
+    pub(crate) authority: Vec<String>,
+    pub(crate) kind: Vec<&'static str>,
+    pub(crate) edge_stamp_ns: Vec<i64>,
+    pub(crate) factor: Vec<f64>,
+    pub(crate) residual_m: Vec<f64>,
+    pub(crate) determinant: Vec<f64>,
+    pub(crate) orthonormality: Vec<f64>,
+    pub(crate) translation_m: Vec<f64>,
+    pub(crate) age_s: Vec<f64>,
+}
+
+#[derive(Default)]
+pub(crate) struct FindingRows {
+    pub(crate) times: Times,
+    pub(crate) text: Vec<String>,
+    pub(crate) level: Vec<&'static str>,
+    pub(crate) check: Vec<&'static str>,
+    pub(crate) severity: Vec<&'static str>,
+    pub(crate) order: Vec<String>,
+    pub(crate) parent: Vec<&'static str>,
+    pub(crate) child: Vec<&'static str>,
+    pub(crate) unit: Vec<&'static str>,
+    pub(crate) stamp_ns: Vec<i64>,
+    pub(crate) hop: Vec<i64>,
+    pub(crate) measured: Vec<f64>,
+    pub(crate) threshold: Vec<f64>,
+}
+
+/// One finding row: the text line and the columns that go with it.
+pub(crate) struct FindingRow {
+    pub(crate) text: String,
+    pub(crate) severity: crate::check::Severity,
+    pub(crate) check: &'static str,
+    pub(crate) order: String,
+    pub(crate) parent: FrameId,
+    pub(crate) child: FrameId,
+    pub(crate) unit: &'static str,
+    pub(crate) stamp_ns: i64,
+    pub(crate) hop: Option<usize>,
+    pub(crate) measured: f64,
+    pub(crate) threshold: f64,
+}
+
+fn severity_name(severity: crate::check::Severity) -> &'static str {
+    match severity {
+        crate::check::Severity::Info => "info",
+        crate::check::Severity::Warn => "warn",
+        crate::check::Severity::Error => "error",
+    }
+}
+
+fn level(severity: crate::check::Severity) -> &'static str {
+    match severity {
+        crate::check::Severity::Info => rerun::TextLogLevel::INFO,
+        crate::check::Severity::Warn => rerun::TextLogLevel::WARN,
+        crate::check::Severity::Error => rerun::TextLogLevel::ERROR,
+    }
+}
+
+impl FindingRows {
+    pub(crate) fn push(&mut self, time: TimePoint, row: FindingRow) {
+        self.times.push(time);
+        self.text.push(row.text);
+        self.level.push(level(row.severity));
+        self.check.push(row.check);
+        self.severity.push(severity_name(row.severity));
+        self.order.push(row.order);
+        self.parent.push(row.parent.as_str());
+        self.child.push(row.child.as_str());
+        self.unit.push(row.unit);
+        self.stamp_ns.push(row.stamp_ns);
+        self.hop.push(row.hop.map_or(-1, |h| h as i64));
+        self.measured.push(row.measured);
+        self.threshold.push(row.threshold);
+    }
+}
+
+/// The worst severity's name, or "none".
+pub(crate) fn worst_name(worst: Option<crate::check::Severity>) -> &'static str {
+    worst.map_or("none", severity_name)
+}
+
+#[derive(Default)]
+pub(crate) struct LookupRows {
+    pub(crate) times: Times,
+    pub(crate) kind: Vec<&'static str>,
+    pub(crate) target: Vec<&'static str>,
+    pub(crate) source: Vec<&'static str>,
+    pub(crate) query_ns: Vec<i64>,
+    pub(crate) hops: Vec<i64>,
+    pub(crate) final_residual_m: Vec<f64>,
+    pub(crate) findings: Vec<i64>,
+    pub(crate) worst: Vec<&'static str>,
+    pub(crate) error: Vec<String>,
+}
+
+/// Rows waiting to be sent, grouped by entity.
+#[derive(Default)]
+pub(crate) struct Batch {
+    pub(crate) edges: HashMap<FrameId, EdgeRows>,
+    pub(crate) probe: PointRows,
+    pub(crate) reference_probe: PointRows,
+    pub(crate) partial: ArrowRows,
+    pub(crate) hops: HopTable,
+    pub(crate) residual: ScalarRows,
+    pub(crate) edge_checks_times: Times,
+    pub(crate) edge_checks: Vec<f64>,
+    pub(crate) bars: BarRows,
+    pub(crate) findings: FindingRows,
+    pub(crate) lookups: LookupRows,
+    pub(crate) dropped: ScalarRows,
+    /// Rows buffered, for deciding when to send.
+    pub(crate) rows: usize,
+}
+
+fn failed(error: impl std::fmt::Display) -> String {
+    error.to_string()
+}
+
+fn i64s(values: Vec<i64>) -> Arc<Int64Array> {
+    Arc::new(Int64Array::from(values))
+}
+
+fn send_any(
+    rec: &RecordingStream,
+    entity: impl Into<rerun::EntityPath>,
+    times: [TimeColumn; 3],
+    values: &rerun::AnyValues,
+) -> Result<(), String> {
+    let columns = values
+        .as_serialized_batches()
+        .into_iter()
+        .map(|batch| batch.column_of_unit_batches())
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(failed)?;
+    rec.send_columns(entity, times, columns).map_err(failed)
+}
+
+impl Batch {
+    /// Sends every buffered row as columns: a few `send_columns` calls per entity, however
+    /// many rows there are.
+    pub(crate) fn send(self, rec: &RecordingStream, kind: StampKind) -> Result<(), String> {
+        for (child, rows) in self.edges {
+            send_edge(rec, kind, child, rows)?;
+        }
+        for (entity, rows) in [
+            (layout::PROBE, self.probe),
+            (layout::REFERENCE_PROBE, self.reference_probe),
+        ] {
+            send_points(rec, kind, entity, rows)?;
+        }
+        send_partial(rec, kind, self.partial)?;
+        for (entity, rows) in [
+            (layout::RESIDUAL, self.residual),
+            (layout::RECORDER, self.dropped),
+        ] {
+            if rows.times.is_empty() {
+                continue;
+            }
+            let scalars = rerun::Scalars::new(rows.values)
+                .columns_of_unit_batches()
+                .map_err(failed)?;
+            rec.send_columns(entity, rows.times.columns(kind), scalars)
+                .map_err(failed)?;
+        }
+        if !self.edge_checks_times.is_empty() {
+            let n = self.edge_checks_times.len();
+            let scalars = rerun::Scalars::new(self.edge_checks)
+                .columns(std::iter::repeat_n(EDGE_CHECK_SERIES.len(), n))
+                .map_err(failed)?;
+            rec.send_columns(
+                layout::EDGE_CHECKS,
+                self.edge_checks_times.columns(kind),
+                scalars,
+            )
+            .map_err(failed)?;
+        }
+        send_bars(rec, kind, self.bars)?;
+        send_hops(rec, kind, self.hops)?;
+        send_findings(rec, kind, self.findings)?;
+        send_lookups(rec, kind, self.lookups)
+    }
+}
+
+fn send_edge(
+    rec: &RecordingStream,
+    kind: StampKind,
+    child: FrameId,
+    rows: EdgeRows,
+) -> Result<(), String> {
+    let entity = layout::tree_entity(child);
+    if !rows.inserts.is_empty() {
+        let n = rows.inserts.len();
+        let metadata = rerun::AnyValues::default()
+            .with_component::<Text>("parent", rows.insert_parent)
+            .with_component::<Text>("child", std::iter::repeat_n(child.as_str(), n))
+            .with_component::<Text>("unit", rows.unit)
+            .with_component::<Text>("authority", rows.authority)
+            .with_component::<Text>("kind", rows.kind)
+            .with_component_from_data("edge_stamp_ns", i64s(rows.edge_stamp_ns));
+        send_any(rec, entity.clone(), rows.inserts.columns(kind), &metadata)?;
+    }
+    let transforms = rerun::Transform3D::update_fields()
+        .with_many_translation(rows.translation)
+        .with_many_mat3x3(rows.columns_major.into_iter().map(rerun::datatypes::Mat3x3))
+        .with_many_parent_frame(rows.parent)
+        .with_many_child_frame(rows.child)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(entity, rows.times.columns(kind), transforms)
+        .map_err(failed)
+}
+
+fn send_points(
+    rec: &RecordingStream,
+    kind: StampKind,
+    entity: &str,
+    rows: PointRows,
+) -> Result<(), String> {
+    if rows.times.is_empty() {
+        return Ok(());
+    }
+    let n = rows.times.len();
+    let points = rerun::Points3D::new(rows.position)
+        .with_labels(rows.label)
+        .with_colors(rows.color)
+        // Sized on screen, so the point stays visible however far a mistake throws it.
+        .with_radii(std::iter::repeat_n(
+            rerun::components::Radius::new_ui_points(6.0),
+            n,
+        ))
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    let frames = rerun::CoordinateFrame::update_fields()
+        .with_many_frame(rows.frame)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(entity, rows.times.columns(kind), points.chain(frames))
+        .map_err(failed)
+}
+
+fn send_partial(rec: &RecordingStream, kind: StampKind, rows: ArrowRows) -> Result<(), String> {
+    if rows.times.is_empty() {
+        return Ok(());
+    }
+    let n = rows.times.len();
+    let colors: Vec<[u8; 3]> = (0..n)
+        .flat_map(|_| [[230, 60, 60], [60, 200, 60], [60, 110, 240]])
+        .collect();
+    let arrows = rerun::Arrows3D::from_vectors(rows.vectors)
+        .with_origins(rows.origins)
+        .with_colors(colors)
+        .columns(std::iter::repeat_n(3, n))
+        .map_err(failed)?;
+    let frames = rerun::CoordinateFrame::update_fields()
+        .with_many_frame(rows.frame)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(
+        layout::PARTIAL,
+        rows.times.columns(kind),
+        arrows.chain(frames),
+    )
+    .map_err(failed)
+}
+
+fn send_bars(rec: &RecordingStream, kind: StampKind, rows: BarRows) -> Result<(), String> {
+    if rows.times.is_empty() {
+        return Ok(());
+    }
+    // Bars are labelled with hop numbers, 1 at the source end.
+    let hop_numbers: Vec<rerun::components::TensorData> = rows
+        .values
+        .iter()
+        .map(|v| (1..=v.len() as u32).collect::<Vec<u32>>().into())
+        .collect();
+    let bars = rerun::BarChart::update_fields()
+        .with_many_abscissa(hop_numbers)
+        .with_many_color(std::iter::repeat_n(
+            rerun::Color::from_rgb(230, 120, 40),
+            rows.times.len(),
+        ))
+        .with_many_values(rows.values)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(layout::RESIDUAL_BARS, rows.times.columns(kind), bars)
+        .map_err(failed)
+}
+
+fn send_hops(rec: &RecordingStream, kind: StampKind, h: HopTable) -> Result<(), String> {
+    if h.times.is_empty() {
+        return Ok(());
+    }
+    let values = rerun::AnyValues::default()
+        .with_component_from_data("lookup", i64s(h.lookup))
+        .with_component_from_data("hop", i64s(h.hop))
+        .with_component::<Text>("order", h.order)
+        .with_component::<Text>("parent", h.parent)
+        .with_component::<Text>("child", h.child)
+        .with_component::<Text>("direction", h.direction)
+        .with_component::<Text>("unit", h.unit)
+        .with_component::<Text>("authority", h.authority)
+        .with_component::<Text>("kind", h.kind)
+        .with_component_from_data("edge_stamp_ns", i64s(h.edge_stamp_ns))
+        .with_component::<Scalar>("factor", h.factor)
+        .with_component::<Scalar>("residual_m", h.residual_m)
+        .with_component::<Scalar>("determinant", h.determinant)
+        .with_component::<Scalar>("orthonormality", h.orthonormality)
+        .with_component::<Scalar>("translation_m", h.translation_m)
+        .with_component::<Scalar>("age_s", h.age_s);
+    send_any(rec, layout::HOPS, h.times.columns(kind), &values)
+}
+
+fn send_findings(rec: &RecordingStream, kind: StampKind, f: FindingRows) -> Result<(), String> {
+    if f.times.is_empty() {
+        return Ok(());
+    }
+    let logs = rerun::TextLog::update_fields()
+        .with_many_text(f.text.clone())
+        .with_many_level(f.level)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(layout::FINDINGS, f.times.columns(kind), logs)
+        .map_err(failed)?;
+    let values = rerun::AnyValues::default()
+        .with_component::<Text>("check", f.check)
+        .with_component::<Text>("severity", f.severity)
+        .with_component::<Text>("order", f.order)
+        .with_component::<Text>("parent", f.parent)
+        .with_component::<Text>("child", f.child)
+        .with_component::<Text>("unit", f.unit)
+        .with_component_from_data("stamp_ns", i64s(f.stamp_ns))
+        .with_component_from_data("hop", i64s(f.hop))
+        .with_component::<Scalar>("measured", f.measured)
+        .with_component::<Scalar>("threshold", f.threshold)
+        .with_component::<Text>("message", f.text);
+    send_any(rec, layout::FINDING_TABLE, f.times.columns(kind), &values)
+}
+
+fn send_lookups(rec: &RecordingStream, kind: StampKind, l: LookupRows) -> Result<(), String> {
+    if l.times.is_empty() {
+        return Ok(());
+    }
+    let values = rerun::AnyValues::default()
+        .with_component::<Text>("kind", l.kind)
+        .with_component::<Text>("target", l.target)
+        .with_component::<Text>("source", l.source)
+        .with_component_from_data("query_ns", i64s(l.query_ns))
+        .with_component_from_data("hops", i64s(l.hops))
+        .with_component::<Scalar>("final_residual_m", l.final_residual_m)
+        .with_component_from_data("findings", i64s(l.findings))
+        .with_component::<Text>("worst", l.worst)
+        .with_component::<Text>("error", l.error);
+    send_any(rec, layout::LOOKUPS, l.times.columns(kind), &values)
+}
