@@ -2,7 +2,7 @@
 //! them out so the faulty hop is visible without clicking.
 
 use rerun::EntityPath;
-use rerun::blueprint::components::PanelState;
+use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
     BarChartView, Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, DataframeView,
     Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
@@ -29,6 +29,8 @@ pub const FRAMES: &str = "frames";
 pub const PROBE: &str = "lookup/probe";
 /// The probe point pushed through the reference chain.
 pub const REFERENCE_PROBE: &str = "lookup/reference_probe";
+/// A line from where the reference puts the probe to where the chain puts it, per hop.
+pub const MISS: &str = "lookup/miss";
 /// The source frame's axes as the partial chain places them after each hop.
 pub const PARTIAL: &str = "lookup/partial";
 /// One row per hop: the edge's metadata and check values.
@@ -83,6 +85,7 @@ fn blueprint_and_3d_view() -> (Blueprint, Option<EntityPath>) {
             format!("+ /{PROBE}"),
             format!("+ /{REFERENCE_PROBE}"),
             format!("+ /{PARTIAL}"),
+            format!("+ /{MISS}"),
         ])
         .into();
     let spatial_path = match &spatial {
@@ -112,7 +115,12 @@ fn blueprint_and_3d_view() -> (Blueprint, Option<EntityPath>) {
     let blueprint = Blueprint::new(
         Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.3_f32, 1.0]),
     )
-    .with_time_panel(TimePanel::new().with_timeline(TIMELINE_STEP))
+    // Open at the newest lookup, and keep up with a live stream.
+    .with_time_panel(
+        TimePanel::new()
+            .with_timeline(TIMELINE_STEP)
+            .with_play_state(PlayState::Following),
+    )
     // The views need the room more than the panels do; both open with one click.
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));

@@ -111,6 +111,14 @@ pub(crate) struct ArrowRows {
     pub(crate) vectors: Vec<[f32; 3]>,
 }
 
+/// One line strip per row, in a named frame.
+#[derive(Default)]
+pub(crate) struct LineRows {
+    pub(crate) times: Times,
+    pub(crate) frame: Vec<&'static str>,
+    pub(crate) strips: Vec<[[f32; 3]; 2]>,
+}
+
 #[derive(Default)]
 pub(crate) struct ScalarRows {
     pub(crate) times: Times,
@@ -236,6 +244,7 @@ pub(crate) struct Batch {
     pub(crate) probe: PointRows,
     pub(crate) reference_probe: PointRows,
     pub(crate) partial: ArrowRows,
+    pub(crate) miss: LineRows,
     pub(crate) hops: HopTable,
     pub(crate) residual: ScalarRows,
     pub(crate) edge_checks_times: Times,
@@ -285,6 +294,7 @@ impl Batch {
             send_points(rec, kind, entity, rows)?;
         }
         send_partial(rec, kind, self.partial)?;
+        send_miss(rec, kind, self.miss)?;
         for (entity, rows) in [
             (layout::RESIDUAL, self.residual),
             (layout::RECORDER, self.dropped),
@@ -397,6 +407,27 @@ fn send_partial(rec: &RecordingStream, kind: StampKind, rows: ArrowRows) -> Resu
         arrows.chain(frames),
     )
     .map_err(failed)
+}
+
+fn send_miss(rec: &RecordingStream, kind: StampKind, rows: LineRows) -> Result<(), String> {
+    if rows.times.is_empty() {
+        return Ok(());
+    }
+    let n = rows.times.len();
+    let lines = rerun::LineStrips3D::new(rows.strips)
+        .with_colors(std::iter::repeat_n([240_u8, 70, 70], n))
+        .with_radii(std::iter::repeat_n(
+            rerun::components::Radius::new_ui_points(2.0),
+            n,
+        ))
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    let frames = rerun::CoordinateFrame::update_fields()
+        .with_many_frame(rows.frame)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(layout::MISS, rows.times.columns(kind), lines.chain(frames))
+        .map_err(failed)
 }
 
 fn send_bars(rec: &RecordingStream, kind: StampKind, rows: BarRows) -> Result<(), String> {

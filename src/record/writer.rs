@@ -394,7 +394,12 @@ impl Writer {
                 b.reference_probe.color.push(REFERENCE_COLOR);
                 b.residual.times.push(time);
                 b.residual.values.push(hop.residual_m.unwrap_or(f64::NAN));
-                b.rows += 2;
+                // From where the probe should be to where it is: it points at the probe
+                // even when a mistake threw it out of view.
+                b.miss.times.push(time);
+                b.miss.frame.push(into);
+                b.miss.strips.push([f32s(reference), f32s(hop.point_m)]);
+                b.rows += 3;
             }
             b.partial.times.push(time);
             b.partial.frame.push(into);
@@ -403,13 +408,14 @@ impl Writer {
                 b.partial.vectors.push(f32s(axis.map(|v| v * 0.15)));
             }
             // The plot snaps float noise to the ideal value, so a correct chain draws flat
-            // lines; the edge table keeps the raw numbers. Static edges have no age.
+            // lines, and draws a static edge's age as 0 (a gap would break the line); the
+            // edge table keeps the raw numbers.
             b.edge_checks_times.push(time);
             b.edge_checks.extend([
                 snap(hop.determinant, 1.0),
                 snap(hop.orthonormality, 0.0),
                 hop.translation_length_m,
-                hop.age_s.unwrap_or(f64::NAN),
+                hop.age_s.unwrap_or(0.0),
             ]);
             let h = &mut b.hops;
             h.times.push(time);
