@@ -497,7 +497,12 @@ impl Recorder {
             same_frames(chain, reference)?;
         }
         let Some(inner) = &self.inner else {
-            return self.findings_unrecorded(chain, query, reference);
+            return Ok(model::chain_findings(
+                chain,
+                reference,
+                query,
+                &Tolerances::default(),
+            ));
         };
         let record = model::chain_record(
             model::OwnChain {
@@ -513,21 +518,6 @@ impl Recorder {
         );
         let findings = record.findings.clone();
         Recorder::push_chain(inner, record);
-        Ok(findings)
-    }
-
-    fn findings_unrecorded(
-        &self,
-        chain: &[Transform],
-        query: Option<Stamp>,
-        reference: Option<&[Transform]>,
-    ) -> Result<Vec<Finding>, TransformError> {
-        let tolerances = Tolerances::default();
-        let mut findings = check::audit_chain(chain, query, &tolerances)?;
-        if let Some(reference) = reference {
-            let nominal: Vec<Option<Transform>> = reference.iter().cloned().map(Some).collect();
-            findings.extend(check::nominal_chain(chain, &nominal, &tolerances)?);
-        }
         Ok(findings)
     }
 

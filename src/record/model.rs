@@ -70,9 +70,18 @@ impl ChainRecord {
         worst_finding
     }
 
-    /// Rows this record becomes, for the dropped-row count.
+    /// Rows this record becomes, for the dropped-row count: per hop the edge, probe,
+    /// partial axes, edge checks and table row, plus reference probe, residual and miss
+    /// line with a reference; the lookup row, its bar chart, and two rows per finding.
     pub(crate) fn row_count(&self) -> u64 {
-        (2 + self.findings.len() * 2 + self.hops.len() * 7) as u64
+        let per_hop: usize = self
+            .hops
+            .iter()
+            .map(|h| if h.reference_m.is_some() { 8 } else { 5 })
+            .sum();
+        let bars = usize::from(self.hops.iter().any(|h| h.reference_m.is_some()));
+        let errors = if self.error.is_some() { 2 } else { 0 };
+        (per_hop + 1 + bars + errors + self.findings.len() * 2) as u64
     }
 }
 
@@ -237,28 +246,18 @@ fn reference_hops(
     )
 }
 
-/// The findings for an audited chain: every check on every edge, the chain checks at the
-/// query time, and each edge against its reference where the reference differs from it.
-fn chain_findings(
-    chain_in_composition_order: &[Transform],
-    reference_in_application_order: Option<&[Transform]>,
+/// The findings for an audited chain (composition order): every check on every edge, the
+/// chain checks at the query time, and each edge against its reference edge, if any.
+pub(crate) fn chain_findings(
+    chain: &[Transform],
+    reference: Option<&[Transform]>,
     query: Option<Stamp>,
     tolerances: &Tolerances,
 ) -> Vec<Finding> {
-    let mut findings =
-        check::audit_chain(chain_in_composition_order, query, tolerances).unwrap_or_default();
-    if let Some(reference) = reference_in_application_order {
-        let n = chain_in_composition_order.len();
-        for (k, expected) in reference.iter().enumerate() {
-            let hop = n - 1 - k;
-            let edge = &chain_in_composition_order[hop];
-            if let Ok(found) = check::nominal(edge, expected, tolerances) {
-                findings.extend(found.into_iter().map(|mut f| {
-                    f.hop = Some(hop);
-                    f
-                }));
-            }
-        }
+    let mut findings = check::audit_chain(chain, query, tolerances).unwrap_or_default();
+    if let Some(reference) = reference {
+        let expected: Vec<Option<Transform>> = reference.iter().cloned().map(Some).collect();
+        findings.extend(check::nominal_chain(chain, &expected, tolerances).unwrap_or_default());
     }
     findings
 }
@@ -302,12 +301,14 @@ pub(crate) fn lookup_record(
     let reference = reference_hops(trace, &applied, nominal);
     let hops = hop_records(&inputs, reference.as_deref(), probe_m, data_time);
     let composition_order: Vec<Transform> = applied.into_iter().rev().collect();
+    let reference_composition_order: Option<Vec<Transform>> =
+        reference.map(|r| r.into_iter().rev().collect());
     let findings = if composition_order.is_empty() {
         Vec::new()
     } else {
         chain_findings(
             &composition_order,
-            reference.as_deref(),
+            reference_composition_order.as_deref(),
             Some(data_time),
             tolerances,
         )
@@ -373,7 +374,7 @@ pub(crate) fn chain_record(
     let query_stamp =
         query.unwrap_or_else(|| chain.iter().map(Transform::stamp).max().unwrap_or_default());
     let hops = hop_records(&inputs, reference_applied.as_deref(), probe_m, query_stamp);
-    let mut findings = chain_findings(chain, reference_applied.as_deref(), query, tolerances);
+    let mut findings = chain_findings(chain, reference, query, tolerances);
     findings.extend(extra_findings);
     ChainRecord {
         kind,
