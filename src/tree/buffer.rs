@@ -48,6 +48,10 @@ pub(crate) struct EdgeBuffer {
     // (live samples - 1) / (newest - oldest): where the search guesses a time falls.
     // Kept up to date on insert so a lookup needs no division to make the guess.
     samples_per_ns: f64,
+    // The most recent gap between consecutive samples and its reciprocal: publishers at a
+    // fixed rate repeat it, and the interpolation factor then needs no division.
+    common_gap_ns: i64,
+    inverse_common_gap: f64,
 }
 
 impl EdgeBuffer {
@@ -105,7 +109,14 @@ impl EdgeBuffer {
         let sample = Sample { stamp_ns, pose };
         match self.newest_ns() {
             None => self.samples.push(sample),
-            Some(newest_ns) if stamp_ns > newest_ns => self.samples.push(sample),
+            Some(newest_ns) if stamp_ns > newest_ns => {
+                let gap_ns = stamp_ns - newest_ns;
+                if gap_ns != self.common_gap_ns {
+                    self.common_gap_ns = gap_ns;
+                    self.inverse_common_gap = 1.0 / gap_ns as f64;
+                }
+                self.samples.push(sample);
+            }
             Some(newest_ns) => {
                 if stamp_ns < newest_ns.saturating_sub(window_ns) {
                     return Err(Refusal::OutsideWindow { newest_ns });
@@ -212,7 +223,12 @@ impl EdgeBuffer {
         if a.stamp_ns == t_ns {
             return Ok(Bracket::Exact(earlier));
         }
-        let factor = (t_ns - a.stamp_ns) as f64 / (b.stamp_ns - a.stamp_ns) as f64;
+        let gap_ns = b.stamp_ns - a.stamp_ns;
+        let factor = if gap_ns == self.common_gap_ns {
+            (t_ns - a.stamp_ns) as f64 * self.inverse_common_gap
+        } else {
+            (t_ns - a.stamp_ns) as f64 / gap_ns as f64
+        };
         Ok(Bracket::Between(earlier, earlier + 1, factor))
     }
 }
@@ -291,7 +307,14 @@ mod tests {
                 let f = (t - stamps[later - 1]) as f64 / (stamps[later] - stamps[later - 1]) as f64;
                 Bracket::Between(later - 1, later, f)
             };
-            assert_eq!(b.bracket(t), Ok(expected), "t = {t}");
+            // The factor may come from a cached reciprocal: equal to within an ulp or two.
+            match (b.bracket(t), expected) {
+                (Ok(Bracket::Between(i, j, f)), Bracket::Between(ei, ej, ef)) => {
+                    assert_eq!((i, j), (ei, ej), "t = {t}");
+                    assert!((f - ef).abs() <= 4.0 * f64::EPSILON, "t = {t}: {f} vs {ef}");
+                }
+                (found, expected) => assert_eq!(found, Ok(expected), "t = {t}"),
+            }
         }
     }
 
