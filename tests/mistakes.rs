@@ -81,51 +81,26 @@ fn mistakes() -> Vec<Mistake> {
     let [r, p, y] = MOUNT_RPY;
     let mount_r = *correct_mount().linear();
     let with_mount = |m: Transform| vec![odom_from_base(QUERY_NS), m, optical()];
-    let mm = MOUNT_M.map(|v| LengthUnit::Millimeter.from_meters(v));
-    let cm = MOUNT_M.map(|v| LengthUnit::Centimeter.from_meters(v));
-    let inch = MOUNT_M.map(|v| LengthUnit::Inch.from_meters(v));
+    // The mount's numbers typed in another unit, declared as metres.
+    let unit_mistake = |name, unit: LengthUnit| Mistake {
+        name,
+        chain: with_mount(
+            mount()
+                .rpy(r, p, y)
+                .translation(MOUNT_M.map(|v| unit.from_meters(v)), LengthUnit::Meter)
+                .build()
+                .unwrap(),
+        ),
+        fires: CheckKind::UnitPlausibility,
+        hop: MOUNT_HOP,
+        needs: "the robot's extent (default 2 m)",
+    };
     let reflect_y = nalgebra::Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, -1.0, 1.0));
     let q = correct_mount().quat_wxyz().unwrap();
     vec![
-        Mistake {
-            name: "millimetres labelled as metres",
-            chain: with_mount(
-                mount()
-                    .rpy(r, p, y)
-                    .translation(mm, LengthUnit::Meter)
-                    .build()
-                    .unwrap(),
-            ),
-            fires: CheckKind::UnitPlausibility,
-            hop: MOUNT_HOP,
-            needs: "the robot's extent (default 2 m)",
-        },
-        Mistake {
-            name: "centimetres labelled as metres",
-            chain: with_mount(
-                mount()
-                    .rpy(r, p, y)
-                    .translation(cm, LengthUnit::Meter)
-                    .build()
-                    .unwrap(),
-            ),
-            fires: CheckKind::UnitPlausibility,
-            hop: MOUNT_HOP,
-            needs: "the robot's extent (default 2 m)",
-        },
-        Mistake {
-            name: "inches labelled as metres",
-            chain: with_mount(
-                mount()
-                    .rpy(r, p, y)
-                    .translation(inch, LengthUnit::Meter)
-                    .build()
-                    .unwrap(),
-            ),
-            fires: CheckKind::UnitPlausibility,
-            hop: MOUNT_HOP,
-            needs: "the robot's extent (default 2 m)",
-        },
+        unit_mistake("millimetres labelled as metres", LengthUnit::Millimeter),
+        unit_mistake("centimetres labelled as metres", LengthUnit::Centimeter),
+        unit_mistake("inches labelled as metres", LengthUnit::Inch),
         Mistake {
             name: "a reflected axis",
             chain: with_mount(

@@ -542,6 +542,7 @@ fn a_stalled_sink_drops_rows_instead_of_blocking_the_caller() {
     rec.set_sink(Box::new(StalledSink(Arc::clone(&stalled))));
     let options = RecorderOptions {
         queue_capacity: 16,
+        flush_timeout: Duration::from_millis(300),
         ..RecorderOptions::default()
     };
     let recorder = Recorder::from_stream(rec, options);
@@ -570,13 +571,19 @@ fn a_stalled_sink_drops_rows_instead_of_blocking_the_caller() {
         );
         k += 1;
     }
-    done.store(true, Ordering::Release);
-    assert!(!watchdog.join().unwrap(), "the caller blocked");
     let stats = recorder.stats();
     assert!(
         stats.dropped_records > 0 && stats.dropped_rows > stats.dropped_records,
         "{stats:?}"
     );
+    // Neither a flush nor the last drop waits for a stalled sink beyond the timeout.
+    assert!(matches!(
+        recorder.flush(),
+        Err(frame_audit::record::RecordError::Timeout { waited_ms: 300 })
+    ));
+    drop(recorder);
+    done.store(true, Ordering::Release);
+    assert!(!watchdog.join().unwrap(), "the caller blocked");
 }
 
 #[test]

@@ -33,10 +33,10 @@ mod writer;
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicI64, Ordering};
-use std::sync::mpsc::{self, SyncSender, TrySendError};
+use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::JoinHandle;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use thiserror::Error;
 
@@ -74,6 +74,12 @@ pub enum RecordError {
     /// The writer thread is gone.
     #[error("the recorder's writer thread has stopped")]
     WriterGone,
+    /// The sink did not take the data in time (a stalled viewer, say).
+    #[error("the recording sink did not take the data within {waited_ms} ms")]
+    Timeout {
+        /// How long the flush waited.
+        waited_ms: u64,
+    },
 }
 
 /// How a recorder audits and writes.
@@ -91,6 +97,9 @@ pub struct RecorderOptions {
     pub queue_capacity: usize,
     /// How often buffered rows are sent (default 100 ms, and Rerun's batcher matches).
     pub flush_interval: Duration,
+    /// How long [`Recorder::flush`], and the final flush when the last clone goes, wait
+    /// for a sink that does not take the data (default 30 s).
+    pub flush_timeout: Duration,
     /// Keep only the records around problems (default: write everything).
     pub trigger: Option<Trigger>,
     /// Stop writing (and count what is dropped) once the file reaches this size.
@@ -112,6 +121,7 @@ impl Default for RecorderOptions {
             nominal: None,
             queue_capacity: 16_384,
             flush_interval: Duration::from_millis(100),
+            flush_timeout: Duration::from_secs(30),
             trigger: None,
             max_file_bytes: None,
             world_frame: None,
@@ -135,21 +145,39 @@ pub struct RecorderStats {
 }
 
 struct Inner {
-    queue: SyncSender<Message>,
+    queue: Option<SyncSender<Message>>,
     shared: Arc<Shared>,
     options: RecorderOptions,
     lookups: AtomicI64,
     steps: AtomicI64,
-    writer: Mutex<Option<JoinHandle<()>>>,
+    writer: Option<JoinHandle<()>>,
+    // Signalled when the writer has sent everything and flushed (in a mutex only so the
+    // recorder is `Sync`; drop has it to itself).
+    writer_done: Mutex<Receiver<()>>,
 }
 
 impl Drop for Inner {
     fn drop(&mut self) {
-        // Closing the queue ends the writer, which sends what is left and flushes.
-        let (closed, _) = mpsc::sync_channel(1);
-        drop(std::mem::replace(&mut self.queue, closed));
-        if let Some(writer) = self.writer.lock().unwrap_or_else(|e| e.into_inner()).take() {
-            let _ = writer.join();
+        // Closing the queue ends the writer, which sends what is left and flushes. A sink
+        // that stalls for good must not hang the program on its way out: past the flush
+        // timeout the writer is left to finish, or not, on its own.
+        drop(self.queue.take());
+        let timeout = self.options.flush_timeout;
+        let done = self
+            .writer_done
+            .get_mut()
+            .unwrap_or_else(|e| e.into_inner());
+        match done.recv_timeout(timeout) {
+            Ok(()) | Err(RecvTimeoutError::Disconnected) => {
+                if let Some(writer) = self.writer.take() {
+                    let _ = writer.join();
+                }
+            }
+            Err(RecvTimeoutError::Timeout) => eprintln!(
+                "frame-audit: the recording sink did not finish within {:.1} s; the last \
+                 rows may be missing",
+                timeout.as_secs_f64()
+            ),
         }
     }
 }
@@ -278,18 +306,23 @@ impl Recorder {
                 view_eye: options.view_eye,
             },
         );
+        let (done, writer_done) = mpsc::sync_channel(1);
         let handle = std::thread::Builder::new()
             .name("frame-audit-recorder".to_owned())
-            .spawn(move || writer.run(messages));
+            .spawn(move || {
+                writer.run(messages);
+                let _ = done.send(());
+            });
         match handle {
             Ok(handle) => Recorder {
                 inner: Some(Arc::new(Inner {
-                    queue,
+                    queue: Some(queue),
                     shared,
                     options,
                     lookups: AtomicI64::new(0),
                     steps: AtomicI64::new(0),
-                    writer: Mutex::new(Some(handle)),
+                    writer: Some(handle),
+                    writer_done: Mutex::new(writer_done),
                 })),
             },
             Err(error) => {
@@ -315,40 +348,58 @@ impl Recorder {
             written_records: inner.shared.written_records.load(Ordering::Relaxed),
             dropped_records: inner.shared.dropped_records.load(Ordering::Relaxed),
             dropped_rows: inner.shared.dropped_rows.load(Ordering::Relaxed),
-            sink_error: inner
-                .shared
-                .sink_error
-                .lock()
-                .unwrap_or_else(|e| e.into_inner())
-                .clone(),
+            sink_error: inner.shared.failure(),
         }
     }
 
-    /// Sends everything queued to Rerun and waits until the sink has it. Done
-    /// automatically at least every 100 ms and when the last clone is dropped.
+    /// Sends everything queued to Rerun and waits until the sink has it, or until the
+    /// flush timeout (default 30 s). Done automatically at least every 100 ms and when the
+    /// last clone is dropped.
     pub fn flush(&self) -> Result<(), RecordError> {
         let Some(inner) = &self.inner else {
             return Ok(());
         };
+        let Some(queue) = &inner.queue else {
+            return Err(RecordError::WriterGone);
+        };
+        let timeout = inner.options.flush_timeout;
+        let timed_out = || RecordError::Timeout {
+            waited_ms: u64::try_from(timeout.as_millis()).unwrap_or(u64::MAX),
+        };
+        let started = Instant::now();
         let (reply, answer) = mpsc::sync_channel(1);
-        inner
-            .queue
-            .send(Message::Flush(reply))
-            .map_err(|_| RecordError::WriterGone)?;
-        match answer.recv() {
+        let mut message = Message::Flush(reply);
+        // The queue may be full of records a stalled sink cannot take: wait, but not
+        // forever.
+        loop {
+            match queue.try_send(message) {
+                Ok(()) => break,
+                Err(TrySendError::Disconnected(_)) => return Err(RecordError::WriterGone),
+                Err(TrySendError::Full(_)) if started.elapsed() >= timeout => {
+                    return Err(timed_out());
+                }
+                Err(TrySendError::Full(back)) => {
+                    message = back;
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+            }
+        }
+        match answer.recv_timeout(timeout.saturating_sub(started.elapsed())) {
             Ok(Ok(())) => Ok(()),
             Ok(Err(reason)) => Err(RecordError::SinkFailed { reason }),
-            Err(_) => Err(RecordError::WriterGone),
+            Err(RecvTimeoutError::Timeout) => Err(timed_out()),
+            Err(RecvTimeoutError::Disconnected) => Err(RecordError::WriterGone),
         }
     }
 
     fn push(inner: &Inner, record: Record) {
         let rows = record.row_count();
-        match inner.queue.try_send(Message::Record(record)) {
-            Ok(()) => {}
-            Err(TrySendError::Full(_) | TrySendError::Disconnected(_)) => {
-                inner.shared.drop_record(rows);
-            }
+        let sent = inner
+            .queue
+            .as_ref()
+            .is_some_and(|queue| queue.try_send(Message::Record(record)).is_ok());
+        if !sent {
+            inner.shared.drop_record(rows);
         }
     }
 
