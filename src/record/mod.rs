@@ -8,15 +8,23 @@
 //! transforms with [`Recorder::audit_chain`], [`Recorder::compose`] and
 //! [`Recorder::check`].
 //!
-//! ```no_run
+//! ```
 //! use frame_audit::record::{Recorder, RecorderOptions};
 //! use frame_audit::tree::{FrameTree, LookupTime};
+//! use frame_audit::{Stamp, Transform};
 //!
-//! let recorder = Recorder::to_file("audit.rrd", RecorderOptions::default())?;
+//! let path = std::env::temp_dir().join("frame-audit-doc.rrd");
+//! let recorder = Recorder::to_file(&path, RecorderOptions::default())?;
 //! let tree = FrameTree::new();
-//! // ... recorder.set_transform(&tree, &edge)?; ...
-//! let result = recorder.lookup(&tree, "base_link", "camera_optical_frame", LookupTime::Latest);
-//! recorder.flush()?; // also done when the last clone is dropped
+//! let odom_from_base = Transform::builder("odom", "base_link")
+//!     .translation_m([1.0, 0.0, 0.0])
+//!     .stamp(Stamp::from_secs_f64(1.0))
+//!     .build()?;
+//! recorder.set_transform(&tree, &odom_from_base)?; // instead of tree.set_transform(..)
+//! let found = recorder.lookup(&tree, "odom", "base_link", LookupTime::Latest)?;
+//! assert_eq!(found.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
+//! recorder.flush()?; // also done every 100 ms and when the last clone is dropped
+//! assert!(std::fs::metadata(&path)?.len() > 0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!

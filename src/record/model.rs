@@ -166,21 +166,25 @@ fn hop_records(
         .map(|(k, hop)| {
             let t = hop.transform;
             point = t.apply_point(point);
-            if let (Some(r), Some(reference)) = (reference_point.as_mut(), reference) {
-                *r = reference[k].apply_point(*r);
+            if let (Some(r), Some(edge)) = (
+                reference_point.as_mut(),
+                reference.and_then(|reference| reference.get(k)),
+            ) {
+                *r = edge.apply_point(*r);
             }
-            // The partial transform into_k_from_source, composed in metres.
-            partial = Some(match partial.take() {
+            // The partial transform into_k_from_source, composed in metres (the hops
+            // chain by construction, so the fallback is never taken).
+            let into_k_from_source = match &partial {
                 None => t.clone(),
-                Some(below) => t.compose(&below).unwrap_or_else(|_| t.clone()),
-            });
-            let partial_ref = partial.as_ref().expect("just set");
-            let origin = partial_ref.apply_point([0.0; 3]);
+                Some(below) => t.compose(below).unwrap_or_else(|_| t.clone()),
+            };
+            let origin = into_k_from_source.apply_point([0.0; 3]);
             let axes = [
-                partial_ref.apply_vector([1.0, 0.0, 0.0]),
-                partial_ref.apply_vector([0.0, 1.0, 0.0]),
-                partial_ref.apply_vector([0.0, 0.0, 1.0]),
+                into_k_from_source.apply_vector([1.0, 0.0, 0.0]),
+                into_k_from_source.apply_vector([0.0, 1.0, 0.0]),
+                into_k_from_source.apply_vector([0.0, 0.0, 1.0]),
             ];
+            partial = Some(into_k_from_source);
             let r = t.linear();
             HopRecord {
                 into: t.into_frame(),

@@ -211,7 +211,7 @@ impl Inner {
     }
 
     fn root_of(&self, node: u32) -> FrameId {
-        let top = *self.ancestors(node).last().expect("a path holds its start");
+        let top = self.ancestors(node).last().copied().unwrap_or(node);
         self.nodes[top as usize].frame
     }
 
@@ -251,7 +251,13 @@ impl Inner {
     #[cold]
     fn miss_error(&self, node: u32, miss: Miss, eval: Eval) -> TreeError {
         let n = &self.nodes[node as usize];
-        let edge = n.edge.as_ref().expect("only edges miss");
+        let Some(edge) = n.edge.as_ref() else {
+            // Only an edge can miss; a root reached here has no data to offer.
+            return TreeError::NoData {
+                parent: n.frame,
+                child: n.frame,
+            };
+        };
         let parent = self.nodes[edge.parent as usize].frame;
         let child = n.frame;
         let (oldest, newest) = (edge.buffer.oldest_ns(), edge.buffer.newest_ns());
@@ -279,13 +285,9 @@ impl Inner {
         let mut earliest = i64::MAX;
         let mut note = |node: u32| -> Result<(), TreeError> {
             let n = &nodes[node as usize];
-            let edge = n
-                .edge
-                .as_ref()
-                .expect("walk only visits nodes with a parent");
-            if edge.is_static {
-                return Ok(());
-            }
+            let Some(edge) = n.edge.as_ref().filter(|e| !e.is_static) else {
+                return Ok(()); // static edges hold at every time
+            };
             match edge.buffer.newest_ns() {
                 Some(0) => Ok(()),
                 Some(newest) => {
@@ -411,9 +413,9 @@ impl Inner {
         Ok((pose, eval.stamp(), all_static))
     }
 
-    fn hop(&self, step: &WalkStep, stamp: Stamp) -> Hop {
+    fn hop(&self, step: &WalkStep, stamp: Stamp) -> Option<Hop> {
         let n = &self.nodes[step.node as usize];
-        let edge = n.edge.as_ref().expect("hops cross edges");
+        let edge = n.edge.as_ref()?;
         let stored = edge.buffer.samples();
         let stamp_of = |i: usize| Stamp::from_nanos(stored[i].stamp_ns);
         let samples = match step.bracket {
@@ -431,7 +433,7 @@ impl Inner {
             HopSamples::Static { stamp } | HopSamples::Exact { stamp } => stamp,
             HopSamples::Between { .. } => stamp,
         };
-        Hop {
+        Some(Hop {
             parent: self.nodes[edge.parent as usize].frame,
             child: n.frame,
             direction: step.direction,
@@ -441,7 +443,7 @@ impl Inner {
             samples,
             parent_from_child: step.pose,
             stamp: hop_stamp,
-        }
+        })
     }
 }
 
@@ -529,7 +531,7 @@ impl FrameTree {
         let hops = up
             .iter()
             .chain(down.iter().rev())
-            .map(|step| inner.hop(step, stamp))
+            .filter_map(|step| inner.hop(step, stamp))
             .collect();
         Ok(LookupTrace {
             transform: result_transform(target, source, stamp, &pose, is_static),
@@ -664,7 +666,9 @@ impl FrameTree {
             return Err(inner.no_path(t, s));
         };
         let lca = up[lca_in_up];
-        let lca_in_down = down.iter().position(|&n| n == lca).expect("found above");
+        let Some(lca_in_down) = down.iter().position(|&n| n == lca) else {
+            return Err(inner.no_path(t, s));
+        };
         Ok(up[..=lca_in_up]
             .iter()
             .chain(down[..lca_in_down].iter().rev())

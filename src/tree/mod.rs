@@ -475,7 +475,7 @@ impl FrameTree {
             return Ok(self.handle(c, edge, parent, child));
         }
         refuse_cycle(inner, p, c, parent, child)?;
-        inner.nodes[c as usize].edge = Some(Edge {
+        let edge = Edge {
             parent: p,
             unit: declared.unit,
             is_static: declared.is_static,
@@ -485,10 +485,11 @@ impl FrameTree {
             inserted: 0,
             refused: 0,
             epoch: 0,
-        });
+        };
+        let handle = self.handle(c, &edge, parent, child);
+        inner.nodes[c as usize].edge = Some(edge);
         inner.attach(p, c);
-        let edge = inner.nodes[c as usize].edge.as_ref().expect("just set");
-        Ok(self.handle(c, edge, parent, child))
+        Ok(handle)
     }
 
     fn handle(&self, node: u32, edge: &Edge, parent: FrameId, child: FrameId) -> EdgeHandle {

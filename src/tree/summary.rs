@@ -166,7 +166,9 @@ fn write_children(inner: &Inner, node: u32, indent: &str, out: &mut String) {
     for (i, &child) in children.iter().enumerate() {
         let last = i + 1 == children.len();
         let n = &inner.nodes[child as usize];
-        let edge = n.edge.as_ref().expect("children have edges");
+        let Some(edge) = n.edge.as_ref() else {
+            continue; // a child always has its edge
+        };
         let kind = if edge.is_static {
             "static".to_owned()
         } else {
