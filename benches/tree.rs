@@ -89,13 +89,14 @@ fn inserts(c: &mut Criterion) {
     for n in [5usize, 20] {
         let workload = Workload::chain(&format!("i{n}_"), n, SAMPLES, 200 + n as u64);
         group.throughput(Throughput::Elements((n * SAMPLES) as u64));
+        let empty_with_handles = || {
+            let tree = FrameTree::new();
+            let handles = workload.handles(&tree);
+            (tree, handles)
+        };
         group.bench_function(BenchmarkId::new("by_handle", n), |b| {
             b.iter_batched(
-                || {
-                    let tree = FrameTree::new();
-                    let handles = workload.handles(&tree);
-                    (tree, handles)
-                },
+                empty_with_handles,
                 |(tree, handles)| {
                     for k in 0..SAMPLES {
                         for (edge, handle) in workload.edges.iter().zip(&handles) {
@@ -114,11 +115,7 @@ fn inserts(c: &mut Criterion) {
                 .map(|e| (0..SAMPLES).map(|k| e.sample(k)).collect())
                 .collect();
             b.iter_batched(
-                || {
-                    let tree = FrameTree::new();
-                    let handles = workload.handles(&tree);
-                    (tree, handles)
-                },
+                empty_with_handles,
                 |(tree, handles)| {
                     for (samples, handle) in per_edge.iter().zip(&handles) {
                         black_box(tree.insert_batch(handle, samples));
