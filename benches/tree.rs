@@ -3,7 +3,10 @@
 //!   interpolation floor;
 //! - latest-time chain lookups against the composition floor;
 //! - inserting every sample into an empty tree, by name and by edge handle;
-//! - a wide tree of 200 frames, random pairs at random times, against its floor.
+//! - a wide tree of 200 frames, random pairs at random times, against its floor;
+//! - the by-name typed lookup (`&str`) beside `lookup_pose` with ids (issue 7's budget);
+//! - building a 100,000-frame chain in both orders and reparenting 100,000 siblings, and
+//!   a publisher with and without a waiting lookup on an unknown frame (issue 12).
 //!
 //! `python3 benches/ratios.py` prints the ratios from the saved estimates.
 
@@ -233,5 +236,189 @@ fn wide_tree(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, chain_lookups, inserts, wide_tree);
+/// The by-name typed lookup (`&str` arguments, a `Transform` back) beside the cheapest
+/// form (`FrameId`s, a bare pose), at the same random times: issue 7's budget is the
+/// difference (at most 25 ns at 2 and 5 edges).
+fn by_name(c: &mut Criterion) {
+    let mut group = c.benchmark_group("lookup_by_name");
+    for n in [2usize, 5] {
+        let workload = Workload::chain(&format!("n{n}_"), n, SAMPLES, 400 + n as u64);
+        let tree = workload.tree();
+        let (root, leaf) = (workload.edges[0].parent, workload.edges[n - 1].child);
+        let (root_name, leaf_name) = (root.as_str().to_owned(), leaf.as_str().to_owned());
+        let times = workload.random_times(QUERIES, 17);
+        let mut i = 0usize;
+        group.bench_function(BenchmarkId::new("lookup_pose_ids", n), |b| {
+            b.iter(|| {
+                i = (i + 1) % QUERIES;
+                black_box(
+                    tree.lookup_pose(root, leaf, LookupTime::At(Stamp::from_nanos(times[i])))
+                        .unwrap(),
+                )
+            })
+        });
+        group.bench_function(BenchmarkId::new("lookup_ids", n), |b| {
+            b.iter(|| {
+                i = (i + 1) % QUERIES;
+                black_box(
+                    tree.lookup(root, leaf, Stamp::from_nanos(times[i]))
+                        .unwrap(),
+                )
+            })
+        });
+        group.bench_function(BenchmarkId::new("lookup_str", n), |b| {
+            b.iter(|| {
+                i = (i + 1) % QUERIES;
+                black_box(
+                    tree.lookup(
+                        black_box(root_name.as_str()),
+                        black_box(leaf_name.as_str()),
+                        Stamp::from_nanos(times[i]),
+                    )
+                    .unwrap(),
+                )
+            })
+        });
+    }
+    group.finish();
+}
+
+/// Issue 12's size targets: a 100,000-frame chain built from the root down and from the
+/// leaf up, and 100,000 siblings reparented one by one (each under 1 s).
+fn huge_trees(c: &mut Criterion) {
+    const FRAMES: usize = 100_000;
+    let static_edge = |parent: &str, child: &str| {
+        Transform::builder(parent, child)
+            .translation_m([0.1, 0.0, 0.0])
+            .static_edge()
+            .build()
+            .unwrap()
+    };
+    let top_down: Vec<Transform> = (0..FRAMES)
+        .map(|k| static_edge(&format!("c{k}"), &format!("c{}", k + 1)))
+        .collect();
+    let bottom_up: Vec<Transform> = top_down.iter().rev().cloned().collect();
+    let mut build = c.benchmark_group("build");
+    build.sample_size(10);
+    for (name, edges) in [
+        ("chain_100k_top_down", &top_down),
+        ("chain_100k_bottom_up", &bottom_up),
+    ] {
+        build.bench_function(name, |b| {
+            b.iter_batched(
+                FrameTree::new,
+                |tree| {
+                    for t in edges.iter() {
+                        tree.set_static_transform(t).unwrap();
+                    }
+                    tree
+                },
+                BatchSize::PerIteration,
+            )
+        });
+    }
+    build.finish();
+
+    let siblings: Vec<Transform> = (0..FRAMES)
+        .map(|k| static_edge("old_parent", &format!("s{k}")))
+        .collect();
+    let moves: Vec<Transform> = (0..FRAMES)
+        .map(|k| {
+            Transform::builder("new_parent", format!("s{k}").as_str())
+                .translation_m([0.2, 0.0, 0.0])
+                .build()
+                .unwrap()
+        })
+        .collect();
+    let mut reparent = c.benchmark_group("reparent");
+    reparent.sample_size(10);
+    reparent.bench_function("siblings_100k", |b| {
+        b.iter_batched(
+            || {
+                let tree = FrameTree::new();
+                tree.set_static_transform(&static_edge("world", "old_parent"))
+                    .unwrap();
+                tree.set_static_transform(&static_edge("world", "new_parent"))
+                    .unwrap();
+                for t in &siblings {
+                    tree.set_static_transform(t).unwrap();
+                }
+                tree
+            },
+            |tree| {
+                for t in &moves {
+                    tree.reparent(t).unwrap();
+                }
+                tree
+            },
+            BatchSize::PerIteration,
+        )
+    });
+    reparent.finish();
+}
+
+/// A publisher inserting into a 100,000-frame tree, alone and while another thread waits
+/// in `lookup_wait` for a frame that does not exist (issue 12, defect 9).
+fn waiter(c: &mut Criterion) {
+    let tree = std::sync::Arc::new(FrameTree::new());
+    for k in 0..100_000 {
+        tree.set_static_transform(
+            &Transform::builder("world", format!("frame_{k}").as_str())
+                .static_edge()
+                .build()
+                .unwrap(),
+        )
+        .unwrap();
+    }
+    let handle = tree
+        .edge_handle("world", "publisher", EdgeSpec::default())
+        .unwrap();
+    let mut stamp_ns = 0i64;
+    let mut sample = move || {
+        stamp_ns += 1_000;
+        frame_audit::tree::EdgeSample {
+            stamp: Stamp::from_nanos(stamp_ns),
+            rotation_xyzw: [0.0, 0.0, 0.0, 1.0],
+            translation: [1.0, 0.0, 0.0],
+        }
+    };
+    let mut group = c.benchmark_group("waiter");
+    group.bench_function("insert_alone", |b| {
+        b.iter(|| tree.insert(&handle, &sample()).unwrap())
+    });
+    let waiting = {
+        let tree = std::sync::Arc::clone(&tree);
+        std::thread::spawn(move || {
+            tree.lookup_wait(
+                "awaited_frame",
+                "world",
+                LookupTime::Latest,
+                std::time::Duration::from_secs(3600),
+            )
+        })
+    };
+    std::thread::sleep(std::time::Duration::from_millis(50));
+    group.bench_function("insert_with_waiter", |b| {
+        b.iter(|| tree.insert(&handle, &sample()).unwrap())
+    });
+    group.finish();
+    tree.set_static_transform(
+        &Transform::builder("world", "awaited_frame")
+            .static_edge()
+            .build()
+            .unwrap(),
+    )
+    .unwrap();
+    assert!(waiting.join().unwrap().is_ok());
+}
+
+criterion_group!(
+    benches,
+    chain_lookups,
+    inserts,
+    wide_tree,
+    by_name,
+    huge_trees,
+    waiter
+);
 criterion_main!(benches);

@@ -20,17 +20,58 @@ pub enum FrameError {
         /// The text that was given.
         given: String,
     },
+    /// The name was only whitespace, or began or ended with whitespace: `"base_link "`
+    /// would otherwise be a different frame from `"base_link"`, a split no one sees.
+    #[error(
+        "frame name {given:?} begins or ends with whitespace (or is only whitespace); \
+         trim it at the source so it names the frame it looks like"
+    )]
+    Whitespace {
+        /// The text that was given.
+        given: String,
+    },
+}
+
+/// The name `given` refers to under the name policy (leading `/`s stripped), or why it
+/// names no frame. Nothing is interned.
+pub(crate) fn checked_name(given: &str) -> Result<&str, FrameError> {
+    let stripped = given.trim_start_matches('/');
+    if stripped.is_empty() {
+        return Err(FrameError::EmptyName {
+            given: given.to_owned(),
+        });
+    }
+    // Only the first and last characters can break the rule: a cheap test for the
+    // common, clean name.
+    let starts = stripped.chars().next().is_some_and(char::is_whitespace);
+    let ends = stripped
+        .chars()
+        .next_back()
+        .is_some_and(char::is_whitespace);
+    if starts || ends {
+        return Err(FrameError::Whitespace {
+            given: given.to_owned(),
+        });
+    }
+    Ok(stripped)
 }
 
 /// An interned frame name: copying and comparing is as cheap as a `u32`.
 ///
 /// Names are interned process-wide and never freed, which suits frame names (a robot has
-/// tens to thousands of them, not millions).
+/// tens to thousands of them, not millions). **Only names that are stored get interned:**
+/// [`FrameId::new`], the transform builder and tree inserts intern; a tree lookup by
+/// `&str` resolves through the tree's own table and interns nothing, so a service that
+/// looks up names it was sent does not grow. Prefer `&str` for names that come from
+/// outside and may be junk.
 ///
 /// **Name policy.** Leading `/`s are stripped, so `"/base_link"` and `"base_link"` are
 /// the same frame. tf2 strips one when a transform is inserted but refuses it in a lookup
 /// (so a frame inserted as `//a` can never be looked up there); frame-audit strips them
-/// the same way everywhere (see the README's list of differences from tf2).
+/// the same way everywhere (see the README's list of differences from tf2). A name that
+/// is empty, only whitespace, or begins or ends with whitespace is refused (tf2 accepts
+/// them, and `"a "` silently differs from `"a"` there). Any other character is allowed,
+/// newlines and quotes included: every text output escapes them.
 ///
 /// ```
 /// use frame_audit::FrameId;
@@ -55,14 +96,14 @@ fn interner() -> &'static RwLock<Interner> {
 }
 
 impl FrameId {
-    /// Interns `name` (after stripping leading `/`s); refuses an empty name.
+    /// Interns `name` (after stripping leading `/`s).
+    ///
+    /// # Errors
+    ///
+    /// [`FrameError::EmptyName`] for an empty name (or only `/`s), and
+    /// [`FrameError::Whitespace`] for one that is only whitespace or begins or ends with it.
     pub fn new(name: &str) -> Result<FrameId, FrameError> {
-        let stripped = name.trim_start_matches('/');
-        if stripped.is_empty() {
-            return Err(FrameError::EmptyName {
-                given: name.to_owned(),
-            });
-        }
+        let stripped = checked_name(name)?;
         // A poisoned lock only means another thread panicked while holding it; the map
         // itself is always left consistent (insert happens after the leak), so keep going.
         if let Some(&id) = interner()
@@ -121,15 +162,37 @@ impl<'de> Deserialize<'de> for FrameId {
     }
 }
 
+/// A frame as a caller named it: an interned id, or a checked name that is not interned
+/// (a tree resolves it through its own table).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FrameName<'a> {
+    /// An interned frame.
+    Id(FrameId),
+    /// A name that passed the name policy, leading `/`s already stripped.
+    Name(&'a str),
+}
+
 /// Anything that names a frame: a [`FrameId`] or a string.
 pub trait FrameRef {
-    /// Resolves to an interned id, refusing an empty name.
+    /// Resolves to an interned id, refusing a name the policy refuses (see [`FrameId`]).
     fn to_frame_id(&self) -> Result<FrameId, FrameError>;
+
+    /// The frame without interning anything: lookups use this, so asking for a name
+    /// costs no memory. The default interns (through [`FrameRef::to_frame_id`]); strings
+    /// override it.
+    fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
+        self.to_frame_id().map(FrameName::Id)
+    }
 }
 
 impl FrameRef for FrameId {
     fn to_frame_id(&self) -> Result<FrameId, FrameError> {
         Ok(*self)
+    }
+
+    #[inline]
+    fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
+        Ok(FrameName::Id(*self))
     }
 }
 
@@ -137,17 +200,32 @@ impl FrameRef for &str {
     fn to_frame_id(&self) -> Result<FrameId, FrameError> {
         FrameId::new(self)
     }
+
+    #[inline]
+    fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
+        checked_name(self).map(FrameName::Name)
+    }
 }
 
 impl FrameRef for String {
     fn to_frame_id(&self) -> Result<FrameId, FrameError> {
         FrameId::new(self)
     }
+
+    #[inline]
+    fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
+        checked_name(self).map(FrameName::Name)
+    }
 }
 
 impl FrameRef for &String {
     fn to_frame_id(&self) -> Result<FrameId, FrameError> {
         FrameId::new(self)
+    }
+
+    #[inline]
+    fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
+        checked_name(self).map(FrameName::Name)
     }
 }
 
@@ -263,6 +341,24 @@ impl FromStr for LengthUnit {
     }
 }
 
+/// Why a number is not a [`Stamp`].
+#[derive(Debug, Clone, Copy, PartialEq, Error)]
+#[non_exhaustive]
+pub enum StampError {
+    /// NaN or an infinity.
+    #[error("time {secs} s is not a finite number; it names no instant")]
+    NotFinite {
+        /// The seconds given.
+        secs: f64,
+    },
+    /// Beyond what `i64` nanoseconds hold (about ±292 years from the clock's zero).
+    #[error("time {secs:e} s is outside the ±292 years that i64 nanoseconds hold")]
+    OutOfRange {
+        /// The seconds given.
+        secs: f64,
+    },
+}
+
 /// A point in time: signed nanoseconds on some clock (wall clock since the Unix epoch,
 /// or simulation time since the simulation started; the clock-domain check tells them
 /// apart).
@@ -281,14 +377,60 @@ impl Stamp {
         Stamp(nanos)
     }
 
-    /// A stamp from whole seconds plus nanoseconds (ROS `secs`, `nsecs`).
+    /// The earliest representable stamp (about 292 years before the clock's zero).
+    pub const MIN: Stamp = Stamp(i64::MIN);
+
+    /// The latest representable stamp (about 292 years after the clock's zero).
+    pub const MAX: Stamp = Stamp(i64::MAX);
+
+    /// A stamp from whole seconds plus nanoseconds (ROS `secs`, `nsecs`), saturating at
+    /// [`Stamp::MIN`] and [`Stamp::MAX`] (about ±292 years); see
+    /// [`Stamp::checked_from_secs_nanos`] to detect that.
     pub const fn from_secs_nanos(secs: i64, nanos: u32) -> Stamp {
-        Stamp(secs * 1_000_000_000 + nanos as i64)
+        Stamp(
+            secs.saturating_mul(1_000_000_000)
+                .saturating_add(nanos as i64),
+        )
+    }
+
+    /// [`Stamp::from_secs_nanos`], or `None` where the time does not fit in `i64`
+    /// nanoseconds.
+    pub const fn checked_from_secs_nanos(secs: i64, nanos: u32) -> Option<Stamp> {
+        match secs.checked_mul(1_000_000_000) {
+            Some(whole) => match whole.checked_add(nanos as i64) {
+                Some(ns) => Some(Stamp(ns)),
+                None => None,
+            },
+            None => None,
+        }
     }
 
     /// A stamp from floating-point seconds, rounded to the nearest nanosecond.
-    pub fn from_secs_f64(secs: f64) -> Stamp {
-        Stamp((secs * 1e9).round() as i64)
+    ///
+    /// # Errors
+    ///
+    /// [`StampError::NotFinite`] for NaN or an infinity and [`StampError::OutOfRange`]
+    /// beyond about ±292 years: no number silently becomes time zero or a clamped time.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{Stamp, frame::StampError};
+    /// assert_eq!(Stamp::from_secs_f64(1.5)?, Stamp::from_nanos(1_500_000_000));
+    /// assert!(matches!(Stamp::from_secs_f64(f64::NAN), Err(StampError::NotFinite { .. })));
+    /// assert!(matches!(Stamp::from_secs_f64(1e12), Err(StampError::OutOfRange { .. })));
+    /// # Ok::<(), StampError>(())
+    /// ```
+    pub fn from_secs_f64(secs: f64) -> Result<Stamp, StampError> {
+        if !secs.is_finite() {
+            return Err(StampError::NotFinite { secs });
+        }
+        let nanos = (secs * 1e9).round();
+        // i64::MAX as f64 rounds up to 2^63, which does not fit: compare strictly.
+        if nanos >= i64::MAX as f64 || nanos < i64::MIN as f64 {
+            return Err(StampError::OutOfRange { secs });
+        }
+        Ok(Stamp(nanos as i64))
     }
 
     /// Nanoseconds on the clock.

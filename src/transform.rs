@@ -114,6 +114,22 @@ pub enum TransformError {
         /// Frobenius norm of `R^T R - I`.
         orthonormality_error: f64,
     },
+    /// Finite inputs whose result does not fit in an f64 (a determinant, an inverse or a
+    /// product that overflows to infinity or NaN): refused rather than returned as `Ok`.
+    #[error(
+        "{operation} of {into}_from_{from} overflows f64 (got {value}); the numbers are too \
+         large to be a pose (a unit mix-up or an uninitialised value?)"
+    )]
+    Overflow {
+        /// The frame the transform maps into.
+        into: FrameId,
+        /// The frame the transform maps from.
+        from: FrameId,
+        /// What overflowed: `"determinant"`, `"inverse"`, `"composition"`, `"quaternion norm"`...
+        operation: &'static str,
+        /// The first value that is not finite.
+        value: f64,
+    },
     /// A chain with no transforms has no frames to compose.
     #[error("an empty chain has no frames")]
     EmptyChain,
@@ -379,11 +395,21 @@ impl Transform {
                 right_from: b_from_c.from,
             });
         }
+        let linear = self.linear * b_from_c.linear;
+        let translation = self.linear * b_from_c.translation_m() + self.translation_m();
+        if let Some(value) = first_non_finite(linear.iter().chain(translation.iter())) {
+            return Err(TransformError::Overflow {
+                into: self.into,
+                from: b_from_c.from,
+                operation: "composition",
+                value,
+            });
+        }
         Ok(Transform {
             into: self.into,
             from: b_from_c.from,
-            linear: self.linear * b_from_c.linear,
-            translation: self.linear * b_from_c.translation_m() + self.translation_m(),
+            linear,
+            translation,
             unit: LengthUnit::Meter,
             stamp: self.stamp.max(b_from_c.stamp),
             is_static: self.is_static && b_from_c.is_static,
@@ -395,20 +421,38 @@ impl Transform {
     /// The inverse `b_from_a` of `a_from_b` (the exact affine inverse, so a scaled or
     /// reflected linear part stays scaled or reflected). The translation keeps its unit.
     pub fn inverse(&self) -> Result<Transform, TransformError> {
+        let determinant = self.linear.determinant();
+        if !determinant.is_finite() {
+            return Err(TransformError::Overflow {
+                into: self.into,
+                from: self.from,
+                operation: "determinant",
+                value: determinant,
+            });
+        }
         let inverse_linear = self
             .linear
             .try_inverse()
-            .filter(|_| self.linear.determinant().abs() >= SINGULAR_DETERMINANT)
+            .filter(|_| determinant.abs() >= SINGULAR_DETERMINANT)
             .ok_or(TransformError::Singular {
                 into: self.into,
                 from: self.from,
-                determinant: self.linear.determinant(),
+                determinant,
             })?;
+        let translation = -(inverse_linear * self.translation);
+        if let Some(value) = first_non_finite(inverse_linear.iter().chain(translation.iter())) {
+            return Err(TransformError::Overflow {
+                into: self.into,
+                from: self.from,
+                operation: "inverse",
+                value,
+            });
+        }
         Ok(Transform {
             into: self.from,
             from: self.into,
             linear: inverse_linear,
-            translation: -(inverse_linear * self.translation),
+            translation,
             unit: self.unit,
             stamp: self.stamp,
             is_static: self.is_static,
@@ -557,6 +601,26 @@ impl fmt::Display for Transform {
             self.unit
         )
     }
+}
+
+/// The Euclidean norm without overflow or underflow on the way: the components are scaled
+/// by the largest magnitude first (a quaternion of 1e200 has norm 1e200, not infinity).
+fn scaled_norm(values: &[f64]) -> f64 {
+    let largest = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if largest == 0.0 || !largest.is_finite() {
+        return largest;
+    }
+    largest
+        * values
+            .iter()
+            .map(|v| (v / largest) * (v / largest))
+            .sum::<f64>()
+            .sqrt()
+}
+
+/// The first value that is not finite, if any.
+fn first_non_finite<'a>(values: impl IntoIterator<Item = &'a f64>) -> Option<f64> {
+    values.into_iter().copied().find(|v| !v.is_finite())
 }
 
 /// Roll, pitch, yaw of a rotation matrix, ROS convention. At pitch = +-90 degrees the roll
@@ -781,7 +845,15 @@ impl TransformBuilder {
                     return Err(non_finite("quaternion", &q));
                 }
                 let [x, y, z, w] = q;
-                let norm = (x * x + y * y + z * z + w * w).sqrt();
+                let norm = scaled_norm(&q);
+                if !norm.is_finite() {
+                    return Err(TransformError::Overflow {
+                        into,
+                        from,
+                        operation: "quaternion norm",
+                        value: norm,
+                    });
+                }
                 if norm <= 1e-12 {
                     return Err(TransformError::ZeroRotation {
                         into,
@@ -806,8 +878,16 @@ impl TransformBuilder {
                         &[axis[0], axis[1], axis[2], angle_rad],
                     ));
                 }
+                let norm = scaled_norm(&axis);
                 let axis = Vector3::from(axis);
-                let norm = axis.norm();
+                if !norm.is_finite() {
+                    return Err(TransformError::Overflow {
+                        into,
+                        from,
+                        operation: "axis norm",
+                        value: norm,
+                    });
+                }
                 if norm <= 1e-12 {
                     return Err(TransformError::ZeroRotation {
                         into,
@@ -845,6 +925,16 @@ impl TransformBuilder {
             }
         }
         let determinant = linear.determinant();
+        if !determinant.is_finite() {
+            // Finite entries whose determinant overflows (or is inf - inf = NaN): nothing
+            // could invert or check it.
+            return Err(TransformError::Overflow {
+                into,
+                from,
+                operation: "determinant",
+                value: determinant,
+            });
+        }
         if determinant.abs() < SINGULAR_DETERMINANT {
             return Err(TransformError::Singular {
                 into,

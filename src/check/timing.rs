@@ -33,6 +33,8 @@ pub fn timestamps(
     for &(hop, edge) in &dynamic {
         let name = edge.label().name();
         let age_ns = query.nanos_since(edge.stamp());
+        // Saturated at i64::MIN for a stamp far in the future: negate without overflow.
+        let ahead_ns = age_ns.saturating_neg();
         if age_ns.unsigned_abs() > tol.clock_domain_gap_ns.unsigned_abs() {
             let mut finding = Finding::new(
                 CheckKind::ClockDomain,
@@ -67,19 +69,19 @@ pub fn timestamps(
                 )
                 .at_hop(hop),
             );
-        } else if -age_ns > tol.max_future_ns {
+        } else if ahead_ns > tol.max_future_ns {
             findings.push(
                 Finding::new(
                     CheckKind::StampFuture,
                     Severity::Warn,
                     edge,
-                    secs(-age_ns),
+                    secs(ahead_ns),
                     secs(tol.max_future_ns),
                     format!(
                         "{name} is stamped {}, {:.3} s after the query time {query}: data \
                          from the future was used for an earlier event",
                         edge.stamp(),
-                        secs(-age_ns)
+                        secs(ahead_ns)
                     ),
                 )
                 .at_hop(hop),

@@ -18,7 +18,7 @@
 //! let tree = FrameTree::new();
 //! let odom_from_base = Transform::builder("odom", "base_link")
 //!     .translation_m([1.0, 0.0, 0.0])
-//!     .stamp(Stamp::from_secs_f64(1.0))
+//!     .stamp(Stamp::from_secs_f64(1.0)?)
 //!     .build()?;
 //! recorder.set_transform(&tree, &odom_from_base)?; // instead of tree.set_transform(..)
 //! let found = recorder.lookup(&tree, "odom", "base_link", LookupTime::Latest)?;

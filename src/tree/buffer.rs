@@ -49,8 +49,9 @@ pub(crate) struct EdgeBuffer {
     // Kept up to date on insert so a lookup needs no division to make the guess.
     samples_per_ns: f64,
     // The most recent gap between consecutive samples and its reciprocal: publishers at a
-    // fixed rate repeat it, and the interpolation factor then needs no division.
-    common_gap_ns: i64,
+    // fixed rate repeat it, and the interpolation factor then needs no division. Unsigned:
+    // the gap between stamps near both ends of i64 does not fit in i64.
+    common_gap_ns: u64,
     inverse_common_gap: f64,
 }
 
@@ -85,7 +86,7 @@ impl EdgeBuffer {
         let live = self.samples();
         self.samples_per_ns = match (live.first(), live.last()) {
             (Some(first), Some(last)) if last.stamp_ns > first.stamp_ns => {
-                (live.len() - 1) as f64 / (last.stamp_ns - first.stamp_ns) as f64
+                (live.len() - 1) as f64 / last.stamp_ns.abs_diff(first.stamp_ns) as f64
             }
             _ => 0.0,
         };
@@ -110,7 +111,7 @@ impl EdgeBuffer {
         match self.newest_ns() {
             None => self.samples.push(sample),
             Some(newest_ns) if stamp_ns > newest_ns => {
-                let gap_ns = stamp_ns - newest_ns;
+                let gap_ns = stamp_ns.abs_diff(newest_ns);
                 if gap_ns != self.common_gap_ns {
                     self.common_gap_ns = gap_ns;
                     self.inverse_common_gap = 1.0 / gap_ns as f64;
@@ -208,7 +209,7 @@ impl EdgeBuffer {
         // stamps[earlier] <= t < stamps[earlier + 1]: first at the guess and its
         // neighbours (jittered stamps land one off), then by binary search.
         let last = samples.len() - 1;
-        let guess = (((t_ns - oldest) as f64 * self.samples_per_ns) as usize).min(last - 1);
+        let guess = ((t_ns.abs_diff(oldest) as f64 * self.samples_per_ns) as usize).min(last - 1);
         let brackets = |i: usize| samples[i].stamp_ns <= t_ns && t_ns < samples[i + 1].stamp_ns;
         let earlier = if brackets(guess) {
             guess
@@ -223,11 +224,12 @@ impl EdgeBuffer {
         if a.stamp_ns == t_ns {
             return Ok(Bracket::Exact(earlier));
         }
-        let gap_ns = b.stamp_ns - a.stamp_ns;
+        let gap_ns = b.stamp_ns.abs_diff(a.stamp_ns);
+        let since_ns = t_ns.abs_diff(a.stamp_ns) as f64;
         let factor = if gap_ns == self.common_gap_ns {
-            (t_ns - a.stamp_ns) as f64 * self.inverse_common_gap
+            since_ns * self.inverse_common_gap
         } else {
-            (t_ns - a.stamp_ns) as f64 / gap_ns as f64
+            since_ns / gap_ns as f64
         };
         Ok(Bracket::Between(earlier, earlier + 1, factor))
     }

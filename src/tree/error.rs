@@ -236,6 +236,35 @@ pub enum TreeError {
         /// The unit given.
         given_unit: LengthUnit,
     },
+    /// A translation beyond [`crate::tree::MAX_TRANSLATION_M`] (0.1 light-year): refused
+    /// so that no lookup through stored edges can overflow to infinity.
+    #[error(
+        "sample for edge {parent} -> {child} at {stamp} has translation {translation_m:?} m, \
+         beyond the {limit_m:e} m a tree edge may hold (a unit mix-up or an uninitialised \
+         value?)"
+    )]
+    TranslationTooLarge {
+        /// Parent of the edge.
+        parent: FrameId,
+        /// Child of the edge.
+        child: FrameId,
+        /// The sample's stamp.
+        stamp: Stamp,
+        /// The translation, in metres.
+        translation_m: [f64; 3],
+        /// The largest component allowed, in metres.
+        limit_m: f64,
+    },
+    /// The tree's configuration cannot hold data ([`crate::tree::TreeConfig::validate`]).
+    #[error("tree configuration {field} = {value} is invalid: {reason}")]
+    InvalidConfig {
+        /// The field.
+        field: &'static str,
+        /// Its value, as text.
+        value: String,
+        /// Why it cannot work.
+        reason: &'static str,
+    },
     /// An edge handle from another tree, or for an edge that was since reparented.
     #[error("edge handle for {parent} -> {child} is not valid for this tree (stale or foreign)")]
     InvalidHandle {

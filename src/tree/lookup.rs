@@ -7,9 +7,10 @@ use std::time::{Duration, Instant};
 use serde::Serialize;
 
 use super::buffer::{Bracket, Miss};
+use super::names::rank_suggestions;
 use super::pose::Pose;
 use super::{FrameTree, Inner, LookupTime, NONE, Side, TreeError};
-use crate::frame::{FrameId, FrameRef, LengthUnit, Stamp};
+use crate::frame::{FrameId, FrameName, FrameRef, LengthUnit, Stamp};
 use crate::transform::{Authority, EdgeLabel, Transform};
 
 /// Which way a hop crosses its edge.
@@ -156,63 +157,60 @@ struct WalkStep {
     bracket: Bracket,
 }
 
-/// The levenshtein distance, for "did you mean" suggestions.
-fn edit_distance(a: &str, b: &str) -> usize {
-    let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut previous = row[0];
-        row[0] = i + 1;
-        for (j, &cb) in b.iter().enumerate() {
-            let substitution = previous + usize::from(ca != cb);
-            previous = row[j + 1];
-            row[j + 1] = substitution.min(row[j] + 1).min(row[j + 1] + 1);
-        }
+/// The error for a frame the tree does not hold, without suggestions: those are ranked
+/// by [`FrameTree::suggest`] after the lock is released.
+#[cold]
+fn unknown_frame(frame: FrameName<'_>) -> TreeError {
+    TreeError::UnknownFrame {
+        frame: match frame {
+            FrameName::Id(id) => id.as_str().to_owned(),
+            FrameName::Name(name) => name.to_owned(),
+        },
+        suggestions: Vec::new(),
     }
-    row[b.len()]
 }
 
 impl Inner {
     #[inline]
-    fn resolve(&self, frame: FrameId) -> Result<u32, TreeError> {
-        self.node(frame).ok_or_else(|| self.unknown_frame(frame))
-    }
-
-    #[cold]
-    fn unknown_frame(&self, frame: FrameId) -> TreeError {
-        let wanted = frame.as_str();
-        let limit = (wanted.chars().count() / 3).max(2);
-        let mut near: Vec<(usize, &str)> = self
-            .nodes
-            .iter()
-            .map(|n| n.frame.as_str())
-            .map(|name| {
-                let contains = name.contains(wanted) || wanted.contains(name);
-                (
-                    if contains {
-                        0
-                    } else {
-                        edit_distance(wanted, name)
-                    },
-                    name,
-                )
-            })
-            .filter(|&(d, _)| d <= limit)
-            .collect();
-        near.sort();
-        TreeError::UnknownFrame {
-            frame: wanted.to_owned(),
-            suggestions: near
-                .into_iter()
-                .take(3)
-                .map(|(_, n)| n.to_owned())
-                .collect(),
-        }
+    fn resolve(&self, frame: FrameName<'_>) -> Result<u32, TreeError> {
+        self.find(frame).ok_or_else(|| unknown_frame(frame))
     }
 
     fn root_of(&self, node: u32) -> FrameId {
-        let top = self.ancestors(node).last().copied().unwrap_or(node);
-        self.nodes[top as usize].frame
+        self.nodes[self.root(node) as usize].frame
+    }
+
+    /// The lowest common ancestor of two nodes, `None` when they are in different trees.
+    /// Climbs from the higher level: levels rise strictly from parent to child, so the
+    /// climb never passes the ancestor (see [`super::Node::level`]).
+    fn common_ancestor(&self, a: u32, b: u32) -> Option<u32> {
+        let (mut a, mut b) = (a, b);
+        while a != b {
+            let climber = if self.nodes[a as usize].level >= self.nodes[b as usize].level {
+                &mut a
+            } else {
+                &mut b
+            };
+            let parent = self.nodes[*climber as usize].parent();
+            if parent == NONE {
+                return None;
+            }
+            *climber = parent;
+        }
+        Some(a)
+    }
+
+    /// A lookup that failed on an edge's data between two frames that are not connected
+    /// at all reports that instead: more data on that edge could never help.
+    #[cold]
+    fn prefer_no_path(&self, target: u32, source: u32, error: TreeError) -> TreeError {
+        if matches!(error, TreeError::NoPath { .. })
+            || self.common_ancestor(target, source).is_some()
+        {
+            error
+        } else {
+            self.no_path(target, source)
+        }
     }
 
     fn no_path(&self, target: u32, source: u32) -> TreeError {
@@ -235,7 +233,7 @@ impl Inner {
         source: u32,
     ) -> Result<(Pose, Bracket, u32, bool), TreeError> {
         let Some(edge) = &self.nodes[node as usize].edge else {
-            // Two roots at the same depth: the frames are in different trees.
+            // The higher-level side reached a root: the frames are in different trees.
             return Err(self.no_path(target, source));
         };
         let sampled = match (edge.is_static, eval) {
@@ -301,22 +299,18 @@ impl Inner {
             }
         };
         let (mut s, mut t) = (source, target);
-        while nodes[s as usize].depth > nodes[t as usize].depth {
-            note(s)?;
-            s = nodes[s as usize].parent();
-        }
-        while nodes[t as usize].depth > nodes[s as usize].depth {
-            note(t)?;
-            t = nodes[t as usize].parent();
-        }
         while s != t {
-            if nodes[s as usize].parent() == NONE {
+            let climber = if nodes[s as usize].level >= nodes[t as usize].level {
+                &mut s
+            } else {
+                &mut t
+            };
+            let parent = nodes[*climber as usize].parent();
+            if parent == NONE {
                 return Err(self.no_path(target, source));
             }
-            note(s)?;
-            note(t)?;
-            s = nodes[s as usize].parent();
-            t = nodes[t as usize].parent();
+            note(*climber)?;
+            *climber = parent;
         }
         Ok(if earliest == i64::MAX {
             Eval::Newest
@@ -344,7 +338,7 @@ impl Inner {
         // Climb whichever side is deeper (the source side on ties) until the two meet.
         // The two arms are spelled out so each accumulator stays in registers.
         while s != t {
-            if nodes[s as usize].depth >= nodes[t as usize].depth {
+            if nodes[s as usize].level >= nodes[t as usize].level {
                 let (pose, bracket, parent, is_static) = self.hop_at(s, eval, target, source)?;
                 all_static &= is_static;
                 lca_from_source = Some(match lca_from_source {
@@ -384,9 +378,22 @@ impl Inner {
     }
 
     /// Resolves the time and walks. A frame against itself is the identity, stamped with
-    /// its newest sample for [`LookupTime::Latest`] (as tf2 does).
+    /// its newest sample for [`LookupTime::Latest`] (as tf2 does). Frames in different
+    /// trees give [`TreeError::NoPath`] whatever the edges' data.
     #[inline]
     fn evaluate(
+        &self,
+        target: u32,
+        source: u32,
+        at: LookupTime,
+        on_hop: impl FnMut(WalkStep),
+    ) -> Result<(Pose, Stamp, bool), TreeError> {
+        self.evaluate_connected(target, source, at, on_hop)
+            .map_err(|e| self.prefer_no_path(target, source, e))
+    }
+
+    #[inline]
+    fn evaluate_connected(
         &self,
         target: u32,
         source: u32,
@@ -470,7 +477,9 @@ impl FrameTree {
     /// `target_from_source` at `at`: maps points in `source` into `target`, as tf2's
     /// `lookupTransform(target, source, time)`. Rotations are slerped and translations
     /// interpolated linearly between the two samples around the time; static edges hold
-    /// at every time. Allocates nothing (pass [`FrameId`]s to skip the name interner).
+    /// at every time. Allocates nothing. Names given as `&str` are resolved through the
+    /// tree's own table and never interned, so looking up names from outside costs no
+    /// memory.
     #[inline]
     pub fn lookup(
         &self,
@@ -478,22 +487,46 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
-        self.lookup_ids(target.to_frame_id()?, source.to_frame_id()?, at.into())
+        // Every argument is converted before the lock is taken: a conversion that touches
+        // the tree must not deadlock.
+        let at = at.into();
+        let (target, source) = (target.frame_name()?, source.frame_name()?);
+        self.lookup_names(target, source, at)
+            .map_err(|e| self.suggest(e))
     }
 
     // The generic wrapper only converts its arguments: the walk is compiled here, in this
     // crate (instantiated in each caller's crate it was measurably slower).
-    fn lookup_ids(
+    fn lookup_names(
         &self,
-        target: FrameId,
-        source: FrameId,
+        target: FrameName<'_>,
+        source: FrameName<'_>,
         at: LookupTime,
     ) -> Result<Transform, TreeError> {
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
         let (pose, stamp, is_static) = inner.evaluate(t, s, at, |_| {})?;
+        let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
         drop(inner);
         Ok(result_transform(target, source, stamp, &pose, is_static))
+    }
+
+    /// An unknown-frame error with its "did you mean" suggestions, ranked without the
+    /// lock (only a bounded set of names is copied under it).
+    #[cold]
+    pub(crate) fn suggest(&self, error: TreeError) -> TreeError {
+        match error {
+            TreeError::UnknownFrame { frame, suggestions } if suggestions.is_empty() => {
+                let candidates = self.read().names.candidates(&frame);
+                let suggestions = rank_suggestions(&frame, &candidates);
+                TreeError::UnknownFrame { frame, suggestions }
+            }
+            TreeError::Timeout { waited_ns, last } => TreeError::Timeout {
+                waited_ns,
+                last: Box::new(self.suggest(*last)),
+            },
+            other => other,
+        }
     }
 
     /// [`FrameTree::lookup`] as a bare pose (rotation and translation in metres) with the
@@ -504,10 +537,17 @@ impl FrameTree {
         source: FrameId,
         at: LookupTime,
     ) -> Result<(Pose, Stamp), TreeError> {
-        let inner = self.read();
-        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
-        let (pose, stamp, _) = inner.evaluate(t, s, at, |_| {})?;
-        Ok((pose, stamp))
+        let found = {
+            let inner = self.read();
+            inner
+                .resolve(FrameName::Id(target))
+                .and_then(|t| Ok((t, inner.resolve(FrameName::Id(source))?)))
+                .and_then(|(t, s)| inner.evaluate(t, s, at, |_| {}))
+        };
+        match found {
+            Ok((pose, stamp, _)) => Ok((pose, stamp)),
+            Err(e) => Err(self.suggest(e)),
+        }
     }
 
     /// The same answer as [`FrameTree::lookup`], with every hop: the edge, its unit and
@@ -518,21 +558,32 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<LookupTrace, TreeError> {
-        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
+        let at = at.into();
+        let (target, source) = (target.frame_name()?, source.frame_name()?);
+        self.lookup_traced_names(target, source, at)
+            .map_err(|e| self.suggest(e))
+    }
+
+    fn lookup_traced_names(
+        &self,
+        target: FrameName<'_>,
+        source: FrameName<'_>,
+        at: LookupTime,
+    ) -> Result<LookupTrace, TreeError> {
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
         let mut up = Vec::new();
         let mut down = Vec::new();
-        let (pose, stamp, is_static) =
-            inner.evaluate(t, s, at.into(), |step| match step.direction {
-                HopDirection::Up => up.push(step),
-                HopDirection::Down => down.push(step),
-            })?;
+        let (pose, stamp, is_static) = inner.evaluate(t, s, at, |step| match step.direction {
+            HopDirection::Up => up.push(step),
+            HopDirection::Down => down.push(step),
+        })?;
         let hops = up
             .iter()
             .chain(down.iter().rev())
             .filter_map(|step| inner.hop(step, stamp))
             .collect();
+        let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
         Ok(LookupTrace {
             transform: result_transform(target, source, stamp, &pose, is_static),
             stamp,
@@ -552,21 +603,35 @@ impl FrameTree {
         source_time: impl Into<LookupTime>,
         fixed: impl FrameRef,
     ) -> Result<Transform, TreeError> {
+        let (target_time, source_time) = (target_time.into(), source_time.into());
         let (target, source, fixed) = (
-            target.to_frame_id()?,
-            source.to_frame_id()?,
-            fixed.to_frame_id()?,
+            target.frame_name()?,
+            source.frame_name()?,
+            fixed.frame_name()?,
         );
+        self.lookup_at_times_names(target, target_time, source, source_time, fixed)
+            .map_err(|e| self.suggest(e))
+    }
+
+    fn lookup_at_times_names(
+        &self,
+        target: FrameName<'_>,
+        target_time: LookupTime,
+        source: FrameName<'_>,
+        source_time: LookupTime,
+        fixed: FrameName<'_>,
+    ) -> Result<Transform, TreeError> {
         let inner = self.read();
         let (t, s, f) = (
             inner.resolve(target)?,
             inner.resolve(source)?,
             inner.resolve(fixed)?,
         );
-        let (fixed_from_source, _, source_static) =
-            inner.evaluate(f, s, source_time.into(), |_| {})?;
+        let (fixed_from_source, _, source_static) = inner.evaluate(f, s, source_time, |_| {})?;
         let (target_from_fixed, stamp, target_static) =
-            inner.evaluate(t, f, target_time.into(), |_| {})?;
+            inner.evaluate(t, f, target_time, |_| {})?;
+        let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
+        drop(inner);
         Ok(result_transform(
             target,
             source,
@@ -583,19 +648,22 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> bool {
-        let (Ok(target), Ok(source)) = (target.to_frame_id(), source.to_frame_id()) else {
+        let at = at.into();
+        let (Ok(target), Ok(source)) = (target.frame_name(), source.frame_name()) else {
             return false;
         };
         let inner = self.read();
         let (Ok(t), Ok(s)) = (inner.resolve(target), inner.resolve(source)) else {
             return false;
         };
-        inner.evaluate(t, s, at.into(), |_| {}).is_ok()
+        inner.evaluate(t, s, at, |_| {}).is_ok()
     }
 
     /// [`FrameTree::lookup`], waiting up to `timeout` for data another thread is about to
     /// insert (as tf2_ros's `lookupTransform` with a timeout). Errors that more data cannot
-    /// fix (extrapolation into the past, say) return at once.
+    /// fix (extrapolation into the past, say) return at once. Each retry is an ordinary
+    /// lookup (suggestions are ranked once, at the end), so a waiter costs a publisher
+    /// little.
     pub fn lookup_wait(
         &self,
         target: impl FrameRef,
@@ -603,12 +671,13 @@ impl FrameTree {
         at: impl Into<LookupTime>,
         timeout: Duration,
     ) -> Result<Transform, TreeError> {
-        let (target, source, at) = (target.to_frame_id()?, source.to_frame_id()?, at.into());
+        let at = at.into();
+        let (target, source) = (target.frame_name()?, source.frame_name()?);
         let started = Instant::now();
         self.waiters.fetch_add(1, Ordering::SeqCst);
         let result = loop {
             let seen = *self.generation.lock().unwrap_or_else(|e| e.into_inner());
-            let error = match self.lookup(target, source, at) {
+            let error = match self.lookup_names(target, source, at) {
                 Ok(found) => break Ok(found),
                 Err(e) => e,
             };
@@ -631,7 +700,7 @@ impl FrameTree {
             }
         };
         self.waiters.fetch_sub(1, Ordering::SeqCst);
-        result
+        result.map_err(|e| self.suggest(e))
     }
 
     /// tf2's latest common time between two frames (see [`LookupTime::Latest`]); zero
@@ -641,14 +710,21 @@ impl FrameTree {
         target: impl FrameRef,
         source: impl FrameRef,
     ) -> Result<Stamp, TreeError> {
-        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
-        let inner = self.read();
-        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
-        if t == s {
-            let (_, stamp, _) = inner.evaluate(t, s, LookupTime::Latest, |_| {})?;
-            return Ok(stamp);
-        }
-        Ok(inner.common_time(t, s)?.stamp())
+        let (target, source) = (target.frame_name()?, source.frame_name()?);
+        let found = {
+            let inner = self.read();
+            inner
+                .resolve(target)
+                .and_then(|t| Ok((t, inner.resolve(source)?)))
+                .and_then(|(t, s)| {
+                    if t == s {
+                        let (_, stamp, _) = inner.evaluate(t, s, LookupTime::Latest, |_| {})?;
+                        return Ok(stamp);
+                    }
+                    Ok(inner.common_time(t, s)?.stamp())
+                })
+        };
+        found.map_err(|e| self.suggest(e))
     }
 
     /// The frames a lookup passes through, from `source` to `target`.
@@ -657,23 +733,15 @@ impl FrameTree {
         target: impl FrameRef,
         source: impl FrameRef,
     ) -> Result<Vec<FrameId>, TreeError> {
-        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
-        let inner = self.read();
-        let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
-        let up = inner.ancestors(s);
-        let down = inner.ancestors(t);
-        let Some(lca_in_up) = up.iter().position(|n| down.contains(n)) else {
-            return Err(inner.no_path(t, s));
+        let (target, source) = (target.frame_name()?, source.frame_name()?);
+        let found = {
+            let inner = self.read();
+            inner
+                .resolve(target)
+                .and_then(|t| Ok((t, inner.resolve(source)?)))
+                .and_then(|(t, s)| inner.chain_between(t, s))
         };
-        let lca = up[lca_in_up];
-        let Some(lca_in_down) = down.iter().position(|&n| n == lca) else {
-            return Err(inner.no_path(t, s));
-        };
-        Ok(up[..=lca_in_up]
-            .iter()
-            .chain(down[..lca_in_down].iter().rev())
-            .map(|&n| inner.nodes[n as usize].frame)
-            .collect())
+        found.map_err(|e| self.suggest(e))
     }
 
     /// Every frame the tree knows, parents that never had an edge of their own included.
@@ -683,25 +751,45 @@ impl FrameTree {
 
     /// The parent of `frame`, `None` for a root.
     pub fn parent_of(&self, frame: impl FrameRef) -> Result<Option<FrameId>, TreeError> {
-        let frame = frame.to_frame_id()?;
-        let inner = self.read();
-        let n = inner.resolve(frame)?;
-        Ok(inner.nodes[n as usize]
-            .edge
-            .as_ref()
-            .map(|e| inner.nodes[e.parent as usize].frame))
+        let frame = frame.frame_name()?;
+        let found = {
+            let inner = self.read();
+            inner.resolve(frame).map(|n| {
+                inner.nodes[n as usize]
+                    .edge
+                    .as_ref()
+                    .map(|e| inner.nodes[e.parent as usize].frame)
+            })
+        };
+        found.map_err(|e| self.suggest(e))
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn edit_distance_counts_edits() {
-        assert_eq!(edit_distance("base_link", "base_link"), 0);
-        assert_eq!(edit_distance("base_lnk", "base_link"), 1);
-        assert_eq!(edit_distance("", "abc"), 3);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
+impl Inner {
+    /// The frames from `source` up to the common ancestor and down to `target`, in one
+    /// climb (no search of one ancestor list in the other).
+    fn chain_between(&self, target: u32, source: u32) -> Result<Vec<FrameId>, TreeError> {
+        let mut up = Vec::new();
+        let mut down = Vec::new();
+        let (mut s, mut t) = (source, target);
+        while s != t {
+            let (climber, side) = if self.nodes[s as usize].level >= self.nodes[t as usize].level {
+                (&mut s, &mut up)
+            } else {
+                (&mut t, &mut down)
+            };
+            let parent = self.nodes[*climber as usize].parent();
+            if parent == NONE {
+                return Err(self.no_path(target, source));
+            }
+            side.push(*climber);
+            *climber = parent;
+        }
+        up.push(s);
+        Ok(up
+            .iter()
+            .chain(down.iter().rev())
+            .map(|&n| self.nodes[n as usize].frame)
+            .collect())
     }
 }

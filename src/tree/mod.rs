@@ -16,15 +16,15 @@
 //!     tree.set_transform(
 //!         &Transform::builder("odom", "base_link")
 //!             .translation_m([x, 0.0, 0.0])
-//!             .stamp(Stamp::from_secs_f64(t_s))
+//!             .stamp(Stamp::from_secs_f64(t_s)?)
 //!             .authority("wheel_odometry")
 //!             .build()?,
 //!     )?;
 //! }
-//! let odom_from_camera = tree.lookup("odom", "camera_link", Stamp::from_secs_f64(1.5))?;
+//! let odom_from_camera = tree.lookup("odom", "camera_link", Stamp::from_secs_f64(1.5)?)?;
 //! let p = odom_from_camera.apply_point([0.0; 3]);
 //! assert!((p[0] - 0.62).abs() < 1e-12 && (p[2] - 0.3).abs() < 1e-12);
-//! assert_eq!(tree.latest_common_time("odom", "camera_link")?, Stamp::from_secs_f64(2.0));
+//! assert_eq!(tree.latest_common_time("odom", "camera_link")?, Stamp::from_secs_f64(2.0)?);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
@@ -34,6 +34,7 @@
 mod buffer;
 mod error;
 mod lookup;
+mod names;
 pub mod pose;
 mod summary;
 
@@ -43,19 +44,25 @@ use std::sync::{Condvar, Mutex, OnceLock, RwLock, RwLockReadGuard, RwLockWriteGu
 use serde::Serialize;
 
 use crate::check::{self, Tolerances};
-use crate::frame::{FrameId, FrameRef, LengthUnit, Stamp};
+use crate::frame::{FrameId, FrameName, FrameRef, LengthUnit, Stamp};
 use crate::transform::{Authority, Transform};
 use buffer::{EdgeBuffer, Refusal};
+use names::NameTable;
 
 pub use error::{Side, TreeError};
 pub use lookup::{Hop, HopDirection, HopSamples, LookupTrace};
 pub use pose::Pose;
-pub use summary::EdgeSummary;
+pub use summary::{EdgeSummary, TEXT_TREE_DRAWN_LEVELS};
 
 const NONE: u32 = u32::MAX;
 
 /// tf2's `QUATERNION_NORMALIZATION_TOLERANCE`, on the squared norm.
 const QUATERNION_SQUARED_NORM_TOLERANCE: f64 = 0.01;
+
+/// The largest translation component an edge may hold, in metres (0.1 light-year). With
+/// unit quaternions, a chain of even 2^32 such edges stays below 1e25 m, so no lookup,
+/// composition or interpolation of stored samples can overflow to infinity.
+pub const MAX_TRANSLATION_M: f64 = 1e15;
 
 /// How much history the tree keeps.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -73,6 +80,41 @@ impl Default for TreeConfig {
             cache_window_ns: 10_000_000_000,
             max_samples_per_edge: None,
         }
+    }
+}
+
+impl TreeConfig {
+    /// Whether a tree with this configuration can hold data: a negative window or a cap
+    /// of zero samples would accept every insert and store nothing.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::InvalidConfig`] naming the field and the value.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{TreeConfig, TreeError};
+    /// assert!(TreeConfig::default().validate().is_ok());
+    /// let never_stores = TreeConfig { max_samples_per_edge: Some(0), ..TreeConfig::default() };
+    /// assert!(matches!(never_stores.validate(), Err(TreeError::InvalidConfig { .. })));
+    /// ```
+    pub fn validate(&self) -> Result<(), TreeError> {
+        if self.cache_window_ns < 0 {
+            return Err(TreeError::InvalidConfig {
+                field: "cache_window_ns",
+                value: self.cache_window_ns.to_string(),
+                reason: "a negative window is older than the newest sample itself",
+            });
+        }
+        if self.max_samples_per_edge == Some(0) {
+            return Err(TreeError::InvalidConfig {
+                field: "max_samples_per_edge",
+                value: "Some(0)".to_owned(),
+                reason: "an edge capped at zero samples can hold no data",
+            });
+        }
+        Ok(())
     }
 }
 
@@ -167,7 +209,8 @@ impl Edge {
             self.buffer.oldest_ns(),
             self.buffer.newest_ns(),
         ) {
-            (false, Some(oldest), Some(newest)) => (newest - oldest) as f64 * 1e-9,
+            // abs_diff: the span of stamps near both ends of i64 does not fit in i64.
+            (false, Some(oldest), Some(newest)) => newest.abs_diff(oldest) as f64 * 1e-9,
             _ => 0.0,
         }
     }
@@ -182,8 +225,16 @@ impl Edge {
 #[derive(Debug)]
 pub(crate) struct Node {
     pub(crate) frame: FrameId,
-    pub(crate) depth: u32,
+    /// The interned text of `frame`, kept here so no tree operation takes the interner's
+    /// lock.
+    pub(crate) name: &'static str,
+    /// Strictly greater than the parent's level (not the depth: a level only has to keep
+    /// that order). Lookups climb from the higher level; keeping only the order lets a
+    /// new parent above a whole subtree take `level - 1` instead of renumbering it.
+    pub(crate) level: i64,
     pub(crate) children: Vec<u32>,
+    /// Where this node sits in its parent's `children`, for an O(1) detach.
+    pub(crate) slot: u32,
     pub(crate) edge: Option<Edge>,
 }
 
@@ -197,72 +248,105 @@ impl Node {
 #[derive(Debug, Default)]
 pub(crate) struct Inner {
     pub(crate) nodes: Vec<Node>,
-    // Indexed by `FrameId::index()`; NONE where this tree does not know the frame.
-    node_of: Vec<u32>,
+    pub(crate) names: NameTable,
 }
 
 impl Inner {
+    /// The node holding `frame`, if the tree knows it.
     #[inline]
-    pub(crate) fn node(&self, frame: FrameId) -> Option<u32> {
-        self.node_of
-            .get(frame.index())
-            .copied()
-            .filter(|&n| n != NONE)
+    pub(crate) fn find(&self, frame: FrameName<'_>) -> Option<u32> {
+        self.names.get(frame)
     }
 
-    fn node_or_insert(&mut self, frame: FrameId) -> u32 {
-        if let Some(n) = self.node(frame) {
-            return n;
-        }
+    fn add_node(&mut self, frame: FrameId, level: i64) -> u32 {
         let n = self.nodes.len() as u32;
+        let name = frame.as_str();
         self.nodes.push(Node {
             frame,
-            depth: 0,
+            name,
+            level,
             children: Vec::new(),
+            slot: 0,
             edge: None,
         });
-        if self.node_of.len() <= frame.index() {
-            self.node_of.resize(frame.index() + 1, NONE);
-        }
-        self.node_of[frame.index()] = n;
+        self.names.insert(frame, name, n);
         n
     }
 
-    /// The frames from `node` up to its root, `node` first.
-    pub(crate) fn ancestors(&self, mut node: u32) -> Vec<u32> {
-        let mut path = vec![node];
+    /// The root above `node` (itself for a root), without allocating.
+    pub(crate) fn root(&self, mut node: u32) -> u32 {
         while let Some(edge) = &self.nodes[node as usize].edge {
             node = edge.parent;
-            path.push(node);
         }
-        path
+        node
     }
 
-    fn set_depths_below(&mut self, node: u32) {
-        let mut stack = vec![node];
-        while let Some(n) = stack.pop() {
-            let depth = self.nodes[n as usize].depth;
-            for i in 0..self.nodes[n as usize].children.len() {
-                let child = self.nodes[n as usize].children[i];
-                self.nodes[child as usize].depth = depth + 1;
-                stack.push(child);
+    /// Hangs `child` (whose edge already names `parent`) under `parent`, raising the
+    /// child's subtree only when its levels would not stay above the parent's.
+    fn attach(&mut self, parent: u32, child: u32) {
+        let siblings = &mut self.nodes[parent as usize].children;
+        let slot = siblings.len() as u32;
+        siblings.push(child);
+        self.nodes[child as usize].slot = slot;
+        let parent_level = self.nodes[parent as usize].level;
+        if self.nodes[child as usize].level <= parent_level {
+            match parent_level.checked_add(1) {
+                Some(level) => self.set_levels_below(child, level),
+                None => self.renumber_levels(),
             }
         }
     }
 
-    fn attach(&mut self, parent: u32, child: u32) {
-        self.nodes[parent as usize].children.push(child);
-        self.nodes[child as usize].depth = self.nodes[parent as usize].depth + 1;
-        self.set_depths_below(child);
+    /// Gives `node` the level `level` and each node below it one more than its parent,
+    /// with an explicit stack (a subtree can be 100,000 deep).
+    fn set_levels_below(&mut self, node: u32, level: i64) {
+        let mut stack = vec![(node, level)];
+        while let Some((n, level)) = stack.pop() {
+            self.nodes[n as usize].level = level;
+            let Some(below) = level.checked_add(1) else {
+                self.renumber_levels();
+                return;
+            };
+            stack.extend(self.nodes[n as usize].children.iter().map(|&c| (c, below)));
+        }
     }
 
+    /// Levels equal to depths everywhere: the fallback if levels ever drift to the edge of
+    /// `i64` (each operation moves them by at most the tree's size, so in practice never).
+    fn renumber_levels(&mut self) {
+        let roots: Vec<u32> = (0..self.nodes.len() as u32)
+            .filter(|&n| self.nodes[n as usize].edge.is_none())
+            .collect();
+        let mut stack: Vec<(u32, i64)> = roots.into_iter().map(|r| (r, 0)).collect();
+        while let Some((n, level)) = stack.pop() {
+            self.nodes[n as usize].level = level;
+            stack.extend(
+                self.nodes[n as usize]
+                    .children
+                    .iter()
+                    .map(|&c| (c, level + 1)),
+            );
+        }
+    }
+
+    /// Takes `child` out of its parent's children in O(1) (the order of children carries
+    /// no meaning: outputs sort by name). The child's levels stay valid.
     fn detach(&mut self, child: u32) {
         let parent = self.nodes[child as usize].parent();
-        if parent != NONE {
-            self.nodes[parent as usize].children.retain(|&c| c != child);
+        if parent == NONE {
+            return;
         }
-        self.nodes[child as usize].depth = 0;
-        self.set_depths_below(child);
+        let slot = self.nodes[child as usize].slot as usize;
+        let siblings = &mut self.nodes[parent as usize].children;
+        if siblings.get(slot) != Some(&child) {
+            // Not reachable while `slot` is maintained; fall back to a search.
+            siblings.retain(|&c| c != child);
+            return;
+        }
+        siblings.swap_remove(slot);
+        if let Some(&moved) = siblings.get(slot) {
+            self.nodes[moved as usize].slot = slot as u32;
+        }
     }
 }
 
@@ -290,6 +374,8 @@ impl Inner {
 pub struct FrameTree {
     id: u64,
     config: TreeConfig,
+    // Why `config` cannot hold data, if it cannot: every insert returns it.
+    config_error: Option<TreeError>,
     inner: RwLock<Inner>,
     waiters: AtomicUsize,
     generation: Mutex<u64>,
@@ -336,6 +422,7 @@ fn validated_pose(
     }
     let [x, y, z, w] = rotation_xyzw;
     let squared_norm = x * x + y * y + z * z + w * w;
+    // A squared norm that overflowed is infinite, and refused here too.
     if (squared_norm - 1.0).abs() > QUATERNION_SQUARED_NORM_TOLERANCE {
         return Err(TreeError::DenormalizedQuaternion {
             parent,
@@ -355,6 +442,15 @@ fn validated_pose(
         LengthUnit::Meter => translation,
         other => translation.map(|v| other.to_meters(v)),
     };
+    if translation_m.iter().any(|v| v.abs() > MAX_TRANSLATION_M) {
+        return Err(TreeError::TranslationTooLarge {
+            parent,
+            child,
+            stamp,
+            translation_m,
+            limit_m: MAX_TRANSLATION_M,
+        });
+    }
     Ok(Pose {
         rotation_xyzw,
         translation_m,
@@ -367,16 +463,43 @@ impl FrameTree {
         FrameTree::with_config(TreeConfig::default())
     }
 
-    /// An empty tree with the given window and cap.
+    /// An empty tree with the given window and cap. A configuration that
+    /// [`TreeConfig::validate`] refuses gives a tree that refuses every insert with that
+    /// error (never one that says `Ok` and stores nothing); [`FrameTree::try_with_config`]
+    /// reports it at once.
     pub fn with_config(config: TreeConfig) -> FrameTree {
         FrameTree {
             id: next_tree_id(),
+            config_error: config.validate().err(),
             config,
             inner: RwLock::new(Inner::default()),
             waiters: AtomicUsize::new(0),
             generation: Mutex::new(0),
             changed: Condvar::new(),
         }
+    }
+
+    /// An empty tree with the given window and cap, if they can hold data.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::InvalidConfig`] for a negative window or a cap of zero samples.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeConfig};
+    /// let tree = FrameTree::try_with_config(TreeConfig {
+    ///     cache_window_ns: 1_000_000_000,
+    ///     max_samples_per_edge: Some(100),
+    /// })?;
+    /// assert_eq!(tree.config().max_samples_per_edge, Some(100));
+    /// assert!(FrameTree::try_with_config(TreeConfig { cache_window_ns: -1, ..TreeConfig::default() }).is_err());
+    /// # Ok::<(), frame_audit::tree::TreeError>(())
+    /// ```
+    pub fn try_with_config(config: TreeConfig) -> Result<FrameTree, TreeError> {
+        config.validate()?;
+        Ok(FrameTree::with_config(config))
     }
 
     /// The window and cap.
@@ -402,6 +525,13 @@ impl FrameTree {
         }
     }
 
+    fn refuse_if_misconfigured(&self) -> Result<(), TreeError> {
+        match &self.config_error {
+            Some(error) => Err(error.clone()),
+            None => Ok(()),
+        }
+    }
+
     /// Inserts a dynamic sample of the edge `parent_from_child` (the transform's into- and
     /// from-frames). The edge takes the transform's unit and authority.
     pub fn set_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
@@ -414,7 +544,25 @@ impl FrameTree {
     }
 
     fn set_from_transform(&self, t: &Transform, is_static: bool) -> Result<(), TreeError> {
+        self.refuse_if_misconfigured()?;
+        let (parent, child) = (t.into_frame(), t.from_frame());
         let sample = rigid_sample(t)?;
+        // Everything about the numbers is checked before the tree is touched, so a refused
+        // sample leaves no trace but the edge's refusal count.
+        let pose = match validated_pose(
+            parent,
+            child,
+            sample.stamp,
+            sample.rotation_xyzw,
+            sample.translation,
+            t.unit(),
+        ) {
+            Ok(pose) => pose,
+            Err(error) => {
+                self.count_refusal(parent, child);
+                return Err(error);
+            }
+        };
         let declared = Declared {
             unit: t.unit(),
             is_static,
@@ -423,11 +571,29 @@ impl FrameTree {
         let result = {
             // One lock for both finding the edge and inserting into it.
             let mut inner = self.write();
-            self.resolve_edge_locked(&mut inner, t.into_frame(), t.from_frame(), &declared)
-                .and_then(|handle| self.insert_locked(&mut inner, &handle, &sample, t.authority()))
+            self.resolve_edge_locked(&mut inner, parent, child, &declared)
+                .and_then(|handle| {
+                    self.store_locked(&mut inner, &handle, sample.stamp, pose, t.authority())
+                })
         };
         self.notify_waiters();
         result
+    }
+
+    /// Counts a refused sample on the edge `parent -> child`, if it exists.
+    fn count_refusal(&self, parent: FrameId, child: FrameId) {
+        let mut inner = self.write();
+        let (Some(p), Some(c)) = (
+            inner.find(FrameName::Id(parent)),
+            inner.find(FrameName::Id(child)),
+        ) else {
+            return;
+        };
+        if let Some(edge) = inner.nodes[c as usize].edge.as_mut()
+            && edge.parent == p
+        {
+            edge.refused += 1;
+        }
     }
 
     /// Resolves (creating if needed) the edge `parent -> child` and returns a handle that
@@ -439,6 +605,7 @@ impl FrameTree {
         child: impl FrameRef,
         spec: EdgeSpec,
     ) -> Result<EdgeHandle, TreeError> {
+        self.refuse_if_misconfigured()?;
         let (parent, child) = (parent.to_frame_id()?, child.to_frame_id()?);
         let declared = Declared {
             unit: spec.unit,
@@ -450,7 +617,8 @@ impl FrameTree {
     }
 
     /// Finds the edge `parent -> child` as declared, or creates it; refuses a self-parent,
-    /// a cycle, a second parent and a conflicting declaration.
+    /// a cycle, a second parent and a conflicting declaration. A refusal creates nothing:
+    /// nodes are added only once the edge is sure to be.
     fn resolve_edge_locked(
         &self,
         inner: &mut Inner,
@@ -461,10 +629,12 @@ impl FrameTree {
         if parent == child {
             return Err(TreeError::SelfParent { frame: parent });
         }
-        let p = inner.node_or_insert(parent);
-        let c = inner.node_or_insert(child);
-        if let Some(edge) = &inner.nodes[c as usize].edge {
-            if edge.parent != p {
+        let p = inner.find(FrameName::Id(parent));
+        let c = inner.find(FrameName::Id(child));
+        if let Some(c) = c
+            && let Some(edge) = &inner.nodes[c as usize].edge
+        {
+            if Some(edge.parent) != p {
                 return Err(TreeError::Reparent {
                     child,
                     current_parent: inner.nodes[edge.parent as usize].frame,
@@ -474,7 +644,23 @@ impl FrameTree {
             check_declared(parent, child, edge, declared)?;
             return Ok(self.handle(c, edge, parent, child));
         }
-        refuse_cycle(inner, p, c, parent, child)?;
+        let (p, c) = match (p, c) {
+            (Some(p), Some(c)) => {
+                refuse_cycle(inner, p, c, parent, child)?;
+                (p, c)
+            }
+            // A new parent goes just above the child's subtree, a new child just below the
+            // parent: neither moves any existing level.
+            (None, Some(c)) => {
+                let level = inner.nodes[c as usize].level.saturating_sub(1);
+                (inner.add_node(parent, level), c)
+            }
+            (Some(p), None) => {
+                let level = inner.nodes[p as usize].level.saturating_add(1);
+                (p, inner.add_node(child, level))
+            }
+            (None, None) => (inner.add_node(parent, 0), inner.add_node(child, 1)),
+        };
         let edge = Edge {
             parent: p,
             unit: declared.unit,
@@ -530,13 +716,12 @@ impl FrameTree {
         report
     }
 
-    fn insert_locked(
+    /// The edge a handle names, if the handle is still valid for this tree.
+    fn handle_edge<'a>(
         &self,
-        inner: &mut Inner,
+        inner: &'a mut Inner,
         handle: &EdgeHandle,
-        sample: &EdgeSample,
-        authority: Option<&Authority>,
-    ) -> Result<(), TreeError> {
+    ) -> Result<&'a mut Edge, TreeError> {
         let invalid = || TreeError::InvalidHandle {
             parent: handle.parent,
             child: handle.child,
@@ -544,12 +729,23 @@ impl FrameTree {
         if handle.tree_id != self.id {
             return Err(invalid());
         }
-        let edge = inner
+        inner
             .nodes
             .get_mut(handle.node as usize)
             .and_then(|n| n.edge.as_mut())
             .filter(|e| e.parent == handle.parent_node && e.epoch == handle.epoch)
-            .ok_or_else(invalid)?;
+            .ok_or_else(invalid)
+    }
+
+    fn insert_locked(
+        &self,
+        inner: &mut Inner,
+        handle: &EdgeHandle,
+        sample: &EdgeSample,
+        authority: Option<&Authority>,
+    ) -> Result<(), TreeError> {
+        self.refuse_if_misconfigured()?;
+        let edge = self.handle_edge(inner, handle)?;
         let pose = match validated_pose(
             handle.parent,
             handle.child,
@@ -564,7 +760,20 @@ impl FrameTree {
                 return Err(e);
             }
         };
-        let stamp_ns = sample.stamp.nanos();
+        self.store_locked(inner, handle, sample.stamp, pose, authority)
+    }
+
+    /// Stores a validated pose on the handle's edge.
+    fn store_locked(
+        &self,
+        inner: &mut Inner,
+        handle: &EdgeHandle,
+        stamp: Stamp,
+        pose: Pose,
+        authority: Option<&Authority>,
+    ) -> Result<(), TreeError> {
+        let edge = self.handle_edge(inner, handle)?;
+        let stamp_ns = stamp.nanos();
         let stored = if edge.is_static {
             edge.buffer.set_only(stamp_ns, pose);
             Ok(())
@@ -582,10 +791,7 @@ impl FrameTree {
                 {
                     edge.authority = Some(authority.clone());
                 }
-                edge.first_stamp = Some(
-                    edge.first_stamp
-                        .map_or(sample.stamp, |f| f.min(sample.stamp)),
-                );
+                edge.first_stamp = Some(edge.first_stamp.map_or(stamp, |f| f.min(stamp)));
                 Ok(())
             }
             Err(refusal) => {
@@ -594,14 +800,14 @@ impl FrameTree {
                     Refusal::Repeated { kept } => TreeError::RepeatedStamp {
                         parent: handle.parent,
                         child: handle.child,
-                        stamp: sample.stamp,
+                        stamp,
                         kept: Box::new(kept),
                         refused: Box::new(pose),
                     },
                     Refusal::OutsideWindow { newest_ns } => TreeError::OutsideWindow {
                         parent: handle.parent,
                         child: handle.child,
-                        stamp: sample.stamp,
+                        stamp,
                         newest: Stamp::from_nanos(newest_ns),
                         window_ns: self.config.cache_window_ns,
                     },
@@ -611,39 +817,64 @@ impl FrameTree {
     }
 
     /// Moves `child` under the transform's into-frame on purpose: its old edge and samples
-    /// are dropped, and the new edge starts with this sample. Refuses a cycle.
+    /// are dropped, and the new edge starts with this sample. Refuses a cycle; a refusal
+    /// changes nothing.
     pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
         let t = new_parent_from_child;
         let (parent, child) = (t.into_frame(), t.from_frame());
         if parent == child {
             return Err(TreeError::SelfParent { frame: parent });
         }
+        self.refuse_if_misconfigured()?;
         // Refuse a bad sample before changing the tree.
         let sample = rigid_sample(t)?;
+        let pose = validated_pose(
+            parent,
+            child,
+            sample.stamp,
+            sample.rotation_xyzw,
+            sample.translation,
+            t.unit(),
+        )?;
         let result = {
             let mut inner = self.write();
-            let p = inner.node_or_insert(parent);
-            let c = inner.node_or_insert(child);
-            refuse_cycle(&inner, p, c, parent, child)?;
+            let inner = &mut *inner;
+            let p = inner.find(FrameName::Id(parent));
+            let c = inner.find(FrameName::Id(child));
+            if let (Some(p), Some(c)) = (p, c) {
+                refuse_cycle(inner, p, c, parent, child)?;
+            }
+            let (p, c) = match (p, c) {
+                (Some(p), Some(c)) => (p, c),
+                (None, Some(c)) => {
+                    let level = inner.nodes[c as usize].level.saturating_sub(1);
+                    (inner.add_node(parent, level), c)
+                }
+                (Some(p), None) => {
+                    let level = inner.nodes[p as usize].level.saturating_add(1);
+                    (p, inner.add_node(child, level))
+                }
+                (None, None) => (inner.add_node(parent, 0), inner.add_node(child, 1)),
+            };
             let old_epoch = inner.nodes[c as usize].edge.as_ref().map(|e| e.epoch);
             if old_epoch.is_some() {
                 inner.detach(c);
             }
-            let edge = Edge {
+            let mut buffer = EdgeBuffer::default();
+            buffer.set_only(sample.stamp.nanos(), pose);
+            inner.nodes[c as usize].edge = Some(Edge {
                 parent: p,
                 unit: t.unit(),
                 is_static: t.is_static(),
                 authority: t.authority().cloned(),
-                buffer: EdgeBuffer::default(),
-                first_stamp: None,
-                inserted: 0,
+                buffer,
+                first_stamp: Some(sample.stamp),
+                inserted: 1,
                 refused: 0,
                 epoch: old_epoch.map_or(0, |e| e.wrapping_add(1)),
-            };
-            let handle = self.handle(c, &edge, parent, child);
-            inner.nodes[c as usize].edge = Some(edge);
+            });
             inner.attach(p, c);
-            self.insert_locked(&mut inner, &handle, &sample, t.authority())
+            Ok(())
         };
         self.notify_waiters();
         result
@@ -720,7 +951,9 @@ fn check_declared(
     Ok(())
 }
 
-/// Refuses `parent -> child` when `child` is `parent` or one of its ancestors.
+/// Refuses `parent -> child` when `child` is `parent` or one of its ancestors. Levels
+/// rise strictly from parent to child, so the climb from `parent` stops at the child's
+/// level: a leaf child, the common case, costs nothing.
 fn refuse_cycle(
     inner: &Inner,
     p: u32,
@@ -728,18 +961,30 @@ fn refuse_cycle(
     parent: FrameId,
     child: FrameId,
 ) -> Result<(), TreeError> {
-    let ancestors = inner.ancestors(p);
-    if let Some(at) = ancestors.iter().position(|&a| a == c) {
-        let mut path: Vec<FrameId> = ancestors[..=at]
-            .iter()
-            .map(|&n| inner.nodes[n as usize].frame)
-            .collect();
-        path.reverse();
-        return Err(TreeError::Cycle {
-            parent,
-            child,
-            path,
-        });
+    if p != c && inner.nodes[c as usize].children.is_empty() {
+        return Ok(());
     }
-    Ok(())
+    let child_level = inner.nodes[c as usize].level;
+    let mut path = vec![p];
+    let mut node = p;
+    while node != c && inner.nodes[node as usize].level > child_level {
+        node = inner.nodes[node as usize].parent();
+        if node == NONE {
+            return Ok(());
+        }
+        path.push(node);
+    }
+    if node != c {
+        return Ok(());
+    }
+    let mut path: Vec<FrameId> = path
+        .iter()
+        .map(|&n| inner.nodes[n as usize].frame)
+        .collect();
+    path.reverse();
+    Err(TreeError::Cycle {
+        parent,
+        child,
+        path,
+    })
 }
