@@ -29,6 +29,7 @@
 pub mod check;
 pub mod convention;
 pub mod frame;
+pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
 pub mod transform;

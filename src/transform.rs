@@ -371,6 +371,12 @@ impl Transform {
     /// # Ok::<(), frame_audit::TransformError>(())
     /// ```
     pub fn compose(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
+        let a_from_c = self.compose_unobserved(b_from_c);
+        crate::observe::composed(&[self, b_from_c], &a_from_c);
+        a_from_c
+    }
+
+    fn compose_unobserved(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
         if self.from != b_from_c.into {
             return Err(TransformError::FrameMismatch {
                 left_into: self.into,
@@ -395,6 +401,12 @@ impl Transform {
     /// The inverse `b_from_a` of `a_from_b` (the exact affine inverse, so a scaled or
     /// reflected linear part stays scaled or reflected). The translation keeps its unit.
     pub fn inverse(&self) -> Result<Transform, TransformError> {
+        let b_from_a = self.inverse_unobserved();
+        crate::observe::inverted(self, &b_from_a);
+        b_from_a
+    }
+
+    fn inverse_unobserved(&self) -> Result<Transform, TransformError> {
         let inverse_linear = self
             .linear
             .try_inverse()
@@ -873,7 +885,8 @@ impl TransformBuilder {
                     from: into,
                     ..as_given
                 };
-                numbers.inverse()
+                // Part of building, not a composition the caller made: not reported.
+                numbers.inverse_unobserved()
             }
         }
     }

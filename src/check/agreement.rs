@@ -47,6 +47,13 @@ fn rows_of_daffine3(a: &glam::DAffine3) -> [[f64; 4]; 4] {
 
 /// Composes `chain` (composition order) three ways and reports the largest difference.
 pub fn agreement(chain: &[Transform], tol: &Tolerances) -> Result<AgreementReport, TransformError> {
+    crate::observe::check("agreement", &[chain], || agreement_unobserved(chain, tol))
+}
+
+fn agreement_unobserved(
+    chain: &[Transform],
+    tol: &Tolerances,
+) -> Result<AgreementReport, TransformError> {
     let composed = compose_chain(chain)?;
     let hand_built = hand_built_product(chain);
     let nalgebra_product = chain

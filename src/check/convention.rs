@@ -16,6 +16,12 @@ use crate::transform::Transform;
 /// (or whatever the mount rotation is), and a point straight ahead of the camera
 /// (optical +z) ends up above the robot.
 pub fn optical_convention(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("optical_convention", &[std::slice::from_ref(t)], || {
+        optical_convention_unobserved(t, tol)
+    })
+}
+
+fn optical_convention_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let into = t.into_frame().as_str();
     let from = t.from_frame().as_str();
     let body_from_optical = Matrix3::from_fn(|r, c| body_from_optical()[r][c]);

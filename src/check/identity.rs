@@ -49,6 +49,12 @@ fn identity_findings(
 /// A transform expected to be the identity (a loop closure `a_from_a`, or any composite
 /// that should cancel out), residual in metres and radians.
 pub fn identity(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("identity", &[std::slice::from_ref(t)], || {
+        identity_unobserved(t, tol)
+    })
+}
+
+fn identity_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     identity_findings(
         CheckKind::Identity,
         t,
@@ -63,6 +69,21 @@ pub fn identity(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// is not, one of them was inverted twice or not at all. Fails to compute when the frames
 /// are not a pair.
 pub fn published_pair(
+    a_from_b: &Transform,
+    b_from_a: &Transform,
+    tol: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check(
+        "published_pair",
+        &[
+            std::slice::from_ref(a_from_b),
+            std::slice::from_ref(b_from_a),
+        ],
+        || published_pair_unobserved(a_from_b, b_from_a, tol),
+    )
+}
+
+fn published_pair_unobserved(
     a_from_b: &Transform,
     b_from_a: &Transform,
     tol: &Tolerances,
@@ -93,6 +114,16 @@ pub fn published_pair(
 
 /// Two paths between the same frames (each in composition order) must agree.
 pub fn two_paths(
+    path_1: &[Transform],
+    path_2: &[Transform],
+    tol: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check("two_paths", &[path_1, path_2], || {
+        two_paths_unobserved(path_1, path_2, tol)
+    })
+}
+
+fn two_paths_unobserved(
     path_1: &[Transform],
     path_2: &[Transform],
     tol: &Tolerances,
@@ -137,6 +168,21 @@ pub fn nominal(
     nominal: &Transform,
     tol: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check(
+        "nominal",
+        &[
+            std::slice::from_ref(measured),
+            std::slice::from_ref(nominal),
+        ],
+        || nominal_unobserved(measured, nominal, tol),
+    )
+}
+
+fn nominal_unobserved(
+    measured: &Transform,
+    nominal: &Transform,
+    tol: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
     if measured.into_frame() != nominal.into_frame()
         || measured.from_frame() != nominal.from_frame()
     {
@@ -161,6 +207,16 @@ pub fn nominal(
 /// [`nominal`] edge by edge: `measured[i]` against `nominal[i]`, findings tagged with the
 /// edge's index. Edges with no nominal value (odometry, say) are `None` in `nominal`.
 pub fn nominal_chain(
+    measured: &[Transform],
+    nominal_values: &[Option<Transform>],
+    tol: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check("nominal_chain", &[measured], || {
+        nominal_chain_unobserved(measured, nominal_values, tol)
+    })
+}
+
+fn nominal_chain_unobserved(
     measured: &[Transform],
     nominal_values: &[Option<Transform>],
     tol: &Tolerances,

@@ -81,6 +81,24 @@ pub fn known_point(
     reference: Option<&[Transform]>,
     tol: &Tolerances,
 ) -> Result<KnownPointReport, TransformError> {
+    crate::observe::check("known_point", &[chain], || {
+        known_point_unobserved(
+            chain,
+            point_in_source_m,
+            expected_in_target_m,
+            reference,
+            tol,
+        )
+    })
+}
+
+fn known_point_unobserved(
+    chain: &[Transform],
+    point_in_source_m: [f64; 3],
+    expected_in_target_m: [f64; 3],
+    reference: Option<&[Transform]>,
+    tol: &Tolerances,
+) -> Result<KnownPointReport, TransformError> {
     let composed = compose_chain(chain)?;
     if let Some(reference) = reference {
         compose_chain(reference)?;

@@ -321,6 +321,14 @@ pub(crate) fn graded(measured: f64, threshold: f64) -> Severity {
 /// # Ok::<(), frame_audit::TransformError>(())
 /// ```
 pub fn audit_transform(transform: &Transform, tolerances: &Tolerances) -> Vec<Finding> {
+    crate::observe::check(
+        "audit_transform",
+        &[std::slice::from_ref(transform)],
+        || audit_transform_unobserved(transform, tolerances),
+    )
+}
+
+fn audit_transform_unobserved(transform: &Transform, tolerances: &Tolerances) -> Vec<Finding> {
     let mut findings = finite(transform);
     if !findings.is_empty() {
         // Nothing else means anything once a value is NaN.
@@ -344,6 +352,16 @@ pub fn audit_chain(
     query: Option<Stamp>,
     tolerances: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check("audit_chain", &[chain], || {
+        audit_chain_unobserved(chain, query, tolerances)
+    })
+}
+
+fn audit_chain_unobserved(
+    chain: &[Transform],
+    query: Option<Stamp>,
+    tolerances: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
     compose_chain(chain)?;
     let mut findings = Vec::new();
     for (hop, edge) in chain.iter().enumerate() {
@@ -363,6 +381,17 @@ pub fn audit_chain(
 /// Composes a chain given in composition order (`chain[0] * chain[1] * ...`), checking
 /// that each pair of inner frames matches.
 pub fn compose_chain(chain: &[Transform]) -> Result<Transform, TransformError> {
+    if !crate::observe::listening() {
+        return compose_chain_unobserved(chain);
+    }
+    // One report for the chain, not one per pair.
+    let composed = crate::observe::quiet(|| compose_chain_unobserved(chain));
+    let factors: Vec<&Transform> = chain.iter().collect();
+    crate::observe::composed(&factors, &composed);
+    composed
+}
+
+fn compose_chain_unobserved(chain: &[Transform]) -> Result<Transform, TransformError> {
     let (first, rest) = chain.split_first().ok_or(TransformError::EmptyChain)?;
     rest.iter()
         .try_fold(first.clone(), |acc, next| acc.compose(next))

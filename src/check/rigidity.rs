@@ -24,6 +24,12 @@ pub fn rotation_angle_rad(r: &Matrix3<f64>) -> f64 {
 /// Finite values: a NaN or an infinity anywhere in the linear part or translation.
 /// (The builder refuses them; this catches values produced later, such as an overflow.)
 pub fn finite(t: &Transform) -> Vec<Finding> {
+    crate::observe::check("finite", &[std::slice::from_ref(t)], || {
+        finite_unobserved(t)
+    })
+}
+
+fn finite_unobserved(t: &Transform) -> Vec<Finding> {
     let all_finite = t.linear().iter().all(|v| v.is_finite())
         && t.translation_given().iter().all(|v| v.is_finite());
     if all_finite {
@@ -49,6 +55,12 @@ pub fn finite(t: &Transform) -> Vec<Finding> {
 /// built from was (it was normalised, but a producer that emits such quaternions has a
 /// bug: a dropped component, a mixed order, or degrees where radians belong).
 pub fn quaternion_norm(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("quaternion_norm", &[std::slice::from_ref(t)], || {
+        quaternion_norm_unobserved(t, tol)
+    })
+}
+
+fn quaternion_norm_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let Some(norm) = t.quaternion_norm() else {
         return Vec::new();
     };
@@ -73,6 +85,12 @@ pub fn quaternion_norm(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// Determinant and handedness: `det(R)` must be +1. A negative determinant is a
 /// reflection (a left-handed frame, one axis flipped); any other value is a scale.
 pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("determinant", &[std::slice::from_ref(t)], || {
+        determinant_unobserved(t, tol)
+    })
+}
+
+fn determinant_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let det = t.linear().determinant();
     if det < 0.0 {
         let name = t.label().name();
@@ -109,6 +127,12 @@ pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 
 /// Orthonormality: the Frobenius norm of `R^T R - I` (a scale or a shear).
 pub fn orthonormality(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("orthonormality", &[std::slice::from_ref(t)], || {
+        orthonormality_unobserved(t, tol)
+    })
+}
+
+fn orthonormality_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let r = t.linear();
     let error = (r.transpose() * r - Matrix3::identity()).norm();
     if error <= tol.orthonormality {
@@ -133,6 +157,12 @@ pub fn orthonormality(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// residual (translation in metres). It catches a linear part that is not a rotation even
 /// when its determinant is exactly 1 (a shear).
 pub fn inverse_round_trip(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("inverse_round_trip", &[std::slice::from_ref(t)], || {
+        inverse_round_trip_unobserved(t, tol)
+    })
+}
+
+fn inverse_round_trip_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let round_trip = t.to_matrix4() * t.rigid_inverse().to_matrix4();
     let residual = (round_trip - Matrix4::identity()).norm();
     if residual <= tol.inverse_round_trip {
@@ -157,6 +187,12 @@ pub fn inverse_round_trip(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// at the robot's extent, and their sum) must not change. Reports the largest relative
 /// change. A rigid transform, even a reflected one, preserves them; a scale does not.
 pub fn distance_preservation(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("distance_preservation", &[std::slice::from_ref(t)], || {
+        distance_preservation_unobserved(t, tol)
+    })
+}
+
+fn distance_preservation_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     let s = tol.robot_extent_m.max(1e-3);
     let probes = [
         [0.0, 0.0, 0.0],

@@ -23,6 +23,16 @@ pub fn timestamps(
     query: Stamp,
     tol: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check("timestamps", &[chain], || {
+        timestamps_unobserved(chain, query, tol)
+    })
+}
+
+fn timestamps_unobserved(
+    chain: &[Transform],
+    query: Stamp,
+    tol: &Tolerances,
+) -> Result<Vec<Finding>, TransformError> {
     let composed = compose_chain(chain)?;
     let mut findings = Vec::new();
     let dynamic: Vec<(usize, &Transform)> = chain

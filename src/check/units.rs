@@ -14,6 +14,12 @@ use crate::transform::{Transform, TransformError};
 /// sit almost on top of each other), so metres declared as millimetres cannot be told from
 /// a real small offset without a nominal value (see [`super::nominal`]).
 pub fn unit_plausibility(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
+    crate::observe::check("unit_plausibility", &[std::slice::from_ref(t)], || {
+        unit_plausibility_unobserved(t, tol)
+    })
+}
+
+fn unit_plausibility_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     if tol.is_world_frame(t.into_frame().as_str()) || tol.is_world_frame(t.from_frame().as_str()) {
         return Vec::new();
     }
@@ -71,6 +77,10 @@ pub fn unit_plausibility(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// A chain whose edges were declared in different units. Correct (every translation is
 /// converted to metres with the exact factor) but worth knowing, so info level only.
 pub fn mixed_units(chain: &[Transform]) -> Result<Vec<Finding>, TransformError> {
+    crate::observe::check("mixed_units", &[chain], || mixed_units_unobserved(chain))
+}
+
+fn mixed_units_unobserved(chain: &[Transform]) -> Result<Vec<Finding>, TransformError> {
     let composed = compose_chain(chain)?;
     let mut units: Vec<LengthUnit> = Vec::new();
     for edge in chain {

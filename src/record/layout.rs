@@ -50,6 +50,18 @@ pub const FINDINGS: &str = "findings";
 pub const FINDING_TABLE: &str = "findings/table";
 /// The recorder's own health: rows dropped rather than blocking.
 pub const RECORDER: &str = "recorder/dropped_rows";
+/// One row per observed call (every insert, lookup form, clear, composition and check):
+/// `call`, `parent`, `child`, `unit`, `stamp_ns`, `outcome` (`ok` or the error) and
+/// `waited_ns` (for `lookup_wait`; -1 otherwise). For a lookup, `parent` is the target
+/// frame and `child` the source.
+pub const CALLS: &str = "calls";
+/// Where the program sent something ([`crate::record::Recorder::log_target`]).
+pub const PROGRAM_TARGET: &str = "program/target";
+/// Where it ended up ([`crate::record::Recorder::log_observed`]).
+pub const PROGRAM_OBSERVED: &str = "program/observed";
+/// The program's own text lines ([`crate::record::Recorder::log_event`]), beside the
+/// findings in the same log view.
+pub const PROGRAM_EVENTS: &str = "findings/program";
 
 /// `tree/<child>`: a child frame is always logged on the same entity.
 pub fn tree_entity(child: FrameId) -> EntityPath {
@@ -86,6 +98,8 @@ fn blueprint_and_3d_view() -> (Blueprint, Option<EntityPath>) {
             format!("+ /{REFERENCE_PROBE}"),
             format!("+ /{PARTIAL}"),
             format!("+ /{MISS}"),
+            format!("+ /{PROGRAM_TARGET}"),
+            format!("+ /{PROGRAM_OBSERVED}"),
         ])
         .into();
     let spatial_path = match &spatial {

@@ -34,8 +34,11 @@
 //! flow. The environment variable [`ENV_RRD`] turns recording on without touching code
 //! (see [`global`]).
 
+mod global;
 mod layout;
 mod model;
+mod observer;
+mod program;
 mod rows;
 mod writer;
 
@@ -50,12 +53,16 @@ use thiserror::Error;
 
 use crate::check::{self, Finding, KnownPointReport, Tolerances};
 use crate::frame::{FrameId, FrameRef, Stamp};
+use crate::observe::Quiet;
 use crate::transform::{Transform, TransformError};
+use crate::tree::observer::{InsertEvent, InsertForm};
 use crate::tree::{FrameTree, LookupTime, TreeError};
 use model::Record;
 use writer::{Message, Shared, Writer, WriterOptions};
 
+pub use global::{FlushGuard, flush_on_exit, global, set_global, with_default};
 pub use layout::{TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint};
+pub use program::EventLevel;
 pub use writer::Trigger;
 
 /// The environment variable that points the global recorder at an `.rrd` path.
@@ -88,6 +95,12 @@ pub enum RecordError {
         /// How long the flush waited.
         waited_ms: u64,
     },
+    /// [`set_global`] was called after the global recorder was installed or first used.
+    #[error(
+        "the global recorder is already set (by an earlier set_global, or by the first use of \
+         record::global() from {ENV_RRD}); set it once, at the start of main"
+    )]
+    GlobalAlreadySet,
 }
 
 /// How a recorder audits and writes.
@@ -155,7 +168,9 @@ pub struct RecorderStats {
 struct Inner {
     queue: Option<SyncSender<Message>>,
     shared: Arc<Shared>,
-    options: RecorderOptions,
+    options: Arc<RecorderOptions>,
+    // A handle on the stream the writer sends to, for rows of the caller's own.
+    stream: rerun::RecordingStream,
     lookups: AtomicI64,
     steps: AtomicI64,
     writer: Option<JoinHandle<()>>,
@@ -191,9 +206,22 @@ impl Drop for Inner {
 }
 
 /// The recording facade. Clones share one writer; the last clone to go flushes it.
+///
+/// A recorder is a [`crate::tree::observer::TreeObserver`] and an
+/// [`crate::observe::Observer`]: attach it to a tree once ([`FrameTree::attach`]), or make
+/// it the default ([`set_global`], [`with_default`]), and the tree's calls, compositions
+/// and checks are recorded with no change at the call sites.
 #[derive(Clone, Default)]
 pub struct Recorder {
     inner: Option<Arc<Inner>>,
+    // Kept when recording is off (`RERUN=off`, a disabled stream), so the checks a
+    // recorder runs answer the same either way; `None` means the defaults.
+    options: Option<Arc<RecorderOptions>>,
+}
+
+fn default_options() -> &'static RecorderOptions {
+    static DEFAULT: OnceLock<RecorderOptions> = OnceLock::new();
+    DEFAULT.get_or_init(RecorderOptions::default)
 }
 
 impl std::fmt::Debug for Recorder {
@@ -220,8 +248,21 @@ fn builder(options: &RecorderOptions) -> rerun::RecordingStreamBuilder {
 
 impl Recorder {
     /// A recorder that records nothing: one branch per call, no allocation, no checks.
+    /// Its checks ([`Recorder::audit_chain`], [`Recorder::check`]) use the default options.
     pub const fn disabled() -> Recorder {
-        Recorder { inner: None }
+        Recorder {
+            inner: None,
+            options: None,
+        }
+    }
+
+    /// A recorder that records nothing but audits with `options`: what a recorder opened
+    /// with `RERUN=off` is, so switching recording off never changes a result.
+    pub fn disabled_with(options: RecorderOptions) -> Recorder {
+        Recorder {
+            inner: None,
+            options: Some(Arc::new(options)),
+        }
     }
 
     /// Whether this recorder records.
@@ -231,7 +272,26 @@ impl Recorder {
     }
 
     /// Records to an `.rrd` file. With Rerun's `RERUN=off` set, returns a disabled
-    /// recorder and creates no file.
+    /// recorder that keeps `options`, and creates no file.
+    ///
+    /// # Errors
+    ///
+    /// [`RecordError::Open`] when Rerun cannot create the file (a missing directory, no
+    /// permission).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    ///
+    /// let path = std::env::temp_dir().join("frame-audit-to-file.rrd");
+    /// let recorder = Recorder::to_file(&path, RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// tree.attach(&recorder); // every call on `tree` is recorded from here on
+    /// assert!(Recorder::to_file("/no/such/dir/x.rrd", RecorderOptions::default()).is_err());
+    /// # Ok::<(), frame_audit::record::RecordError>(())
+    /// ```
     pub fn to_file(
         path: impl AsRef<Path>,
         options: RecorderOptions,
@@ -249,6 +309,10 @@ impl Recorder {
     /// Streams to a Rerun viewer or server over gRPC: `host:port` or a full
     /// `rerun+http://host:port/proxy` URL. Connecting happens in the background; a viewer
     /// that never answers is reported once, as a sink failure.
+    ///
+    /// # Errors
+    ///
+    /// [`RecordError::Open`] when the address is not a valid URL.
     pub fn connect(address: &str, options: RecorderOptions) -> Result<Recorder, RecordError> {
         let url = if address.contains("://") {
             address.to_owned()
@@ -265,6 +329,10 @@ impl Recorder {
     }
 
     /// Spawns a local Rerun viewer (the `rerun` executable on `PATH`) and streams to it.
+    ///
+    /// # Errors
+    ///
+    /// [`RecordError::Open`] when the viewer cannot be started.
     pub fn spawn_viewer(options: RecorderOptions) -> Result<Recorder, RecordError> {
         let rec = builder(&options).spawn().map_err(|e| RecordError::Open {
             target: "a spawned viewer".to_owned(),
@@ -274,6 +342,10 @@ impl Recorder {
     }
 
     /// Records into memory (for tests): read it back from the storage after [`Recorder::flush`].
+    ///
+    /// # Errors
+    ///
+    /// [`RecordError::Open`] when Rerun refuses the memory sink.
     pub fn in_memory(
         options: RecorderOptions,
     ) -> Result<(Recorder, rerun::sink::MemorySinkStorage), RecordError> {
@@ -296,10 +368,12 @@ impl Recorder {
         file_path: Option<PathBuf>,
     ) -> Recorder {
         if !rec.is_enabled() {
-            return Recorder::disabled();
+            return Recorder::disabled_with(options);
         }
+        let options = Arc::new(options);
         let shared = Arc::new(Shared::default());
         let (queue, messages) = mpsc::sync_channel(options.queue_capacity.max(1));
+        let stream = rec.clone();
         let writer = Writer::new(
             rec,
             Arc::clone(&shared),
@@ -323,10 +397,12 @@ impl Recorder {
             });
         match handle {
             Ok(handle) => Recorder {
+                options: Some(Arc::clone(&options)),
                 inner: Some(Arc::new(Inner {
                     queue: Some(queue),
                     shared,
                     options,
+                    stream,
                     lookups: AtomicI64::new(0),
                     steps: AtomicI64::new(0),
                     writer: Some(handle),
@@ -337,14 +413,43 @@ impl Recorder {
                 eprintln!(
                     "frame-audit: cannot start the recorder thread ({error}); recording is off"
                 );
-                Recorder::disabled()
+                Recorder {
+                    inner: None,
+                    options: Some(options),
+                }
             }
         }
     }
 
-    /// The options this recorder audits with (`None` when disabled).
-    pub fn options(&self) -> Option<&RecorderOptions> {
-        self.inner.as_ref().map(|i| &i.options)
+    /// The options this recorder audits with, recording or not.
+    pub fn options(&self) -> &RecorderOptions {
+        match &self.options {
+            Some(options) => options,
+            None => default_options(),
+        }
+    }
+
+    /// The Rerun stream this recorder writes to, for logging anything else on the same
+    /// recording (`None` when recording is off). Rows logged through it go straight to
+    /// Rerun, beside the recorder's own; give them the [`TIMELINE_STAMP`] timeline
+    /// (`set_time` with the same nanoseconds) to line them up with the transforms.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// if let Some(stream) = recorder.recording_stream() {
+    ///     stream.set_duration_secs(frame_audit::record::TIMELINE_STAMP, 1.5);
+    ///     stream
+    ///         .log("camera/image_size", &rerun::Scalars::single(640.0))
+    ///         .expect("logged");
+    /// }
+    /// # Ok::<(), frame_audit::record::RecordError>(())
+    /// ```
+    pub fn recording_stream(&self) -> Option<&rerun::RecordingStream> {
+        self.inner.as_ref().map(|i| &i.stream)
     }
 
     /// Counts of what was written and dropped, and the sink's failure if any.
@@ -427,7 +532,12 @@ impl Recorder {
 
     /// [`FrameTree::lookup`], audited: the chain hop by hop, the probe point after each
     /// hop, the residual per hop against the nominal tree, every check, and the findings.
-    /// The answer is the tree's, recorded or not.
+    /// The answer is the tree's, recorded or not. (With the recorder attached to the tree,
+    /// a plain `tree.lookup(..)` records the same.)
+    ///
+    /// # Errors
+    ///
+    /// The tree's [`TreeError`], unchanged: an unknown frame, no path, extrapolation.
     pub fn lookup(
         &self,
         tree: &FrameTree,
@@ -435,6 +545,7 @@ impl Recorder {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
+        let _quiet = Quiet::enter();
         let Some(inner) = &self.inner else {
             return tree.lookup(target, source, at);
         };
@@ -446,6 +557,10 @@ impl Recorder {
     /// scan): the answer is the tree's latest, and the stamps are checked against
     /// `data_time`, so a publisher that stopped shows as a stale edge instead of passing
     /// silently.
+    ///
+    /// # Errors
+    ///
+    /// The tree's [`TreeError`], unchanged.
     pub fn lookup_latest_for(
         &self,
         tree: &FrameTree,
@@ -453,6 +568,7 @@ impl Recorder {
         source: impl FrameRef,
         data_time: Stamp,
     ) -> Result<Transform, TreeError> {
+        let _quiet = Quiet::enter();
         let Some(inner) = &self.inner else {
             return tree.lookup(target, source, LookupTime::Latest);
         };
@@ -475,36 +591,62 @@ impl Recorder {
         at: LookupTime,
         data_time: Option<Stamp>,
     ) -> Result<Transform, TreeError> {
-        match tree.lookup_traced(target, source, at) {
-            Ok(trace) => {
-                let record = model::lookup_record(
-                    &trace,
-                    target,
-                    source,
-                    data_time.unwrap_or(trace.stamp),
-                    inner.options.nominal.as_deref(),
-                    inner.options.probe_m,
-                    &inner.options.tolerances,
-                );
-                Recorder::push_chain(inner, record);
-                Ok(trace.transform)
-            }
+        let answer = tree.lookup_traced(target, source, at);
+        Recorder::record_trace(
+            inner,
+            "lookup",
+            (target, source, at),
+            answer.as_ref(),
+            data_time,
+            true,
+        );
+        answer.map(|trace| trace.transform)
+    }
+
+    /// Records a traced lookup or its failure; stamps are checked against `data_time`
+    /// (default: the lookup's own time) when `check_stamps`.
+    fn record_trace(
+        inner: &Inner,
+        kind: &'static str,
+        (target, source, at): (FrameId, FrameId, LookupTime),
+        outcome: Result<&crate::tree::LookupTrace, &TreeError>,
+        data_time: Option<Stamp>,
+        check_stamps: bool,
+    ) -> i64 {
+        let mut record = match outcome {
+            Ok(trace) => model::lookup_record(
+                trace,
+                target,
+                source,
+                data_time.unwrap_or(trace.stamp),
+                &inner.options,
+                check_stamps,
+            ),
             Err(error) => {
                 let query = match (data_time, at) {
                     (Some(stamp), _) | (None, LookupTime::At(stamp)) => stamp,
                     (None, LookupTime::Latest) => Stamp::ZERO,
                 };
-                Recorder::push_chain(
-                    inner,
-                    model::failure_record("lookup", target, source, query, error.to_string()),
-                );
-                Err(error)
+                model::failure_record(kind, target, source, query, error.to_string())
             }
-        }
+        };
+        record.kind = kind;
+        Recorder::push_chain_returning(inner, record)
+    }
+
+    fn push_chain_returning(inner: &Inner, chain: model::ChainRecord) -> i64 {
+        let seq = inner.lookups.load(Ordering::Relaxed) + 1;
+        Recorder::push_chain(inner, chain);
+        seq
     }
 
     /// [`FrameTree::set_transform`], recorded: the edge as a `Transform3D` with its
-    /// parent and child frames, or the refusal with its reason and finding.
+    /// parent and child frames, or the refusal with its reason and finding. (With the
+    /// recorder attached to the tree, a plain `tree.set_transform(..)` records the same.)
+    ///
+    /// # Errors
+    ///
+    /// The tree's refusal, unchanged.
     pub fn set_transform(
         &self,
         tree: &FrameTree,
@@ -514,6 +656,10 @@ impl Recorder {
     }
 
     /// [`FrameTree::set_static_transform`], recorded.
+    ///
+    /// # Errors
+    ///
+    /// The tree's refusal, unchanged.
     pub fn set_static_transform(
         &self,
         tree: &FrameTree,
@@ -523,20 +669,20 @@ impl Recorder {
     }
 
     fn insert(&self, tree: &FrameTree, t: &Transform, is_static: bool) -> Result<(), TreeError> {
+        let _quiet = Quiet::enter();
         let result = if is_static {
             tree.set_static_transform(t)
         } else {
             tree.set_transform(t)
         };
         if let Some(inner) = &self.inner {
-            let refused = result.as_ref().err().map(|e| {
-                let finding = match e {
-                    TreeError::NotRigid { finding, .. } => Some((**finding).clone()),
-                    _ => None,
-                };
-                (e.to_string(), finding)
-            });
-            Recorder::push_insert(inner, model::insert_record(t, is_static, refused));
+            let form = if is_static {
+                InsertForm::SetStaticTransform
+            } else {
+                InsertForm::SetTransform
+            };
+            let event = InsertEvent::of_transform(form, t, is_static, result.as_ref().map(|_| ()));
+            Recorder::push_insert(inner, model::insert_record(&event));
         }
         result
     }
@@ -544,13 +690,19 @@ impl Recorder {
     /// Audits a chain of your own transforms (composition order: `chain[0] * chain[1] *
     /// ...`) exactly as a lookup is audited: every check, the timestamps at `query`, the
     /// probe point after each hop and, with a `reference` chain of the same frames, the
-    /// residual per hop. Returns the findings.
+    /// residual per hop. Returns the findings, the same with recording on or off.
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::FrameMismatch`] when the chain does not compose or the reference
+    /// names other frames; [`TransformError::EmptyChain`] for an empty chain.
     pub fn audit_chain(
         &self,
         chain: &[Transform],
         query: Option<Stamp>,
         reference: Option<&[Transform]>,
     ) -> Result<Vec<Finding>, TransformError> {
+        let _quiet = Quiet::enter();
         let composed = check::compose_chain(chain)?;
         if let Some(reference) = reference {
             same_frames(chain, reference)?;
@@ -560,7 +712,7 @@ impl Recorder {
                 chain,
                 reference,
                 query,
-                &Tolerances::default(),
+                &self.options().tolerances,
             ));
         };
         let record = model::chain_record(
@@ -580,36 +732,75 @@ impl Recorder {
         Ok(findings)
     }
 
-    /// `a_from_b.compose(b_from_c)`, recorded as a two-hop chain with its checks.
+    /// `a_from_b.compose(b_from_c)`, recorded as a two-hop chain with its checks. (With
+    /// the recorder as the default, a plain `compose` records the same.)
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::FrameMismatch`] when `a_from_b`'s from-frame is not `b_from_c`'s
+    /// into-frame.
     pub fn compose(
         &self,
         a_from_b: &Transform,
         b_from_c: &Transform,
     ) -> Result<Transform, TransformError> {
-        let composed = a_from_b.compose(b_from_c)?;
+        let _quiet = Quiet::enter();
+        let composed = a_from_b.compose(b_from_c);
         if let Some(inner) = &self.inner {
-            let chain = [a_from_b.clone(), b_from_c.clone()];
-            let record = model::chain_record(
-                model::OwnChain {
-                    kind: "compose",
-                    composed: &composed,
-                    chain: &chain,
-                    reference: None,
-                    query: None,
-                    probe_m: inner.options.probe_m,
-                },
-                Vec::new(),
-                &inner.options.tolerances,
-            );
-            Recorder::push_chain(inner, record);
+            Recorder::record_composition(inner, &[a_from_b, b_from_c], composed.as_ref());
         }
-        Ok(composed)
+        composed
     }
 
-    /// Every single-transform check on one transform, recorded as a one-hop chain.
+    fn record_composition(
+        inner: &Inner,
+        factors: &[&Transform],
+        composed: Result<&Transform, &TransformError>,
+    ) {
+        let kind = if factors.len() == 2 {
+            "compose"
+        } else {
+            "compose_chain"
+        };
+        let record = match composed {
+            Ok(composed) => {
+                let chain: Vec<Transform> = factors.iter().map(|t| (*t).clone()).collect();
+                model::chain_record(
+                    model::OwnChain {
+                        kind,
+                        composed,
+                        chain: &chain,
+                        reference: None,
+                        query: None,
+                        probe_m: inner.options.probe_m,
+                    },
+                    Vec::new(),
+                    &inner.options.tolerances,
+                )
+            }
+            Err(error) => {
+                let (Some(first), Some(last)) = (factors.first(), factors.last()) else {
+                    return;
+                };
+                let stamp = factors.iter().map(|t| t.stamp()).max().unwrap_or_default();
+                model::failure_record(
+                    kind,
+                    first.into_frame(),
+                    last.from_frame(),
+                    stamp,
+                    error.to_string(),
+                )
+            }
+        };
+        Recorder::push_chain(inner, record);
+    }
+
+    /// Every single-transform check on one transform, recorded as a one-hop chain. The
+    /// findings are the same with recording on or off.
     pub fn check(&self, transform: &Transform) -> Vec<Finding> {
+        let _quiet = Quiet::enter();
         let Some(inner) = &self.inner else {
-            return check::audit_transform(transform, &Tolerances::default());
+            return check::audit_transform(transform, &self.options().tolerances);
         };
         let record = model::chain_record(
             model::OwnChain {
@@ -631,6 +822,11 @@ impl Recorder {
     /// [`check::known_point`], recorded: the known point is the probe, so the recording
     /// shows it after each hop, and the finding names the edge where it departs from the
     /// reference.
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::FrameMismatch`] when the chain does not compose or the reference
+    /// names other frames.
     pub fn known_point(
         &self,
         chain: &[Transform],
@@ -638,15 +834,13 @@ impl Recorder {
         expected_in_target_m: [f64; 3],
         reference: Option<&[Transform]>,
     ) -> Result<KnownPointReport, TransformError> {
-        let tolerances = self
-            .options()
-            .map_or_else(Tolerances::default, |o| o.tolerances.clone());
+        let _quiet = Quiet::enter();
         let report = check::known_point(
             chain,
             point_in_source_m,
             expected_in_target_m,
             reference,
-            &tolerances,
+            &self.options().tolerances,
         )?;
         if let Some(inner) = &self.inner {
             let composed = check::compose_chain(chain)?;
@@ -687,49 +881,4 @@ fn same_frames(chain: &[Transform], reference: &[Transform]) -> Result<(), Trans
         right_into: r.into_frame(),
         right_from: r.from_frame(),
     })
-}
-
-/// The process-wide recorder, for code that wants to be auditable without passing a
-/// recorder around. It records to the path in [`ENV_RRD`] (`FRAME_AUDIT_RRD=audit.rrd`)
-/// and is disabled when the variable is unset or empty, or when Rerun's own `RERUN=off`
-/// is set (which wins: no file is created). Opened on first use; a path that cannot be
-/// opened is reported once on stderr and leaves recording off. Libraries use it; only
-/// the environment turns it on. Hold [`flush_on_exit`]'s guard in `main` so the end of
-/// the run is written; without it the recording is still flushed every 100 ms.
-pub fn global() -> &'static Recorder {
-    static GLOBAL: OnceLock<Recorder> = OnceLock::new();
-    GLOBAL.get_or_init(|| match std::env::var(ENV_RRD) {
-        Ok(path) if !path.trim().is_empty() => {
-            match Recorder::to_file(path.trim(), RecorderOptions::default()) {
-                Ok(recorder) => recorder,
-                Err(error) => {
-                    eprintln!("frame-audit: {ENV_RRD} is set but recording is off: {error}");
-                    Recorder::disabled()
-                }
-            }
-        }
-        _ => Recorder::disabled(),
-    })
-}
-
-/// Flushes the [`global`] recorder when dropped.
-#[derive(Debug)]
-#[must_use = "hold the guard until the end of main"]
-pub struct FlushGuard {
-    _private: (),
-}
-
-impl Drop for FlushGuard {
-    fn drop(&mut self) {
-        if let Err(error) = global().flush() {
-            eprintln!("frame-audit: final flush of the recording failed: {error}");
-        }
-    }
-}
-
-/// Opens the [`global`] recorder from the environment now, and returns a guard that
-/// flushes it when `main` returns.
-pub fn flush_on_exit() -> FlushGuard {
-    let _ = global();
-    FlushGuard { _private: () }
 }

@@ -56,6 +56,11 @@ pub(crate) struct ChainRecord {
     pub(crate) findings: Vec<Finding>,
     /// Why the operation failed, when it did (an extrapolation, an unknown frame).
     pub(crate) error: Option<String>,
+    /// Whether a failure is a problem worth a log line (a `can_transform` that answers
+    /// `false` is ordinary control flow: it goes to the tables only).
+    pub(crate) error_is_finding: bool,
+    /// How long a `lookup_wait` took.
+    pub(crate) waited_ns: Option<i64>,
     /// Assigned on the calling thread so lookups and steps follow call order.
     pub(crate) lookup_seq: i64,
     pub(crate) first_step: i64,
@@ -64,7 +69,7 @@ pub(crate) struct ChainRecord {
 impl ChainRecord {
     pub(crate) fn worst(&self) -> Option<Severity> {
         let worst_finding = self.findings.iter().map(|f| f.severity).max();
-        if self.error.is_some() {
+        if self.error.is_some() && self.error_is_finding {
             return Some(Severity::Error);
         }
         worst_finding
@@ -80,14 +85,21 @@ impl ChainRecord {
             .map(|h| if h.reference_m.is_some() { 8 } else { 5 })
             .sum();
         let bars = usize::from(self.hops.iter().any(|h| h.reference_m.is_some()));
-        let errors = if self.error.is_some() { 2 } else { 0 };
-        (per_hop + 1 + bars + errors + self.findings.len() * 2) as u64
+        let errors = if self.error.is_some() && self.error_is_finding {
+            2
+        } else {
+            0
+        };
+        // The lookup row and the call row.
+        (per_hop + 2 + bars + errors + self.findings.len() * 2) as u64
     }
 }
 
 /// An insert into a tree, accepted or refused.
 #[derive(Debug, Clone)]
 pub(crate) struct InsertRecord {
+    /// The call that inserted (`set_transform`, `insert`, ...).
+    pub(crate) call: &'static str,
     pub(crate) parent: FrameId,
     pub(crate) child: FrameId,
     pub(crate) unit: LengthUnit,
@@ -104,8 +116,49 @@ pub(crate) struct InsertRecord {
 
 impl InsertRecord {
     pub(crate) fn row_count(&self) -> u64 {
-        if self.refused.is_some() { 3 } else { 1 }
+        // The edge and metadata rows, or the refusal's text and table rows; the call row.
+        3
     }
+}
+
+/// A point the program logs: where it sent something, or where it ended up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PointKind {
+    Target,
+    Observed,
+}
+
+/// A point of the program's own, in a named frame.
+#[derive(Debug, Clone)]
+pub(crate) struct PointRecord {
+    pub(crate) kind: PointKind,
+    pub(crate) label: String,
+    pub(crate) frame: FrameId,
+    pub(crate) position_m: [f64; 3],
+    pub(crate) stamp: Stamp,
+    pub(crate) lookup_seq: i64,
+    pub(crate) step: i64,
+}
+
+/// A free-form line of the program's own, or a note of the recorder's (a clear).
+#[derive(Debug, Clone)]
+pub(crate) struct EventRecord {
+    /// A Rerun text-log level.
+    pub(crate) level: &'static str,
+    pub(crate) text: String,
+    pub(crate) stamp: Stamp,
+    /// For a tree call (a clear), the call's name: it also gets a row in the call table.
+    pub(crate) call: Option<&'static str>,
+    pub(crate) lookup_seq: i64,
+    pub(crate) step: i64,
+}
+
+/// Findings computed elsewhere.
+#[derive(Debug, Clone)]
+pub(crate) struct FindingsRecord {
+    pub(crate) findings: Vec<Finding>,
+    pub(crate) lookup_seq: i64,
+    pub(crate) step: i64,
 }
 
 /// What the writer thread receives.
@@ -113,6 +166,9 @@ impl InsertRecord {
 pub(crate) enum Record {
     Chain(Box<ChainRecord>),
     Insert(Box<InsertRecord>),
+    Point(Box<PointRecord>),
+    Event(Box<EventRecord>),
+    Findings(Box<FindingsRecord>),
 }
 
 impl Record {
@@ -120,6 +176,9 @@ impl Record {
         match self {
             Record::Chain(c) => c.row_count(),
             Record::Insert(i) => i.row_count(),
+            Record::Point(_) => 1,
+            Record::Event(e) => 1 + u64::from(e.call.is_some()),
+            Record::Findings(f) => f.findings.len() as u64 * 2,
         }
     }
 
@@ -127,6 +186,13 @@ impl Record {
         match self {
             Record::Chain(c) => c.worst().is_some_and(|s| s >= Severity::Warn),
             Record::Insert(i) => i.refused.is_some(),
+            Record::Point(_) => false,
+            Record::Event(e) => {
+                e.level == rerun::TextLogLevel::WARN
+                    || e.level == rerun::TextLogLevel::ERROR
+                    || e.level == rerun::TextLogLevel::CRITICAL
+            }
+            Record::Findings(f) => f.findings.iter().any(Finding::is_problem),
         }
     }
 }
@@ -273,10 +339,14 @@ pub(crate) fn lookup_record(
     target: FrameId,
     source: FrameId,
     data_time: Stamp,
-    nominal: Option<&FrameTree>,
-    probe_m: [f64; 3],
-    tolerances: &Tolerances,
+    options: &super::RecorderOptions,
+    check_stamps: bool,
 ) -> ChainRecord {
+    let (nominal, probe_m, tolerances) = (
+        options.nominal.as_deref(),
+        options.probe_m,
+        &options.tolerances,
+    );
     let applied: Vec<Transform> = trace.hops.iter().map(|h| h.transform()).collect();
     let inputs: Vec<HopInput<'_>> = trace
         .hops
@@ -313,7 +383,7 @@ pub(crate) fn lookup_record(
         chain_findings(
             &composition_order,
             reference_composition_order.as_deref(),
-            Some(data_time),
+            check_stamps.then_some(data_time),
             tolerances,
         )
     };
@@ -325,6 +395,8 @@ pub(crate) fn lookup_record(
         hops,
         findings,
         error: None,
+        error_is_finding: true,
+        waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
     }
@@ -388,6 +460,8 @@ pub(crate) fn chain_record(
         hops,
         findings,
         error: None,
+        error_is_finding: true,
+        waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
     }
@@ -409,27 +483,71 @@ pub(crate) fn failure_record(
         hops: Vec::new(),
         findings: Vec::new(),
         error: Some(error),
+        error_is_finding: true,
+        waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
     }
 }
 
-/// The record of an insert; `refused` carries the error text and its finding, if any.
-pub(crate) fn insert_record(
-    t: &Transform,
-    is_static: bool,
-    refused: Option<(String, Option<Finding>)>,
-) -> InsertRecord {
-    let rotation_xyzw = t.quat_xyzw().unwrap_or([0.0, 0.0, 0.0, 1.0]);
+/// The record of a check result computed by a check function in user code: the check's
+/// own findings, no hops.
+pub(crate) fn check_record(
+    kind: &'static str,
+    subjects: &[Transform],
+    findings: Result<&[Finding], String>,
+) -> Option<ChainRecord> {
+    let (target, source) = match (subjects.first(), subjects.last()) {
+        (Some(first), Some(last)) => (first.into_frame(), last.from_frame()),
+        // An empty chain: the check's error says so.
+        _ => {
+            let none = FrameId::new("<empty chain>").ok()?;
+            (none, none)
+        }
+    };
+    let query = subjects
+        .iter()
+        .map(Transform::stamp)
+        .max()
+        .unwrap_or_default();
+    let (findings, error) = match findings {
+        Ok(findings) => (findings.to_vec(), None),
+        Err(error) => (Vec::new(), Some(error)),
+    };
+    Some(ChainRecord {
+        kind,
+        target,
+        source,
+        query,
+        hops: Vec::new(),
+        findings,
+        error,
+        error_is_finding: true,
+        waited_ns: None,
+        lookup_seq: 0,
+        first_step: 0,
+    })
+}
+
+/// The record of an insert into a tree, from the tree's observer event.
+pub(crate) fn insert_record(insert: &crate::tree::observer::InsertEvent<'_>) -> InsertRecord {
+    let refused = insert.outcome.err().map(|e| {
+        let finding = match e {
+            crate::tree::TreeError::NotRigid { finding, .. } => Some((**finding).clone()),
+            _ => None,
+        };
+        (e.to_string(), finding)
+    });
     InsertRecord {
-        parent: t.into_frame(),
-        child: t.from_frame(),
-        unit: t.unit(),
-        authority: t.authority().cloned(),
-        is_static,
-        stamp: t.stamp(),
-        rotation_xyzw,
-        translation_m: t.translation_m().into(),
+        call: insert.form.name(),
+        parent: insert.parent,
+        child: insert.child,
+        unit: insert.unit,
+        authority: insert.authority.cloned(),
+        is_static: insert.is_static,
+        stamp: insert.stamp,
+        rotation_xyzw: insert.rotation_xyzw,
+        translation_m: insert.translation_m(),
         refused,
         lookup_seq: 0,
         step: 0,

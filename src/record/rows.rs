@@ -237,6 +237,55 @@ pub(crate) struct LookupRows {
     pub(crate) error: Vec<String>,
 }
 
+/// One row per observed call (tree call, composition, check): what was called, on which
+/// frames, and how it ended.
+#[derive(Default)]
+pub(crate) struct CallRows {
+    pub(crate) times: Times,
+    pub(crate) call: Vec<&'static str>,
+    pub(crate) parent: Vec<&'static str>,
+    pub(crate) child: Vec<&'static str>,
+    pub(crate) unit: Vec<&'static str>,
+    pub(crate) stamp_ns: Vec<i64>,
+    pub(crate) outcome: Vec<String>,
+    pub(crate) waited_ns: Vec<i64>,
+}
+
+/// One call row.
+pub(crate) struct CallRow {
+    pub(crate) call: &'static str,
+    /// Frame names (interned), empty for a call on the whole tree.
+    pub(crate) parent: &'static str,
+    pub(crate) child: &'static str,
+    pub(crate) unit: &'static str,
+    pub(crate) stamp_ns: i64,
+    /// `"ok"`, or the error.
+    pub(crate) outcome: String,
+    /// -1 when the call does not wait.
+    pub(crate) waited_ns: i64,
+}
+
+impl CallRows {
+    pub(crate) fn push(&mut self, time: TimePoint, row: CallRow) {
+        self.times.push(time);
+        self.call.push(row.call);
+        self.parent.push(row.parent);
+        self.child.push(row.child);
+        self.unit.push(row.unit);
+        self.stamp_ns.push(row.stamp_ns);
+        self.outcome.push(row.outcome);
+        self.waited_ns.push(row.waited_ns);
+    }
+}
+
+/// Text lines of the program's own.
+#[derive(Default)]
+pub(crate) struct EventRows {
+    pub(crate) times: Times,
+    pub(crate) text: Vec<String>,
+    pub(crate) level: Vec<&'static str>,
+}
+
 /// Rows waiting to be sent, grouped by entity.
 #[derive(Default)]
 pub(crate) struct Batch {
@@ -253,6 +302,10 @@ pub(crate) struct Batch {
     pub(crate) findings: FindingRows,
     pub(crate) lookups: LookupRows,
     pub(crate) dropped: ScalarRows,
+    pub(crate) calls: CallRows,
+    pub(crate) target: PointRows,
+    pub(crate) observed: PointRows,
+    pub(crate) events: EventRows,
     /// Rows buffered, for deciding when to send.
     pub(crate) rows: usize,
 }
@@ -290,6 +343,8 @@ impl Batch {
         for (entity, rows) in [
             (layout::PROBE, self.probe),
             (layout::REFERENCE_PROBE, self.reference_probe),
+            (layout::PROGRAM_TARGET, self.target),
+            (layout::PROGRAM_OBSERVED, self.observed),
         ] {
             send_points(rec, kind, entity, rows)?;
         }
@@ -323,6 +378,8 @@ impl Batch {
         send_bars(rec, kind, self.bars)?;
         send_hops(rec, kind, self.hops)?;
         send_findings(rec, kind, self.findings)?;
+        send_events(rec, kind, self.events)?;
+        send_calls(rec, kind, self.calls)?;
         send_lookups(rec, kind, self.lookups)
     }
 }
@@ -518,4 +575,32 @@ fn send_lookups(rec: &RecordingStream, kind: StampKind, l: LookupRows) -> Result
         .with_component::<Text>("worst", l.worst)
         .with_component::<Text>("error", l.error);
     send_any(rec, layout::LOOKUPS, l.times.columns(kind), &values)
+}
+
+fn send_events(rec: &RecordingStream, kind: StampKind, e: EventRows) -> Result<(), String> {
+    if e.times.is_empty() {
+        return Ok(());
+    }
+    let logs = rerun::TextLog::update_fields()
+        .with_many_text(e.text)
+        .with_many_level(e.level)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(layout::PROGRAM_EVENTS, e.times.columns(kind), logs)
+        .map_err(failed)
+}
+
+fn send_calls(rec: &RecordingStream, kind: StampKind, c: CallRows) -> Result<(), String> {
+    if c.times.is_empty() {
+        return Ok(());
+    }
+    let values = rerun::AnyValues::default()
+        .with_component::<Text>("call", c.call)
+        .with_component::<Text>("parent", c.parent)
+        .with_component::<Text>("child", c.child)
+        .with_component::<Text>("unit", c.unit)
+        .with_component_from_data("stamp_ns", i64s(c.stamp_ns))
+        .with_component::<Text>("outcome", c.outcome)
+        .with_component_from_data("waited_ns", i64s(c.waited_ns));
+    send_any(rec, layout::CALLS, c.times.columns(kind), &values)
 }

@@ -12,8 +12,12 @@ use std::time::{Duration, Instant};
 use rerun::RecordingStream;
 
 use super::layout;
-use super::model::{ChainRecord, InsertRecord, Record};
-use super::rows::{Batch, EDGE_CHECK_SERIES, FindingRow, StampKind, TimePoint, worst_name};
+use super::model::{
+    ChainRecord, EventRecord, FindingsRecord, InsertRecord, PointKind, PointRecord, Record,
+};
+use super::rows::{
+    Batch, CallRow, EDGE_CHECK_SERIES, FindingRow, StampKind, TimePoint, worst_name,
+};
 use crate::check::Severity;
 use crate::frame::FrameId;
 use crate::tree::HopDirection;
@@ -104,6 +108,8 @@ fn snap(value: f64, ideal: f64) -> f64 {
 
 const PROBE_COLOR: [u8; 3] = [255, 200, 40];
 const REFERENCE_COLOR: [u8; 3] = [80, 200, 255];
+const TARGET_COLOR: [u8; 3] = [60, 220, 90];
+const OBSERVED_COLOR: [u8; 3] = [240, 60, 200];
 
 pub(crate) struct Writer {
     rec: RecordingStream,
@@ -284,6 +290,77 @@ impl Writer {
         match record {
             Record::Insert(insert) => self.add_insert(&insert),
             Record::Chain(chain) => self.add_chain(&chain),
+            Record::Point(point) => self.add_point(*point),
+            Record::Event(event) => self.add_event(*event),
+            Record::Findings(findings) => self.add_findings(&findings),
+        }
+    }
+
+    fn add_point(&mut self, point: PointRecord) {
+        let stamp_ns = point.stamp.nanos();
+        self.note_stamp(stamp_ns);
+        self.note_frame(point.frame);
+        let time = (stamp_ns, point.lookup_seq, point.step);
+        self.last_time = time;
+        let (rows, color) = match point.kind {
+            PointKind::Target => (&mut self.batch.target, TARGET_COLOR),
+            PointKind::Observed => (&mut self.batch.observed, OBSERVED_COLOR),
+        };
+        rows.times.push(time);
+        rows.frame.push(point.frame.as_str());
+        rows.position.push(f32s(point.position_m));
+        rows.label.push(point.label);
+        rows.color.push(color);
+        self.batch.rows += 1;
+    }
+
+    fn add_event(&mut self, event: EventRecord) {
+        let stamp_ns = event.stamp.nanos();
+        self.note_stamp(stamp_ns);
+        let time = (stamp_ns, event.lookup_seq, event.step);
+        self.last_time = time;
+        if let Some(call) = event.call {
+            self.batch.calls.push(
+                time,
+                CallRow {
+                    call,
+                    parent: "",
+                    child: "",
+                    unit: "",
+                    stamp_ns,
+                    outcome: event.text.clone(),
+                    waited_ns: -1,
+                },
+            );
+            self.batch.rows += 1;
+        }
+        self.batch.events.times.push(time);
+        self.batch.events.text.push(event.text);
+        self.batch.events.level.push(event.level);
+        self.batch.rows += 1;
+    }
+
+    fn add_findings(&mut self, record: &FindingsRecord) {
+        for finding in &record.findings {
+            let stamp_ns = finding.stamp.nanos();
+            self.note_stamp(stamp_ns);
+            self.batch.findings.push(
+                (stamp_ns, record.lookup_seq, record.step),
+                FindingRow {
+                    text: finding.to_string(),
+                    severity: finding.severity,
+                    check: finding.check.name(),
+                    order: finding.subject.name(),
+                    parent: finding.subject.into,
+                    child: finding.subject.from,
+                    unit: finding.subject.unit.symbol(),
+                    stamp_ns,
+                    hop: finding.hop,
+                    measured: finding.measured,
+                    threshold: finding.threshold,
+                },
+            );
+            self.batch.rows += 2;
         }
     }
 
@@ -313,6 +390,22 @@ impl Writer {
         self.note_stamp(stamp_ns);
         let time = (stamp_ns, insert.lookup_seq, insert.step);
         self.last_time = time;
+        self.batch.calls.push(
+            time,
+            CallRow {
+                call: insert.call,
+                parent: insert.parent.as_str(),
+                child: insert.child.as_str(),
+                unit: insert.unit.symbol(),
+                stamp_ns,
+                outcome: insert
+                    .refused
+                    .as_ref()
+                    .map_or_else(|| "ok".to_owned(), |(why, _)| why.clone()),
+                waited_ns: -1,
+            },
+        );
+        self.batch.rows += 1;
         let Some((why, finding)) = &insert.refused else {
             let [x, y, z, w] = insert.rotation_xyzw;
             let q = nalgebra::UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(w, x, y, z));
@@ -344,8 +437,8 @@ impl Writer {
             time,
             FindingRow {
                 text: format!(
-                    "refused insert {} -> {} [{}] at {}: {why}",
-                    insert.parent, insert.child, insert.unit, insert.stamp
+                    "refused {} {} -> {} [{}] at {}: {why}",
+                    insert.call, insert.parent, insert.child, insert.unit, insert.stamp
                 ),
                 severity: finding.as_ref().map_or(Severity::Error, |f| f.severity),
                 check: finding.as_ref().map_or("insert", |f| f.check.name()),
@@ -478,7 +571,20 @@ impl Writer {
             );
             b.rows += 2;
         }
-        if let Some(error) = &chain.error {
+        b.calls.push(
+            lookup_time,
+            CallRow {
+                call: chain.kind,
+                parent: chain.target.as_str(),
+                child: chain.source.as_str(),
+                unit: "m",
+                stamp_ns,
+                outcome: chain.error.clone().unwrap_or_else(|| "ok".to_owned()),
+                waited_ns: chain.waited_ns.unwrap_or(-1),
+            },
+        );
+        b.rows += 1;
+        if let Some(error) = chain.error.as_ref().filter(|_| chain.error_is_finding) {
             b.findings.push(
                 lookup_time,
                 FindingRow {

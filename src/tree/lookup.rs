@@ -478,6 +478,9 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup(self, target, source, at);
+        }
         self.lookup_ids(target.to_frame_id()?, source.to_frame_id()?, at.into())
     }
 
@@ -504,6 +507,9 @@ impl FrameTree {
         source: FrameId,
         at: LookupTime,
     ) -> Result<(Pose, Stamp), TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup_pose(self, target, source, at);
+        }
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
         let (pose, stamp, _) = inner.evaluate(t, s, at, |_| {})?;
@@ -518,6 +524,9 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<LookupTrace, TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup_traced(self, target, source, at);
+        }
         let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
@@ -552,6 +561,15 @@ impl FrameTree {
         source_time: impl Into<LookupTime>,
         fixed: impl FrameRef,
     ) -> Result<Transform, TreeError> {
+        if let Some(observed) = self.observed() {
+            let (target_time, source_time) = (target_time.into(), source_time.into());
+            return observed.lookup_at_times(
+                self,
+                (target, target_time),
+                (source, source_time),
+                fixed,
+            );
+        }
         let (target, source, fixed) = (
             target.to_frame_id()?,
             source.to_frame_id()?,
@@ -583,6 +601,9 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> bool {
+        if let Some(observed) = self.observed() {
+            return observed.can_transform(self, target, source, at);
+        }
         let (Ok(target), Ok(source)) = (target.to_frame_id(), source.to_frame_id()) else {
             return false;
         };
@@ -603,6 +624,9 @@ impl FrameTree {
         at: impl Into<LookupTime>,
         timeout: Duration,
     ) -> Result<Transform, TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup_wait(self, target, source, at, timeout);
+        }
         let (target, source, at) = (target.to_frame_id()?, source.to_frame_id()?, at.into());
         let started = Instant::now();
         self.waiters.fetch_add(1, Ordering::SeqCst);

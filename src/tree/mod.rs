@@ -34,6 +34,7 @@
 mod buffer;
 mod error;
 mod lookup;
+pub mod observer;
 pub mod pose;
 mod summary;
 
@@ -294,6 +295,7 @@ pub struct FrameTree {
     waiters: AtomicUsize,
     generation: Mutex<u64>,
     changed: Condvar,
+    observer: observer::ObserverSlot,
 }
 
 impl Default for FrameTree {
@@ -376,6 +378,7 @@ impl FrameTree {
             waiters: AtomicUsize::new(0),
             generation: Mutex::new(0),
             changed: Condvar::new(),
+            observer: observer::ObserverSlot::default(),
         }
     }
 
@@ -405,11 +408,17 @@ impl FrameTree {
     /// Inserts a dynamic sample of the edge `parent_from_child` (the transform's into- and
     /// from-frames). The edge takes the transform's unit and authority.
     pub fn set_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.set_transform(self, parent_from_child, false);
+        }
         self.set_from_transform(parent_from_child, false)
     }
 
     /// Inserts or replaces a static edge: one value that holds at every time.
     pub fn set_static_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.set_transform(self, parent_from_child, true);
+        }
         self.set_from_transform(parent_from_child, true)
     }
 
@@ -505,6 +514,9 @@ impl FrameTree {
 
     /// Inserts one sample through a handle (the hot path for a publisher).
     pub fn insert(&self, handle: &EdgeHandle, sample: &EdgeSample) -> Result<(), TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.insert(self, handle, sample);
+        }
         let result = {
             let mut inner = self.write();
             self.insert_locked(&mut inner, handle, sample, None)
@@ -516,6 +528,9 @@ impl FrameTree {
     /// Inserts many samples through a handle under one lock. Refused samples are reported,
     /// not fatal: every valid sample is stored.
     pub fn insert_batch(&self, handle: &EdgeHandle, samples: &[EdgeSample]) -> BatchReport {
+        if let Some(observed) = self.observed() {
+            return observed.insert_batch(self, handle, samples);
+        }
         let mut report = BatchReport::default();
         {
             let mut inner = self.write();
@@ -613,6 +628,9 @@ impl FrameTree {
     /// Moves `child` under the transform's into-frame on purpose: its old edge and samples
     /// are dropped, and the new edge starts with this sample. Refuses a cycle.
     pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.reparent(self, new_parent_from_child);
+        }
         let t = new_parent_from_child;
         let (parent, child) = (t.into_frame(), t.from_frame());
         if parent == child {

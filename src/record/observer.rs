@@ -1,0 +1,137 @@
+//! The recorder as an observer: what a tree, a composition or a check function reports
+//! becomes the same records as the recorder's own wrappers make.
+
+use std::sync::Arc;
+
+use super::{Inner, Recorder, model};
+use crate::check::Finding;
+use crate::frame::Stamp;
+use crate::observe::Observer;
+use crate::transform::{Transform, TransformError};
+use crate::tree::FrameTree;
+use crate::tree::observer::{ClearEvent, InsertEvent, LookupEvent, LookupForm, TreeObserver};
+
+impl Recorder {
+    /// The writer, unless recording is off or the event comes from the recorder's own
+    /// nominal tree (its reference lookups are not the program's).
+    fn hears(&self, tree: &FrameTree) -> Option<&Inner> {
+        let inner = self.inner.as_deref()?;
+        let own_nominal = inner
+            .options
+            .nominal
+            .as_ref()
+            .is_some_and(|nominal| std::ptr::eq(Arc::as_ptr(nominal), tree));
+        (!own_nominal).then_some(inner)
+    }
+}
+
+impl TreeObserver for Recorder {
+    fn is_enabled(&self) -> bool {
+        Recorder::is_enabled(self)
+    }
+
+    fn inserted(&self, tree: &FrameTree, insert: &InsertEvent<'_>) {
+        if let Some(inner) = self.hears(tree) {
+            Recorder::push_insert(inner, model::insert_record(insert));
+        }
+    }
+
+    fn looked_up(&self, tree: &FrameTree, lookup: &LookupEvent<'_>) {
+        let Some(inner) = self.hears(tree) else {
+            return;
+        };
+        // Time travel mixes two times on purpose: its stamps are not checked for age.
+        let check_stamps = lookup.form != LookupForm::LookupAtTimes;
+        let mut record = match lookup.outcome {
+            Ok(trace) => model::lookup_record(
+                trace,
+                lookup.target,
+                lookup.source,
+                trace.stamp,
+                &inner.options,
+                check_stamps,
+            ),
+            Err(error) => model::failure_record(
+                lookup.form.name(),
+                lookup.target,
+                lookup.source,
+                match lookup.at {
+                    crate::tree::LookupTime::At(stamp) => stamp,
+                    crate::tree::LookupTime::Latest => Stamp::ZERO,
+                },
+                error.to_string(),
+            ),
+        };
+        record.kind = lookup.form.name();
+        // `can_transform` answering false is control flow, not a problem.
+        record.error_is_finding = lookup.form != LookupForm::CanTransform;
+        record.waited_ns = lookup
+            .waited
+            .map(|w| i64::try_from(w.as_nanos()).unwrap_or(i64::MAX));
+        Recorder::push_chain(inner, record);
+    }
+
+    fn cleared(&self, tree: &FrameTree, cleared: &ClearEvent) {
+        let Some(inner) = self.hears(tree) else {
+            return;
+        };
+        let text = format!(
+            "clear: dropped {} samples of {} dynamic edges, kept {} static edges",
+            cleared.dropped_samples, cleared.dynamic_edges, cleared.static_edges
+        );
+        Recorder::push_event(inner, rerun::TextLogLevel::INFO, text, None, Some("clear"));
+    }
+}
+
+impl Observer for Recorder {
+    fn composed(&self, factors: &[&Transform], result: &Result<Transform, TransformError>) {
+        if let Some(inner) = &self.inner {
+            Recorder::record_composition(inner, factors, result.as_ref());
+        }
+    }
+
+    fn inverted(&self, transform: &Transform, result: &Result<Transform, TransformError>) {
+        let Some(inner) = &self.inner else {
+            return;
+        };
+        let record = match result {
+            // The input's checks, recorded under its inverse's frames.
+            Ok(inverse) => model::chain_record(
+                model::OwnChain {
+                    kind: "inverse",
+                    composed: inverse,
+                    chain: std::slice::from_ref(transform),
+                    reference: None,
+                    query: None,
+                    probe_m: inner.options.probe_m,
+                },
+                Vec::new(),
+                &inner.options.tolerances,
+            ),
+            Err(error) => model::failure_record(
+                "inverse",
+                transform.from_frame(),
+                transform.into_frame(),
+                transform.stamp(),
+                error.to_string(),
+            ),
+        };
+        Recorder::push_chain(inner, record);
+    }
+
+    fn checked(
+        &self,
+        check: &'static str,
+        subjects: &[Transform],
+        findings: Result<&[Finding], &TransformError>,
+    ) {
+        let Some(inner) = &self.inner else {
+            return;
+        };
+        if let Some(record) =
+            model::check_record(check, subjects, findings.map_err(ToString::to_string))
+        {
+            Recorder::push_chain(inner, record);
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! The program's own events on the recording's timelines: where it sent something, where
+//! it ended up, free-form lines with a level, and findings it computed elsewhere. A
+//! recording of a failed reach then shows the target, the result and the chain together.
+
+use super::{Inner, Recorder, model};
+use crate::check::Finding;
+use crate::frame::{FrameError, FrameRef, Stamp};
+
+/// The level of a program event, as Rerun's text log shows it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum EventLevel {
+    /// Fine-grained tracing.
+    Trace,
+    /// Debugging detail.
+    Debug,
+    /// Something the program did.
+    Info,
+    /// Something that looks wrong.
+    Warn,
+    /// Something that went wrong.
+    Error,
+}
+
+impl EventLevel {
+    fn rerun_level(self) -> &'static str {
+        match self {
+            EventLevel::Trace => rerun::TextLogLevel::TRACE,
+            EventLevel::Debug => rerun::TextLogLevel::DEBUG,
+            EventLevel::Info => rerun::TextLogLevel::INFO,
+            EventLevel::Warn => rerun::TextLogLevel::WARN,
+            EventLevel::Error => rerun::TextLogLevel::ERROR,
+        }
+    }
+}
+
+impl Recorder {
+    pub(super) fn push_event(
+        inner: &Inner,
+        level: &'static str,
+        text: String,
+        stamp: Option<Stamp>,
+        call: Option<&'static str>,
+    ) {
+        let (lookup_seq, step) = Recorder::now(inner);
+        let record = model::EventRecord {
+            level,
+            text,
+            stamp: stamp.unwrap_or_default(),
+            call,
+            lookup_seq,
+            step,
+        };
+        Recorder::push(inner, model::Record::Event(Box::new(record)));
+    }
+
+    /// Where the recording's lookup and step timelines are now: program events go next to
+    /// the last lookup.
+    fn now(inner: &Inner) -> (i64, i64) {
+        use std::sync::atomic::Ordering;
+        (
+            inner.lookups.load(Ordering::Relaxed),
+            inner.steps.load(Ordering::Relaxed),
+        )
+    }
+
+    fn push_point(
+        &self,
+        kind: model::PointKind,
+        label: &str,
+        frame: impl FrameRef,
+        position_m: [f64; 3],
+        stamp: Stamp,
+    ) -> Result<(), FrameError> {
+        let frame = frame.to_frame_id()?;
+        let Some(inner) = &self.inner else {
+            return Ok(());
+        };
+        let (lookup_seq, step) = Recorder::now(inner);
+        let record = model::PointRecord {
+            kind,
+            label: label.to_owned(),
+            frame,
+            position_m,
+            stamp,
+            lookup_seq,
+            step,
+        };
+        Recorder::push(inner, model::Record::Point(Box::new(record)));
+        Ok(())
+    }
+
+    /// Logs where the program sent something (the gripper's goal), in `frame`, metres, at
+    /// `stamp`: a green labelled point in the 3D view (`program/target`).
+    ///
+    /// # Errors
+    ///
+    /// [`FrameError`] for an empty frame name.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{EventLevel, Recorder, RecorderOptions};
+    /// use frame_audit::Stamp;
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let now = Stamp::from_secs_f64(2.0);
+    /// recorder.log_target("cup", "odom", [2.4, 0.6, 0.45], now)?;
+    /// recorder.log_observed("gripper", "odom", [2.4, 0.8, 0.45], now)?;
+    /// recorder.log_event(EventLevel::Warn, "reach missed the cup by 0.2 m", now);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn log_target(
+        &self,
+        label: &str,
+        frame: impl FrameRef,
+        position_m: [f64; 3],
+        stamp: Stamp,
+    ) -> Result<(), FrameError> {
+        self.push_point(model::PointKind::Target, label, frame, position_m, stamp)
+    }
+
+    /// Logs where it ended up (the gripper's measured position): a magenta labelled point
+    /// (`program/observed`).
+    ///
+    /// # Errors
+    ///
+    /// [`FrameError`] for an empty frame name.
+    pub fn log_observed(
+        &self,
+        label: &str,
+        frame: impl FrameRef,
+        position_m: [f64; 3],
+        stamp: Stamp,
+    ) -> Result<(), FrameError> {
+        self.push_point(model::PointKind::Observed, label, frame, position_m, stamp)
+    }
+
+    /// Logs a line of the program's own, with a level, in the findings log
+    /// (`findings/program`); warnings and errors count as problems for
+    /// [`super::RecorderOptions::trigger`].
+    pub fn log_event(&self, level: EventLevel, text: impl Into<String>, stamp: Stamp) {
+        if let Some(inner) = &self.inner {
+            Recorder::push_event(inner, level.rerun_level(), text.into(), Some(stamp), None);
+        }
+    }
+
+    /// Logs findings computed elsewhere (a check the program ran itself, a diagnosis) as
+    /// rows and lines like the recorder's own, each at its finding's stamp.
+    pub fn log_findings(&self, findings: &[Finding]) {
+        let Some(inner) = &self.inner else {
+            return;
+        };
+        if findings.is_empty() {
+            return;
+        }
+        let (lookup_seq, step) = Recorder::now(inner);
+        let record = model::FindingsRecord {
+            findings: findings.to_vec(),
+            lookup_seq,
+            step,
+        };
+        Recorder::push(inner, model::Record::Findings(Box::new(record)));
+    }
+}
