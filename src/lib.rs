@@ -28,6 +28,8 @@
 
 pub mod check;
 pub mod convention;
+#[cfg(feature = "rerun")]
+pub mod demo;
 pub mod frame;
 pub mod observe;
 #[cfg(feature = "rerun")]

@@ -1,14 +1,10 @@
 //! The `frame-audit` command line.
 //!
-//! `frame-audit demo` runs the instrumented robot loop of `examples/robot_loop.rs` with one
-//! injected frame mistake and writes a Rerun recording that shows at which hop it appears.
+//! `frame-audit demo` runs the robot loop of `frame_audit::demo` (also run by
+//! `examples/robot_loop.rs`) with one injected frame mistake, a recorder attached to its
+//! tree, and writes a Rerun recording that shows at which hop the mistake appears.
 
 use clap::{Parser, Subcommand};
-
-#[cfg(feature = "rerun")]
-#[path = "../examples/robot_loop.rs"]
-#[allow(dead_code)]
-mod robot_loop;
 
 #[path = "../examples/worked_fragments.rs"]
 #[allow(dead_code)]
@@ -31,9 +27,9 @@ enum Command {
     /// mistake, and write a recording to open in the Rerun viewer.
     #[cfg(feature = "rerun")]
     Demo {
-        /// The mistake to inject.
-        #[arg(long, value_enum, default_value = "mm")]
-        mistake: robot_loop::Mistake,
+        /// The mistake to inject: none, mm, optical, inverted, wxyz or stale.
+        #[arg(long, default_value = "mm")]
+        mistake: frame_audit::demo::Mistake,
         /// Where to write the recording.
         #[arg(long, default_value = "recordings/demo.rrd")]
         out: std::path::PathBuf,
@@ -46,10 +42,14 @@ fn main() -> anyhow::Result<()> {
     match Cli::parse().command {
         #[cfg(feature = "rerun")]
         Command::Demo { mistake, out } => {
-            let worst_m = robot_loop::run(mistake, &out)?;
+            let outcome = frame_audit::demo::run(mistake, &out)?;
             println!(
-                "demo: injected mistake {mistake:?}; the gripper misses the cup by up to {worst_m:.3} m"
+                "demo: injected mistake {mistake}; the gripper misses the cup by up to {:.3} m",
+                outcome.worst_miss_m
             );
+            if outcome.dropped_records > 0 {
+                eprintln!("the recorder dropped {} records", outcome.dropped_records);
+            }
             println!(
                 "recording: {} (open it with `rerun {}`)",
                 out.display(),

@@ -51,7 +51,7 @@ pub const FINDING_TABLE: &str = "findings/table";
 /// The recorder's own health: rows dropped rather than blocking.
 pub const RECORDER: &str = "recorder/dropped_rows";
 /// One row per observed call (every insert, lookup form, clear, composition and check):
-/// `call`, `parent`, `child`, `unit`, `stamp_ns`, `outcome` (`ok` or the error) and
+/// `seq` (the call order, from 1), `call`, `parent`, `child`, `unit`, `stamp_ns`, `outcome` (`ok` or the error) and
 /// `waited_ns` (for `lookup_wait`; -1 otherwise). For a lookup, `parent` is the target
 /// frame and `child` the source.
 pub const CALLS: &str = "calls";

@@ -173,6 +173,7 @@ struct Inner {
     stream: rerun::RecordingStream,
     lookups: AtomicI64,
     steps: AtomicI64,
+    calls: AtomicI64,
     writer: Option<JoinHandle<()>>,
     // Signalled when the writer has sent everything and flushed (in a mutex only so the
     // recorder is `Sync`; drop has it to itself).
@@ -405,6 +406,7 @@ impl Recorder {
                     stream,
                     lookups: AtomicI64::new(0),
                     steps: AtomicI64::new(0),
+                    calls: AtomicI64::new(0),
                     writer: Some(handle),
                     writer_done: Mutex::new(writer_done),
                 })),
@@ -505,7 +507,8 @@ impl Recorder {
         }
     }
 
-    fn push(inner: &Inner, record: Record) {
+    fn push(inner: &Inner, mut record: Record) {
+        record.set_call_seq(&inner.calls);
         let rows = record.row_count();
         let sent = inner
             .queue

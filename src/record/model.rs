@@ -64,6 +64,8 @@ pub(crate) struct ChainRecord {
     /// Assigned on the calling thread so lookups and steps follow call order.
     pub(crate) lookup_seq: i64,
     pub(crate) first_step: i64,
+    /// The call's place among all recorded calls (assigned when queued).
+    pub(crate) call_seq: i64,
 }
 
 impl ChainRecord {
@@ -112,6 +114,7 @@ pub(crate) struct InsertRecord {
     pub(crate) refused: Option<(String, Option<Finding>)>,
     pub(crate) lookup_seq: i64,
     pub(crate) step: i64,
+    pub(crate) call_seq: i64,
 }
 
 impl InsertRecord {
@@ -151,6 +154,7 @@ pub(crate) struct EventRecord {
     pub(crate) call: Option<&'static str>,
     pub(crate) lookup_seq: i64,
     pub(crate) step: i64,
+    pub(crate) call_seq: i64,
 }
 
 /// Findings computed elsewhere.
@@ -172,6 +176,17 @@ pub(crate) enum Record {
 }
 
 impl Record {
+    /// Numbers a call's record (tree calls, compositions, checks) in call order.
+    pub(crate) fn set_call_seq(&mut self, seq: &std::sync::atomic::AtomicI64) {
+        let next = || seq.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+        match self {
+            Record::Chain(c) => c.call_seq = next(),
+            Record::Insert(i) => i.call_seq = next(),
+            Record::Event(e) if e.call.is_some() => e.call_seq = next(),
+            _ => {}
+        }
+    }
+
     pub(crate) fn row_count(&self) -> u64 {
         match self {
             Record::Chain(c) => c.row_count(),
@@ -399,6 +414,7 @@ pub(crate) fn lookup_record(
         waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
+        call_seq: 0,
     }
 }
 
@@ -464,6 +480,7 @@ pub(crate) fn chain_record(
         waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
+        call_seq: 0,
     }
 }
 
@@ -487,6 +504,7 @@ pub(crate) fn failure_record(
         waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
+        call_seq: 0,
     }
 }
 
@@ -526,6 +544,7 @@ pub(crate) fn check_record(
         waited_ns: None,
         lookup_seq: 0,
         first_step: 0,
+        call_seq: 0,
     })
 }
 
@@ -551,5 +570,6 @@ pub(crate) fn insert_record(insert: &crate::tree::observer::InsertEvent<'_>) -> 
         refused,
         lookup_seq: 0,
         step: 0,
+        call_seq: 0,
     }
 }

@@ -49,6 +49,7 @@ impl Recorder {
             call,
             lookup_seq,
             step,
+            call_seq: 0,
         };
         Recorder::push(inner, model::Record::Event(Box::new(record)));
     }

@@ -242,6 +242,7 @@ pub(crate) struct LookupRows {
 #[derive(Default)]
 pub(crate) struct CallRows {
     pub(crate) times: Times,
+    pub(crate) seq: Vec<i64>,
     pub(crate) call: Vec<&'static str>,
     pub(crate) parent: Vec<&'static str>,
     pub(crate) child: Vec<&'static str>,
@@ -253,6 +254,8 @@ pub(crate) struct CallRows {
 
 /// One call row.
 pub(crate) struct CallRow {
+    /// The call's place among all recorded calls, from 1.
+    pub(crate) seq: i64,
     pub(crate) call: &'static str,
     /// Frame names (interned), empty for a call on the whole tree.
     pub(crate) parent: &'static str,
@@ -268,6 +271,7 @@ pub(crate) struct CallRow {
 impl CallRows {
     pub(crate) fn push(&mut self, time: TimePoint, row: CallRow) {
         self.times.push(time);
+        self.seq.push(row.seq);
         self.call.push(row.call);
         self.parent.push(row.parent);
         self.child.push(row.child);
@@ -595,6 +599,7 @@ fn send_calls(rec: &RecordingStream, kind: StampKind, c: CallRows) -> Result<(),
         return Ok(());
     }
     let values = rerun::AnyValues::default()
+        .with_component_from_data("seq", i64s(c.seq))
         .with_component::<Text>("call", c.call)
         .with_component::<Text>("parent", c.parent)
         .with_component::<Text>("child", c.child)

@@ -323,6 +323,7 @@ impl Writer {
             self.batch.calls.push(
                 time,
                 CallRow {
+                    seq: event.call_seq,
                     call,
                     parent: "",
                     child: "",
@@ -393,6 +394,7 @@ impl Writer {
         self.batch.calls.push(
             time,
             CallRow {
+                seq: insert.call_seq,
                 call: insert.call,
                 parent: insert.parent.as_str(),
                 child: insert.child.as_str(),
@@ -574,6 +576,7 @@ impl Writer {
         b.calls.push(
             lookup_time,
             CallRow {
+                seq: chain.call_seq,
                 call: chain.kind,
                 parent: chain.target.as_str(),
                 child: chain.source.as_str(),
