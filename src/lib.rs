@@ -37,6 +37,11 @@ pub mod record;
 pub mod transform;
 pub mod tree;
 
+// Every Rust block of the README runs as a doctest, so the README cannot rot.
+#[cfg(all(doctest, feature = "rerun"))]
+#[doc = include_str!("../README.md")]
+mod readme_doctests {}
+
 pub use check::{CheckKind, Finding, Severity, Tolerances};
 pub use frame::{FrameError, FrameId, FrameRef, LengthUnit, Stamp};
 pub use transform::{Authority, Direction, EdgeLabel, Transform, TransformBuilder, TransformError};

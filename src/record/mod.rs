@@ -1,12 +1,14 @@
-//! Recording: every audited lookup, composition and check result logged to a Rerun
+//! Recording: every lookup, insert, composition and check result logged to a Rerun
 //! recording, hop by hop, with each edge's parent, child, unit, stamp and order.
 //!
 //! [`Recorder`] is a facade in the spirit of `tracing`: cheap to clone, and
 //! [`Recorder::disabled`] costs one branch per call, allocates nothing and runs no checks.
-//! Instrument code by swapping `tree.lookup(..)` for `recorder.lookup(&tree, ..)` and
-//! `tree.set_transform(..)` for `recorder.set_transform(&tree, ..)`, or wrap your own
-//! transforms with [`Recorder::audit_chain`], [`Recorder::compose`] and
-//! [`Recorder::check`].
+//! Instrument code by attaching a recorder to its tree once ([`FrameTree::attach`]): the
+//! tree's own calls are recorded from then on. Code that never sees the recorder records
+//! into it through [`set_global`] or [`with_default`] (trees with nothing attached,
+//! [`Transform::compose`], [`Transform::inverse`], the free check functions). The explicit
+//! wrappers remain: `recorder.lookup(&tree, ..)`, [`Recorder::audit_chain`],
+//! [`Recorder::compose`], [`Recorder::check`].
 //!
 //! ```
 //! use frame_audit::record::{Recorder, RecorderOptions};
@@ -16,14 +18,16 @@
 //! let path = std::env::temp_dir().join("frame-audit-doc.rrd");
 //! let recorder = Recorder::to_file(&path, RecorderOptions::default())?;
 //! let tree = FrameTree::new();
+//! tree.attach(&recorder); // the one added line
 //! let odom_from_base = Transform::builder("odom", "base_link")
 //!     .translation_m([1.0, 0.0, 0.0])
 //!     .stamp(Stamp::from_secs_f64(1.0))
 //!     .build()?;
-//! recorder.set_transform(&tree, &odom_from_base)?; // instead of tree.set_transform(..)
-//! let found = recorder.lookup(&tree, "odom", "base_link", LookupTime::Latest)?;
+//! tree.set_transform(&odom_from_base)?;
+//! let found = tree.lookup("odom", "base_link", LookupTime::Latest)?;
 //! assert_eq!(found.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
 //! recorder.flush()?; // also done every 100 ms and when the last clone is dropped
+//! assert_eq!(recorder.stats().written_records, 2);
 //! assert!(std::fs::metadata(&path)?.len() > 0);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```

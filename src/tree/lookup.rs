@@ -471,6 +471,32 @@ impl FrameTree {
     /// `lookupTransform(target, source, time)`. Rotations are slerped and translations
     /// interpolated linearly between the two samples around the time; static edges hold
     /// at every time. Allocates nothing (pass [`FrameId`]s to skip the name interner).
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::UnknownFrame`] (with close names), [`TreeError::NoPath`] (frames in
+    /// different trees), [`TreeError::Extrapolation`] (a time outside an edge's buffered
+    /// range, with the range), [`TreeError::NoData`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)).build()?,
+    ///     )?;
+    /// }
+    /// let odom_from_base = tree.lookup("odom", "base_link", at(1.5))?;
+    /// assert_eq!(odom_from_base.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
+    /// assert!(matches!(tree.lookup("odom", "base_link", at(3.0)), Err(TreeError::Extrapolation { .. })));
+    /// assert!(matches!(tree.lookup("odom", "base_lnk", at(1.5)), Err(TreeError::UnknownFrame { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn lookup(
         &self,
@@ -501,6 +527,10 @@ impl FrameTree {
 
     /// [`FrameTree::lookup`] as a bare pose (rotation and translation in metres) with the
     /// time it was evaluated at: the cheapest form of a lookup.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`].
     pub fn lookup_pose(
         &self,
         target: FrameId,
@@ -518,6 +548,10 @@ impl FrameTree {
 
     /// The same answer as [`FrameTree::lookup`], with every hop: the edge, its unit and
     /// authority, the samples interpolated between, the factor and the stamps.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`].
     pub fn lookup_traced(
         &self,
         target: impl FrameRef,
@@ -553,6 +587,10 @@ impl FrameTree {
     /// `source_time`, then `target_from_fixed` at `target_time`. Use it to compare where
     /// something seen at one time is at another, through a frame that does not move
     /// (`odom`, `map`). The answer is stamped with the target side's time.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`], for either side.
     pub fn lookup_at_times(
         &self,
         target: impl FrameRef,
@@ -617,6 +655,11 @@ impl FrameTree {
     /// [`FrameTree::lookup`], waiting up to `timeout` for data another thread is about to
     /// insert (as tf2_ros's `lookupTransform` with a timeout). Errors that more data cannot
     /// fix (extrapolation into the past, say) return at once.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Timeout`] with how long it waited and the last attempt's error; an
+    /// error more data cannot fix at once, as [`FrameTree::lookup`].
     pub fn lookup_wait(
         &self,
         target: impl FrameRef,

@@ -407,6 +407,28 @@ impl FrameTree {
 
     /// Inserts a dynamic sample of the edge `parent_from_child` (the transform's into- and
     /// from-frames). The edge takes the transform's unit and authority.
+    ///
+    /// # Errors
+    ///
+    /// The sample is refused, and the tree unchanged, with [`TreeError::NotRigid`] (a
+    /// linear part that is no rotation), [`TreeError::DenormalizedQuaternion`],
+    /// [`TreeError::SelfParent`], [`TreeError::Cycle`], [`TreeError::Reparent`] (another
+    /// parent), [`TreeError::StaticDynamicConflict`], [`TreeError::UnitConflict`],
+    /// [`TreeError::RepeatedStamp`] or [`TreeError::OutsideWindow`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// tree.set_transform(&Transform::builder("odom", "base_link").stamp(at(1.0)).build()?)?;
+    /// let other_parent = Transform::builder("map", "base_link").stamp(at(2.0)).build()?;
+    /// assert!(matches!(tree.set_transform(&other_parent), Err(TreeError::Reparent { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn set_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.set_transform(self, parent_from_child, false);
@@ -415,6 +437,11 @@ impl FrameTree {
     }
 
     /// Inserts or replaces a static edge: one value that holds at every time.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::set_transform`] (a dynamic edge of the same frames is a
+    /// [`TreeError::StaticDynamicConflict`]).
     pub fn set_static_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.set_transform(self, parent_from_child, true);
@@ -513,6 +540,11 @@ impl FrameTree {
     }
 
     /// Inserts one sample through a handle (the hot path for a publisher).
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::InvalidHandle`] for a handle of another tree or of an edge since
+    /// reparented; otherwise the sample's refusal, as [`FrameTree::set_transform`].
     pub fn insert(&self, handle: &EdgeHandle, sample: &EdgeSample) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.insert(self, handle, sample);
@@ -627,6 +659,11 @@ impl FrameTree {
 
     /// Moves `child` under the transform's into-frame on purpose: its old edge and samples
     /// are dropped, and the new edge starts with this sample. Refuses a cycle.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Cycle`], [`TreeError::SelfParent`], or the sample's refusal (the tree
+    /// is unchanged for a refused sample).
     pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.reparent(self, new_parent_from_child);
