@@ -687,3 +687,57 @@ fn compositions_and_checks_in_user_code_are_recorded_once_each() {
     );
     let _ = std::fs::remove_file(&path);
 }
+
+/// The child half of the set_global test (process-wide, so in its own process). Does
+/// nothing outside a child process.
+#[test]
+fn set_global_child_records_a_library_tree() {
+    if std::env::var("FRAME_AUDIT_TEST_CHILD").is_err() {
+        return;
+    }
+    let path = std::env::var("CHILD_RRD").unwrap();
+    let recorder = Recorder::to_file(&path, RecorderOptions::default()).unwrap();
+    record::set_global(recorder.clone()).unwrap();
+    let again = Recorder::to_file(format!("{path}.second"), RecorderOptions::default()).unwrap();
+    assert!(matches!(
+        record::set_global(again),
+        Err(record::RecordError::GlobalAlreadySet)
+    ));
+    assert!(record::global().is_enabled());
+    // A library's tree and its compositions, on another thread: nothing passed around.
+    std::thread::spawn(|| {
+        let tree = FrameTree::new();
+        tree.set_transform(&odom(1)).unwrap();
+        tree.lookup("odom", "base_link", at_ms(100)).unwrap();
+        odom(1).inverse().unwrap();
+    })
+    .join()
+    .unwrap();
+    record::global().flush().unwrap();
+    println!("child done");
+}
+
+#[test]
+fn set_global_records_code_that_never_sees_the_recorder() {
+    let path = temp_path("global.rrd");
+    let output = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "set_global_child_records_a_library_tree",
+            "--exact",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env("FRAME_AUDIT_TEST_CHILD", "1")
+        .env("CHILD_RRD", &path)
+        .output()
+        .unwrap();
+    assert!(
+        output.status.success() && String::from_utf8_lossy(&output.stdout).contains("child done"),
+        "{}",
+        String::from_utf8_lossy(&output.stderr)
+    );
+    let names: Vec<String> = calls(&decode(&path)).into_iter().map(|c| c.call).collect();
+    assert_eq!(names, ["set_transform", "lookup", "inverse"]);
+    let _ = std::fs::remove_file(&path);
+    let _ = std::fs::remove_file(format!("{}.second", path.display()));
+}
