@@ -26,7 +26,7 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use frame_audit::demo::{self, Mistake, SimulatedRobot};
-use frame_audit::record::{EventLevel, Recorder};
+use frame_audit::record::Recorder;
 use frame_audit::tree::FrameTree;
 
 #[derive(clap::Parser)]
@@ -51,18 +51,12 @@ fn main() -> anyhow::Result<()> {
     tree.attach(&recorder); // <- the one added line: every insert and lookup is recorded
 
     let robot = SimulatedRobot::new(args.mistake);
-    let worst_m = demo::reach_loop(&tree, &robot, |reach| {
-        // Optional: the program's own view, on the same timelines as the chain.
-        let _ = recorder.log_target("gripper goal", "odom", reach.target_in_odom_m, reach.stamp);
-        let _ = recorder.log_observed("cup", "odom", reach.cup_in_odom_m, reach.stamp);
-        if reach.miss_m > demo::MISS_M {
-            recorder.log_event(
-                EventLevel::Warn,
-                format!("the gripper went {:.3} m from the cup", reach.miss_m),
-                reach.stamp,
-            );
-        }
-    })?;
+    // Optional: the program's own view on the same timelines (the gripper's goal, the cup,
+    // a line when the reaches start missing): `Recorder::log_target`, `log_observed` and
+    // `log_event`.
+    let mut log = demo::ReachLog::new(&recorder);
+    let worst_m = demo::reach_loop(&tree, &robot, |reach| log.reach(reach))?;
+    log.finish(worst_m);
     recorder.flush()?;
     println!(
         "mistake {}: the gripper misses the cup by up to {worst_m:.3} m; recording written to {}",

@@ -317,6 +317,69 @@ pub fn reach_loop(
     Ok(worst_m)
 }
 
+/// The program's own view of its reaches, logged on the recording's timelines: the
+/// gripper's goal and the cup as points, a line when the reaches start missing, and a
+/// summary at the end (one line, not one per reach).
+#[derive(Debug)]
+pub struct ReachLog<'a> {
+    recorder: &'a Recorder,
+    misses: usize,
+    last: Option<Stamp>,
+}
+
+impl<'a> ReachLog<'a> {
+    /// A log into `recorder`.
+    pub fn new(recorder: &'a Recorder) -> ReachLog<'a> {
+        ReachLog {
+            recorder,
+            misses: 0,
+            last: None,
+        }
+    }
+
+    /// Logs one reach.
+    pub fn reach(&mut self, reach: &Reach) {
+        let r = self.recorder;
+        // The frame names are constants, so these cannot fail.
+        let _ = r.log_target("gripper goal", "odom", reach.target_in_odom_m, reach.stamp);
+        let _ = r.log_observed("cup", "odom", reach.cup_in_odom_m, reach.stamp);
+        if reach.miss_m > MISS_M {
+            if self.misses == 0 {
+                r.log_event(
+                    EventLevel::Warn,
+                    format!(
+                        "reach at {}: the gripper went {:.3} m from the cup",
+                        reach.stamp, reach.miss_m
+                    ),
+                    reach.stamp,
+                );
+            }
+            self.misses += 1;
+        }
+        self.last = Some(reach.stamp);
+    }
+
+    /// Logs the summary line.
+    pub fn finish(self, worst_miss_m: f64) {
+        let Some(stamp) = self.last else {
+            return;
+        };
+        let level = if self.misses > 0 {
+            EventLevel::Warn
+        } else {
+            EventLevel::Info
+        };
+        self.recorder.log_event(
+            level,
+            format!(
+                "{} of {TICKS} reaches missed the cup by more than {MISS_M} m (worst {worst_miss_m:.3} m)",
+                self.misses
+            ),
+            stamp,
+        );
+    }
+}
+
 /// What a demo run produced.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DemoOutcome {
@@ -364,20 +427,11 @@ pub fn run(mistake: Mistake, out: &Path) -> Result<DemoOutcome, DemoError> {
     let recorder = Recorder::to_file(out, recorder_options()?)?;
     let tree = FrameTree::new();
     tree.attach(&recorder); // the audit: one line
+    let mut log = ReachLog::new(&recorder);
     let worst_miss_m = reach_loop(&tree, &SimulatedRobot::new(mistake), |reach| {
-        let _ = recorder.log_target("gripper goal", "odom", reach.target_in_odom_m, reach.stamp);
-        let _ = recorder.log_observed("cup", "odom", reach.cup_in_odom_m, reach.stamp);
-        if reach.miss_m > MISS_M {
-            recorder.log_event(
-                EventLevel::Warn,
-                format!(
-                    "reach at {}: the gripper went {:.3} m from the cup",
-                    reach.stamp, reach.miss_m
-                ),
-                reach.stamp,
-            );
-        }
+        log.reach(reach)
     })?;
+    log.finish(worst_miss_m);
     recorder.flush()?;
     Ok(DemoOutcome {
         worst_miss_m,

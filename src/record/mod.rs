@@ -178,6 +178,9 @@ struct Inner {
     lookups: AtomicI64,
     steps: AtomicI64,
     calls: AtomicI64,
+    // The newest stamp any recorded call or program event carried: the program's "now",
+    // against which a latest-time lookup's stamps are checked.
+    newest_stamp_ns: AtomicI64,
     writer: Option<JoinHandle<()>>,
     // Signalled when the writer has sent everything and flushed (in a mutex only so the
     // recorder is `Sync`; drop has it to itself).
@@ -411,6 +414,7 @@ impl Recorder {
                     lookups: AtomicI64::new(0),
                     steps: AtomicI64::new(0),
                     calls: AtomicI64::new(0),
+                    newest_stamp_ns: AtomicI64::new(i64::MIN),
                     writer: Some(handle),
                     writer_done: Mutex::new(writer_done),
                 })),

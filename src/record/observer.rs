@@ -8,10 +8,34 @@ use crate::check::Finding;
 use crate::frame::Stamp;
 use crate::observe::Observer;
 use crate::transform::{Transform, TransformError};
-use crate::tree::FrameTree;
 use crate::tree::observer::{ClearEvent, InsertEvent, LookupEvent, LookupForm, TreeObserver};
+use crate::tree::{FrameTree, LookupTime};
 
 impl Recorder {
+    /// Notes a stamp the program used.
+    pub(super) fn saw_stamp(inner: &Inner, stamp: Stamp) {
+        inner
+            .newest_stamp_ns
+            .fetch_max(stamp.nanos(), std::sync::atomic::Ordering::Relaxed);
+    }
+
+    /// The time a lookup's stamps are checked against: its own for a lookup at a time; for
+    /// a latest-time lookup, the newest stamp the program has used anywhere (an insert, a
+    /// lookup, an event), so a publisher that stopped shows as a stale edge. tf-style code
+    /// asks for "latest" without saying for which data; this is the best evidence of when
+    /// "now" is.
+    fn check_time(inner: &Inner, at: LookupTime, evaluated: Stamp) -> Stamp {
+        match at {
+            LookupTime::At(stamp) => stamp,
+            LookupTime::Latest => {
+                let newest = inner
+                    .newest_stamp_ns
+                    .load(std::sync::atomic::Ordering::Relaxed);
+                evaluated.max(Stamp::from_nanos(newest))
+            }
+        }
+    }
+
     /// The writer, unless recording is off or the event comes from the recorder's own
     /// nominal tree (its reference lookups are not the program's).
     fn hears(&self, tree: &FrameTree) -> Option<&Inner> {
@@ -32,6 +56,9 @@ impl TreeObserver for Recorder {
 
     fn inserted(&self, tree: &FrameTree, insert: &InsertEvent<'_>) {
         if let Some(inner) = self.hears(tree) {
+            if insert.outcome.is_ok() && !insert.is_static {
+                Recorder::saw_stamp(inner, insert.stamp);
+            }
             Recorder::push_insert(inner, model::insert_record(insert));
         }
     }
@@ -42,12 +69,15 @@ impl TreeObserver for Recorder {
         };
         // Time travel mixes two times on purpose: its stamps are not checked for age.
         let check_stamps = lookup.form != LookupForm::LookupAtTimes;
+        if let LookupTime::At(stamp) = lookup.at {
+            Recorder::saw_stamp(inner, stamp);
+        }
         let mut record = match lookup.outcome {
             Ok(trace) => model::lookup_record(
                 trace,
                 lookup.target,
                 lookup.source,
-                trace.stamp,
+                Recorder::check_time(inner, lookup.at, trace.stamp),
                 &inner.options,
                 check_stamps,
             ),
@@ -56,8 +86,8 @@ impl TreeObserver for Recorder {
                 lookup.target,
                 lookup.source,
                 match lookup.at {
-                    crate::tree::LookupTime::At(stamp) => stamp,
-                    crate::tree::LookupTime::Latest => Stamp::ZERO,
+                    LookupTime::At(stamp) => stamp,
+                    LookupTime::Latest => Stamp::ZERO,
                 },
                 error.to_string(),
             ),

@@ -76,6 +76,7 @@ impl Recorder {
         let Some(inner) = &self.inner else {
             return Ok(());
         };
+        Recorder::saw_stamp(inner, stamp);
         let (lookup_seq, step) = Recorder::now(inner);
         let record = model::PointRecord {
             kind,
@@ -141,6 +142,7 @@ impl Recorder {
     /// [`super::RecorderOptions::trigger`].
     pub fn log_event(&self, level: EventLevel, text: impl Into<String>, stamp: Stamp) {
         if let Some(inner) = &self.inner {
+            Recorder::saw_stamp(inner, stamp);
             Recorder::push_event(inner, level.rerun_level(), text.into(), Some(stamp), None);
         }
     }
