@@ -741,3 +741,32 @@ fn set_global_records_code_that_never_sees_the_recorder() {
     let _ = std::fs::remove_file(&path);
     let _ = std::fs::remove_file(format!("{}.second", path.display()));
 }
+
+#[test]
+fn a_latest_lookup_is_checked_against_the_newest_stamp_the_program_used() {
+    let path = temp_path("stale.rrd");
+    {
+        let recorder = Recorder::to_file(&path, RecorderOptions::default()).unwrap();
+        let tree = FrameTree::new();
+        tree.attach(&recorder);
+        // Healthy: odometry keeps up; a latest lookup after each sample is fresh.
+        for k in 0..5 {
+            tree.set_transform(&odom(k)).unwrap();
+            tree.lookup("odom", "base_link", LookupTime::Latest)
+                .unwrap();
+        }
+        recorder.flush().unwrap();
+        assert!(
+            strings(&decode(&path), "/findings/table", "check").is_empty(),
+            "no finding while odometry is fresh"
+        );
+        // Odometry stopped at 0.4 s; the program works on an image stamped 3 s.
+        recorder.log_event(EventLevel::Info, "image", at_ms(3000));
+        tree.lookup("odom", "base_link", LookupTime::Latest)
+            .unwrap();
+        recorder.flush().unwrap();
+    }
+    let checks = strings(&decode(&path), "/findings/table", "check");
+    assert_eq!(checks, ["stamp_age"]);
+    let _ = std::fs::remove_file(&path);
+}
