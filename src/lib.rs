@@ -28,11 +28,19 @@
 
 pub mod check;
 pub mod convention;
+#[cfg(feature = "rerun")]
+pub mod demo;
 pub mod frame;
+pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
 pub mod transform;
 pub mod tree;
+
+// Every Rust block of the README runs as a doctest, so the README cannot rot.
+#[cfg(all(doctest, feature = "rerun"))]
+#[doc = include_str!("../README.md")]
+mod readme_doctests {}
 
 pub use check::{CheckKind, Finding, Severity, Tolerances};
 pub use frame::{FrameError, FrameId, FrameRef, LengthUnit, Stamp};

@@ -480,6 +480,32 @@ impl FrameTree {
     /// at every time. Allocates nothing. Names given as `&str` are resolved through the
     /// tree's own table and never interned, so looking up names from outside costs no
     /// memory.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::UnknownFrame`] (with close names), [`TreeError::NoPath`] (frames in
+    /// different trees), [`TreeError::Extrapolation`] (a time outside an edge's buffered
+    /// range, with the range), [`TreeError::NoData`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)).build()?,
+    ///     )?;
+    /// }
+    /// let odom_from_base = tree.lookup("odom", "base_link", at(1.5))?;
+    /// assert_eq!(odom_from_base.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
+    /// assert!(matches!(tree.lookup("odom", "base_link", at(3.0)), Err(TreeError::Extrapolation { .. })));
+    /// assert!(matches!(tree.lookup("odom", "base_lnk", at(1.5)), Err(TreeError::UnknownFrame { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     #[inline]
     pub fn lookup(
         &self,
@@ -487,6 +513,9 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup(self, target, source, at);
+        }
         // Every argument is converted before the lock is taken: a conversion that touches
         // the tree must not deadlock.
         let at = at.into();
@@ -531,12 +560,19 @@ impl FrameTree {
 
     /// [`FrameTree::lookup`] as a bare pose (rotation and translation in metres) with the
     /// time it was evaluated at: the cheapest form of a lookup.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`].
     pub fn lookup_pose(
         &self,
         target: FrameId,
         source: FrameId,
         at: LookupTime,
     ) -> Result<(Pose, Stamp), TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup_pose(self, target, source, at);
+        }
         let found = {
             let inner = self.read();
             inner
@@ -552,12 +588,19 @@ impl FrameTree {
 
     /// The same answer as [`FrameTree::lookup`], with every hop: the edge, its unit and
     /// authority, the samples interpolated between, the factor and the stamps.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`].
     pub fn lookup_traced(
         &self,
         target: impl FrameRef,
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<LookupTrace, TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup_traced(self, target, source, at);
+        }
         let at = at.into();
         let (target, source) = (target.frame_name()?, source.frame_name()?);
         self.lookup_traced_names(target, source, at)
@@ -595,6 +638,10 @@ impl FrameTree {
     /// `source_time`, then `target_from_fixed` at `target_time`. Use it to compare where
     /// something seen at one time is at another, through a frame that does not move
     /// (`odom`, `map`). The answer is stamped with the target side's time.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`], for either side.
     pub fn lookup_at_times(
         &self,
         target: impl FrameRef,
@@ -603,6 +650,15 @@ impl FrameTree {
         source_time: impl Into<LookupTime>,
         fixed: impl FrameRef,
     ) -> Result<Transform, TreeError> {
+        if let Some(observed) = self.observed() {
+            let (target_time, source_time) = (target_time.into(), source_time.into());
+            return observed.lookup_at_times(
+                self,
+                (target, target_time),
+                (source, source_time),
+                fixed,
+            );
+        }
         let (target_time, source_time) = (target_time.into(), source_time.into());
         let (target, source, fixed) = (
             target.frame_name()?,
@@ -648,6 +704,9 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> bool {
+        if let Some(observed) = self.observed() {
+            return observed.can_transform(self, target, source, at);
+        }
         let at = at.into();
         let (Ok(target), Ok(source)) = (target.frame_name(), source.frame_name()) else {
             return false;
@@ -664,6 +723,11 @@ impl FrameTree {
     /// fix (extrapolation into the past, say) return at once. Each retry is an ordinary
     /// lookup (suggestions are ranked once, at the end), so a waiter costs a publisher
     /// little.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Timeout`] with how long it waited and the last attempt's error; an
+    /// error more data cannot fix at once, as [`FrameTree::lookup`].
     pub fn lookup_wait(
         &self,
         target: impl FrameRef,
@@ -671,6 +735,9 @@ impl FrameTree {
         at: impl Into<LookupTime>,
         timeout: Duration,
     ) -> Result<Transform, TreeError> {
+        if let Some(observed) = self.observed() {
+            return observed.lookup_wait(self, target, source, at, timeout);
+        }
         let at = at.into();
         let (target, source) = (target.frame_name()?, source.frame_name()?);
         let started = Instant::now();
