@@ -31,6 +31,7 @@ pub mod convention;
 pub mod frame;
 #[cfg(feature = "rerun")]
 pub mod record;
+pub mod spec;
 pub mod transform;
 pub mod tree;
 

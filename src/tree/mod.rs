@@ -33,6 +33,7 @@
 
 mod buffer;
 mod error;
+pub mod export;
 mod lookup;
 pub mod pose;
 mod summary;

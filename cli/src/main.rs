@@ -6,11 +6,11 @@
 use clap::{Parser, Subcommand};
 
 #[cfg(feature = "rerun")]
-#[path = "../examples/robot_loop.rs"]
+#[path = "../../examples/robot_loop.rs"]
 #[allow(dead_code)]
 mod robot_loop;
 
-#[path = "../examples/worked_fragments.rs"]
+#[path = "../../examples/worked_fragments.rs"]
 #[allow(dead_code)]
 mod worked_fragments;
 
