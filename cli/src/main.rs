@@ -2,8 +2,19 @@
 //!
 //! `frame-audit demo` runs the instrumented robot loop of `examples/robot_loop.rs` with one
 //! injected frame mistake and writes a Rerun recording that shows at which hop it appears.
+//! `check`, `lookup`, `trace` and `tree` audit the user's own robot from a tree file or a
+//! URDF (one file per command under `commands/`).
+
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use output::Report as _;
+
+mod answer;
+mod commands;
+mod input;
+mod output;
+mod recording;
 
 #[cfg(feature = "rerun")]
 #[path = "../../examples/robot_loop.rs"]
@@ -23,8 +34,12 @@ mod worked_fragments;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    output: output::OutputArgs,
 }
 
+// Parsed once per run: the size of the largest variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// Audit a simulated robot (camera mount, optical frame, odometry) with one injected
@@ -40,10 +55,27 @@ enum Command {
     },
     /// Print the worked fragments of the frame-debugging checklist.
     Fragments,
+    #[command(flatten)]
+    Audit(commands::Command),
 }
 
-fn main() -> anyhow::Result<()> {
-    match Cli::parse().command {
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let out = output::Output::new(&cli.output);
+    match cli.command {
+        Command::Audit(command) => command.run(&out).report(&out),
+        other => match run_builtin(other) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+fn run_builtin(command: Command) -> anyhow::Result<()> {
+    match command {
         #[cfg(feature = "rerun")]
         Command::Demo { mistake, out } => {
             let worst_m = robot_loop::run(mistake, &out)?;
@@ -57,6 +89,8 @@ fn main() -> anyhow::Result<()> {
             );
         }
         Command::Fragments => fragments()?,
+        // `main` runs the audit commands itself, with their exit statuses.
+        Command::Audit(_) => {}
     }
     Ok(())
 }

@@ -15,11 +15,25 @@ use crate::tree::{EdgeSample, EdgeSpec, FrameTree, TreeConfig, TreeError};
 /// [`SpecError::Sample`] for a refused sample (a repeated stamp, a quaternion far from
 /// unit length).
 pub fn to_tree(file: &TreeFile, name: &str) -> Result<FrameTree, SpecError> {
-    let tree = FrameTree::with_config(config_for(file));
-    for (index, edge) in file.edges.iter().enumerate() {
-        insert_edge(&tree, edge, index, name)?;
+    let (tree, mut refused) = to_tree_lenient(file, name);
+    if refused.is_empty() {
+        Ok(tree)
+    } else {
+        Err(refused.swap_remove(0))
     }
-    Ok(tree)
+}
+
+/// [`to_tree`] that keeps going: every edge and sample the tree accepts is in it, and
+/// each refusal is returned (an edge refused whole stops at its first error).
+pub fn to_tree_lenient(file: &TreeFile, name: &str) -> (FrameTree, Vec<SpecError>) {
+    let tree = FrameTree::with_config(config_for(file));
+    let mut refused = Vec::new();
+    for (index, edge) in file.edges.iter().enumerate() {
+        if let Err(e) = insert_edge(&tree, edge, index, name) {
+            refused.push(e);
+        }
+    }
+    (tree, refused)
 }
 
 /// A window that holds every sample of the file.

@@ -41,6 +41,6 @@ pub use format::{
     TreeFile,
 };
 pub use joints::{JointValues, read_joint_values};
-pub use load::{config_for, from_tree, to_tree};
+pub use load::{config_for, from_tree, to_tree, to_tree_lenient};
 pub use read::{FileFormat, read_path, read_path_as, read_str};
 pub use write::to_string;

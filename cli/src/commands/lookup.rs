@@ -1,0 +1,319 @@
+//! `frame-audit lookup`: one lookup like tf2_echo, time travel, or many lookups from a
+//! JSON-lines file.
+
+use std::io::{BufRead, Write};
+use std::path::PathBuf;
+
+use anyhow::Context as _;
+use frame_audit::Transform;
+use frame_audit::tree::{FrameTree, LookupTime, TreeError};
+use serde::Deserialize;
+
+use super::parse_time;
+use crate::answer::{self, ChainHop};
+use crate::input::InputArgs;
+use crate::output::{Outcome, Output, Status};
+use crate::recording;
+
+#[derive(Debug, clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    input: InputArgs,
+    /// The frame the answer maps into (`A` of `A_from_B`).
+    #[arg(long, required_unless_present = "queries")]
+    target: Option<String>,
+    /// The frame the answer maps from (`B` of `A_from_B`).
+    #[arg(long, required_unless_present = "queries")]
+    source: Option<String>,
+    /// When: `latest` (tf2's latest common time), seconds (`1.5`) or nanoseconds
+    /// (`1500000000ns`).
+    #[arg(long, default_value = "latest", value_parser = parse_time)]
+    at: LookupTime,
+    /// Time travel: the time the target side is evaluated at.
+    #[arg(long, value_parser = parse_time, requires = "fixed")]
+    target_time: Option<LookupTime>,
+    /// Time travel: the time the source side is evaluated at.
+    #[arg(long, value_parser = parse_time, requires = "fixed")]
+    source_time: Option<LookupTime>,
+    /// Time travel: the frame that does not move between the two times (`odom`, `map`).
+    #[arg(long)]
+    fixed: Option<String>,
+    /// Answer every lookup of this JSON-lines file, one answer per line, in order.
+    #[arg(long, value_name = "FILE.jsonl", conflicts_with_all = ["target", "source"])]
+    queries: Option<PathBuf>,
+}
+
+/// One line of a queries file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Query {
+    target: String,
+    source: String,
+    #[serde(default)]
+    at: Option<When>,
+    #[serde(default)]
+    target_at: Option<When>,
+    #[serde(default)]
+    source_at: Option<When>,
+    #[serde(default)]
+    fixed: Option<String>,
+}
+
+/// `"latest"` or integer nanoseconds.
+#[derive(Debug, Deserialize)]
+#[serde(untagged)]
+enum When {
+    Nanoseconds(i64),
+    Word(String),
+}
+
+impl When {
+    fn time(&self) -> Result<LookupTime, String> {
+        match self {
+            When::Nanoseconds(ns) => Ok(LookupTime::At(frame_audit::Stamp::from_nanos(*ns))),
+            When::Word(word) if word == "latest" => Ok(LookupTime::Latest),
+            When::Word(word) => Err(format!(
+                "time {word:?}: expected \"latest\" or integer nanoseconds"
+            )),
+        }
+    }
+}
+
+fn when(value: &Option<When>) -> Result<LookupTime, String> {
+    value.as_ref().map_or(Ok(LookupTime::Latest), When::time)
+}
+
+/// A lookup to answer, plain or through a fixed frame.
+struct Request<'a> {
+    target: &'a str,
+    source: &'a str,
+    target_at: LookupTime,
+    source_at: LookupTime,
+    fixed: Option<&'a str>,
+}
+
+impl Request<'_> {
+    fn answer(&self, tree: &FrameTree) -> Result<(Transform, Vec<ChainHop>), TreeError> {
+        match self.fixed {
+            None => {
+                let trace = tree.lookup_traced(self.target, self.source, self.target_at)?;
+                let chain = answer::chain_of(&trace);
+                Ok((trace.transform, chain))
+            }
+            Some(fixed) => {
+                let transform = tree.lookup_at_times(
+                    self.target,
+                    self.target_at,
+                    self.source,
+                    self.source_at,
+                    fixed,
+                )?;
+                // The chain: source up to the fixed frame at the source time, then the fixed
+                // frame to the target at the target time.
+                let mut chain =
+                    answer::chain_of(&tree.lookup_traced(fixed, self.source, self.source_at)?);
+                chain.extend(answer::chain_of(&tree.lookup_traced(
+                    self.target,
+                    fixed,
+                    self.target_at,
+                )?));
+                Ok((transform, chain))
+            }
+        }
+    }
+}
+
+fn query_answer(tree: &FrameTree, line: &str) -> (String, bool) {
+    let query: Query = match serde_json::from_str(line) {
+        Ok(query) => query,
+        Err(e) => return (answer::error_json("invalid_input", &e.to_string()), false),
+    };
+    let times = match (&query.fixed, &query.at) {
+        (Some(_), Some(_)) => Err("give target_at and source_at with fixed, not at".to_owned()),
+        (Some(_), None) => when(&query.target_at).and_then(|t| Ok((t, when(&query.source_at)?))),
+        (None, _) if query.target_at.is_some() || query.source_at.is_some() => {
+            Err("target_at and source_at need a fixed frame".to_owned())
+        }
+        (None, _) => when(&query.at).map(|t| (t, t)),
+    };
+    let (target_at, source_at) = match times {
+        Ok(times) => times,
+        Err(message) => return (answer::error_json("invalid_input", &message), false),
+    };
+    let request = Request {
+        target: &query.target,
+        source: &query.source,
+        target_at,
+        source_at,
+        fixed: query.fixed.as_deref(),
+    };
+    match request.answer(tree) {
+        Ok((transform, _)) => (answer::short_answer(&transform), true),
+        Err(e) => (
+            answer::error_json(answer::error_kind(&e), &e.to_string()),
+            false,
+        ),
+    }
+}
+
+impl Args {
+    pub fn run(self, out: &Output) -> Outcome {
+        let loaded = self.input.load()?;
+        let recorder = recording::open(out, &loaded)?;
+        let status = match &self.queries {
+            Some(path) => answer_queries(&loaded.tree, path, out, &recorder)?,
+            None => self.answer_one(&loaded.tree, out, &recorder)?,
+        };
+        recording::finish(&recorder, out)?;
+        Ok(status)
+    }
+
+    fn answer_one(
+        &self,
+        tree: &FrameTree,
+        out: &Output,
+        recorder: &recording::Recorder,
+    ) -> anyhow::Result<Status> {
+        let (target, source) = match (&self.target, &self.source) {
+            (Some(target), Some(source)) => (target.as_str(), source.as_str()),
+            _ => anyhow::bail!("give --target and --source, or --queries FILE"),
+        };
+        let request = Request {
+            target,
+            source,
+            target_at: self.target_time.unwrap_or(self.at),
+            source_at: self.source_time.unwrap_or(self.at),
+            fixed: self.fixed.as_deref(),
+        };
+        if request.fixed.is_none() {
+            recording::lookup(recorder, tree, target, source, request.target_at);
+        }
+        match request.answer(tree) {
+            Ok((transform, chain)) => {
+                if out.json {
+                    println!("{}", answer::full_answer(&transform, &chain));
+                } else {
+                    print_answer(out, &transform, &chain, &request);
+                }
+                Ok(Status::Clean)
+            }
+            Err(e) => {
+                if out.json {
+                    println!(
+                        "{}",
+                        answer::error_json(answer::error_kind(&e), &e.to_string())
+                    );
+                } else {
+                    eprintln!(
+                        "{}: {e}",
+                        out.severity(frame_audit::Severity::Error, "lookup failed")
+                    );
+                }
+                Ok(Status::Findings)
+            }
+        }
+    }
+}
+
+fn answer_queries(
+    tree: &FrameTree,
+    path: &PathBuf,
+    out: &Output,
+    recorder: &recording::Recorder,
+) -> anyhow::Result<Status> {
+    let file =
+        std::fs::File::open(path).with_context(|| format!("{}: cannot read", path.display()))?;
+    let lines: Vec<String> = std::io::BufReader::new(file)
+        .lines()
+        .collect::<Result<_, _>>()
+        .with_context(|| format!("{}: cannot read", path.display()))?;
+    let bar = out.progress_bar(lines.len(), "lookups");
+    let stdout = std::io::stdout();
+    let mut stdout = std::io::BufWriter::new(stdout.lock());
+    let mut all_ok = true;
+    for line in lines.iter().filter(|l| !l.trim().is_empty()) {
+        let (answer, ok) = query_answer(tree, line);
+        all_ok &= ok;
+        if recorder.is_enabled()
+            && let Ok(query) = serde_json::from_str::<Query>(line)
+            && query.fixed.is_none()
+            && let Ok(at) = when(&query.at)
+        {
+            recording::lookup(recorder, tree, &query.target, &query.source, at);
+        }
+        writeln!(stdout, "{answer}")?;
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    stdout.flush()?;
+    Ok(if all_ok {
+        Status::Clean
+    } else {
+        Status::Findings
+    })
+}
+
+fn list(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|v| format!("{v:.6}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+fn print_answer(out: &Output, transform: &Transform, chain: &[ChainHop], request: &Request<'_>) {
+    let t = transform.translation_m();
+    let q = transform.quat_xyzw().unwrap_or([0.0, 0.0, 0.0, 1.0]);
+    let rpy = transform.rpy().unwrap_or([0.0; 3]);
+    let name = format!("{}_from_{}", request.target, request.source);
+    let when = match (request.fixed, request.target_at) {
+        (Some(fixed), _) => format!(
+            "target side at {}, source side at {}, through {fixed}",
+            describe(request.target_at),
+            describe(request.source_at)
+        ),
+        (None, LookupTime::Latest) => format!("latest common time {}", transform.stamp()),
+        (None, LookupTime::At(stamp)) => format!("time {stamp}"),
+    };
+    println!("{} at {when}", out.bold(&name));
+    println!("- Translation: {} m", list(&[t.x, t.y, t.z]));
+    println!("- Rotation: in Quaternion (xyzw) {}", list(&q));
+    println!("            in RPY (radian) {}", list(&rpy));
+    println!(
+        "            in RPY (degree) {}",
+        list(&rpy.map(f64::to_degrees))
+    );
+    println!("- Matrix:");
+    for row in answer::matrix_m(transform) {
+        let cells: Vec<String> = row.iter().map(|v| format!("{v:>10.6}")).collect();
+        println!("  {}", cells.join(" "));
+    }
+    println!("- Chain ({} hops, source first):", chain.len());
+    for (i, hop) in chain.iter().enumerate() {
+        let applied = match hop.direction {
+            "up" => format!("{} -> {}", hop.child, hop.parent),
+            _ => format!("{} -> {}", hop.parent, hop.child),
+        };
+        let samples = match (hop.samples, hop.between_ns, hop.factor) {
+            ("interpolated", Some([a, b]), Some(f)) => format!(
+                "interpolated {} .. {} at {f:.3}",
+                frame_audit::Stamp::from_nanos(a),
+                frame_audit::Stamp::from_nanos(b)
+            ),
+            (kind, _, _) => kind.to_owned(),
+        };
+        println!(
+            "  {}. {applied}  edge {} -> {} [{}, {}, {}] {samples}",
+            i + 1,
+            hop.parent,
+            hop.child,
+            hop.unit,
+            if hop.is_static { "static" } else { "dynamic" },
+            hop.authority.as_deref().unwrap_or("unknown authority"),
+        );
+    }
+}
+
+fn describe(at: LookupTime) -> String {
+    match at {
+        LookupTime::Latest => "latest".to_owned(),
+        LookupTime::At(stamp) => stamp.to_string(),
+    }
+}

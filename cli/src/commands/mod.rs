@@ -1,0 +1,71 @@
+//! The audit commands, one file each. A command is an `Args` struct with a
+//! `run(self, &Output) -> Outcome`; adding one is a new file here plus its `mod` line, its
+//! variant and its match arm below.
+
+use crate::output::{Outcome, Output};
+
+mod check;
+mod lookup;
+mod trace;
+mod tree;
+
+#[derive(Debug, clap::Subcommand)]
+pub enum Command {
+    /// Every check over every edge and chain of the robot; findings grouped by edge.
+    /// Exit 0 when nothing reaches a warning, 1 on a warning or an error, 2 on bad input.
+    Check(check::Args),
+    /// `TARGET_from_SOURCE` like tf2_echo: translation, quaternion, roll-pitch-yaw, the
+    /// 4x4 matrix and the chain of edges; or many lookups from a JSON-lines file.
+    Lookup(lookup::Args),
+    /// A point pushed through a lookup hop by hop, and its residual against the expected
+    /// point.
+    Trace(trace::Args),
+    /// The tree as indented text, Graphviz DOT or tf2-style YAML.
+    Tree(tree::Args),
+}
+
+impl Command {
+    pub fn run(self, out: &Output) -> Outcome {
+        match self {
+            Command::Check(args) => args.run(out),
+            Command::Lookup(args) => args.run(out),
+            Command::Trace(args) => args.run(out),
+            Command::Tree(args) => args.run(out),
+        }
+    }
+}
+
+/// Parses a time: `latest`, integer nanoseconds with `ns` (`1500000000ns`), or seconds
+/// (`1.5`).
+pub fn parse_time(text: &str) -> Result<frame_audit::tree::LookupTime, String> {
+    use frame_audit::Stamp;
+    use frame_audit::tree::LookupTime;
+    let text = text.trim();
+    if text == "latest" {
+        return Ok(LookupTime::Latest);
+    }
+    if let Some(ns) = text.strip_suffix("ns") {
+        return ns
+            .trim()
+            .parse::<i64>()
+            .map(|ns| LookupTime::At(Stamp::from_nanos(ns)))
+            .map_err(|_| format!("{text:?}: expected integer nanoseconds before `ns`"));
+    }
+    match text.parse::<f64>() {
+        Ok(s) if s.is_finite() && s.abs() <= 9.2e9 => Ok(LookupTime::At(Stamp::from_secs_f64(s))),
+        _ => Err(format!(
+            "{text:?}: expected `latest`, seconds (1.5) or nanoseconds (1500000000ns)"
+        )),
+    }
+}
+
+/// Parses `X,Y,Z` (metres).
+pub fn parse_point(text: &str) -> Result<[f64; 3], String> {
+    let values: Result<Vec<f64>, _> = text.split(',').map(|v| v.trim().parse::<f64>()).collect();
+    match values {
+        Ok(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => Ok([v[0], v[1], v[2]]),
+        _ => Err(format!(
+            "{text:?}: expected three finite numbers X,Y,Z (metres)"
+        )),
+    }
+}

@@ -1,0 +1,133 @@
+//! Where and how results are printed: JSON or text, colours only on a terminal, and the
+//! exit status.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use frame_audit::Severity;
+
+/// The flags every command takes.
+#[derive(Debug, Clone, clap::Args)]
+pub struct OutputArgs {
+    /// Print one JSON document on stdout (one per line for `lookup --queries`).
+    #[arg(long, global = true)]
+    pub json: bool,
+    /// Record what the command did to this Rerun file (.rrd).
+    #[arg(long, global = true, value_name = "PATH")]
+    pub rrd: Option<PathBuf>,
+    /// Open the Rerun viewer and stream what the command did to it.
+    #[arg(long, global = true)]
+    pub spawn: bool,
+}
+
+/// How a command prints.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// JSON instead of text.
+    pub json: bool,
+    /// Colours (stdout is a terminal and `NO_COLOR` is not set).
+    pub color: bool,
+    /// Whether long runs may show a progress bar (stdout and stderr are terminals).
+    pub progress: bool,
+    /// `--rrd`.
+    pub rrd: Option<PathBuf>,
+    /// `--spawn`.
+    pub spawn: bool,
+}
+
+impl Output {
+    pub fn new(args: &OutputArgs) -> Output {
+        let terminal = std::io::stdout().is_terminal();
+        Output {
+            json: args.json,
+            color: terminal && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty()),
+            progress: terminal && std::io::stderr().is_terminal(),
+            rrd: args.rrd.clone(),
+            spawn: args.spawn,
+        }
+    }
+
+    /// `text` in the severity's colour, on a terminal.
+    pub fn severity(&self, severity: Severity, text: &str) -> String {
+        let code = match severity {
+            Severity::Error => "1;31",
+            Severity::Warn => "33",
+            Severity::Info => "36",
+        };
+        self.paint(code, text)
+    }
+
+    /// `text` in bold, on a terminal.
+    pub fn bold(&self, text: &str) -> String {
+        self.paint("1", text)
+    }
+
+    fn paint(&self, code: &str, text: &str) -> String {
+        if self.color {
+            format!("\x1b[{code}m{text}\x1b[0m")
+        } else {
+            text.to_owned()
+        }
+    }
+
+    /// A progress bar on stderr for `len` steps, shown only on a terminal and only when
+    /// the run is long enough to need one.
+    pub fn progress_bar(&self, len: usize, what: &str) -> indicatif::ProgressBar {
+        const WORTH_A_BAR: usize = 2_000;
+        if !self.progress || self.json || len < WORTH_A_BAR {
+            return indicatif::ProgressBar::hidden();
+        }
+        let bar = indicatif::ProgressBar::new(len as u64);
+        if let Ok(style) =
+            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} ({eta})")
+        {
+            bar.set_style(style.progress_chars("=> "));
+        }
+        bar.set_message(what.to_owned());
+        bar
+    }
+}
+
+/// What a command concluded: the exit status.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    /// Nothing reached the failure threshold (exit 0).
+    Clean,
+    /// A finding or a failed answer (exit 1).
+    Findings,
+}
+
+/// A command's outcome: a status, or input it could not use (exit 2).
+pub type Outcome = Result<Status, BadInput>;
+
+/// Input the command could not use: a malformed file, an unknown flag value.
+#[derive(Debug)]
+pub struct BadInput(pub anyhow::Error);
+
+impl<E: Into<anyhow::Error>> From<E> for BadInput {
+    fn from(error: E) -> BadInput {
+        BadInput(error.into())
+    }
+}
+
+pub trait Report {
+    fn report(self, out: &Output) -> ExitCode;
+}
+
+impl Report for Outcome {
+    fn report(self, out: &Output) -> ExitCode {
+        match self {
+            Ok(Status::Clean) => ExitCode::SUCCESS,
+            Ok(Status::Findings) => ExitCode::from(1),
+            Err(BadInput(error)) => {
+                let message = format!("{error:#}");
+                if out.json {
+                    println!("{}", crate::answer::error_json("invalid_input", &message));
+                }
+                eprintln!("error: {message}");
+                ExitCode::from(2)
+            }
+        }
+    }
+}

@@ -1,0 +1,190 @@
+//! `--rrd PATH` and `--spawn`: a Rerun recording of what a command did.
+
+use crate::input::Loaded;
+use crate::output::Output;
+
+#[cfg(feature = "rerun")]
+pub use frame_audit::record::Recorder;
+
+/// Without the `rerun` feature nothing records; asking for a recording is an error.
+#[cfg(not(feature = "rerun"))]
+#[derive(Debug, Clone, Default)]
+pub struct Recorder;
+
+#[cfg(not(feature = "rerun"))]
+impl Recorder {
+    pub fn is_enabled(&self) -> bool {
+        false
+    }
+}
+
+/// The hint printed when `--spawn` finds no viewer.
+#[cfg(feature = "rerun")]
+pub const VIEWER_HINT: &str = "the Rerun viewer is not installed (no `rerun` on PATH). \
+     Install the version this build records for with `pip install rerun-sdk==0.36.3` (or \
+     `cargo install rerun-cli --locked --version 0.36.3`), or write a file with --rrd PATH \
+     and open it later with `rerun PATH`";
+
+#[cfg(feature = "rerun")]
+fn viewer_on_path() -> bool {
+    let Some(path) = std::env::var_os("PATH") else {
+        return false;
+    };
+    std::env::split_paths(&path).any(|dir| dir.join("rerun").is_file())
+}
+
+/// The recorder the flags ask for: a file, a spawned viewer, or none.
+#[cfg(feature = "rerun")]
+pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+    use frame_audit::record::RecorderOptions;
+    use std::sync::Arc;
+
+    let options = RecorderOptions {
+        // The file's own values are the reference the residual per hop is measured against.
+        nominal: Some(Arc::new(frame_audit::spec::to_tree(
+            &loaded.file,
+            &loaded.name,
+        )?)),
+        ..RecorderOptions::default()
+    };
+    let recorder = match (&out.rrd, out.spawn) {
+        (Some(_), true) => anyhow::bail!("give --rrd PATH or --spawn, not both"),
+        (Some(path), false) => Recorder::to_file(path, options)?,
+        (None, true) => {
+            if !viewer_on_path() {
+                anyhow::bail!("{VIEWER_HINT}");
+            }
+            Recorder::spawn_viewer(options).map_err(|e| anyhow::anyhow!("{e}; {VIEWER_HINT}"))?
+        }
+        (None, false) => Recorder::disabled(),
+    };
+    if recorder.is_enabled() {
+        // Draw the tree: every sample of every edge, as the file gives it.
+        let shadow =
+            frame_audit::tree::FrameTree::with_config(frame_audit::spec::config_for(&loaded.file));
+        for edge in &loaded.file.edges {
+            for sample in &edge.samples {
+                if let Ok(t) = edge.transform(sample) {
+                    // A refusal is recorded with its reason; the command's answers come
+                    // from the loaded tree either way.
+                    let _ = if edge.is_static {
+                        recorder.set_static_transform(&shadow, &t)
+                    } else {
+                        recorder.set_transform(&shadow, &t)
+                    };
+                }
+            }
+        }
+    }
+    Ok(recorder)
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn open(out: &Output, _loaded: &Loaded) -> anyhow::Result<Recorder> {
+    if out.rrd.is_some() || out.spawn {
+        anyhow::bail!(
+            "this frame-audit was built without the rerun feature; --rrd and --spawn need it"
+        );
+    }
+    Ok(Recorder)
+}
+
+/// Writes everything recorded before the command returns.
+#[cfg(feature = "rerun")]
+pub fn finish(recorder: &Recorder, out: &Output) -> anyhow::Result<()> {
+    if recorder.is_enabled() {
+        recorder.flush()?;
+        if let Some(path) = &out.rrd
+            && !out.json
+        {
+            eprintln!(
+                "recording: {} (open it with `rerun {}`)",
+                path.display(),
+                path.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn finish(_recorder: &Recorder, _out: &Output) -> anyhow::Result<()> {
+    Ok(())
+}
+
+/// Records a lookup (its chain hop by hop); the answer is the tree's either way.
+#[cfg(feature = "rerun")]
+pub fn lookup(
+    recorder: &Recorder,
+    tree: &frame_audit::tree::FrameTree,
+    target: &str,
+    source: &str,
+    at: frame_audit::tree::LookupTime,
+) {
+    if recorder.is_enabled() {
+        let _ = recorder.lookup(tree, target, source, at);
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn lookup(
+    _recorder: &Recorder,
+    _tree: &frame_audit::tree::FrameTree,
+    _target: &str,
+    _source: &str,
+    _at: frame_audit::tree::LookupTime,
+) {
+}
+
+/// Records the checks of one transform.
+#[cfg(feature = "rerun")]
+pub fn check(recorder: &Recorder, transform: &frame_audit::Transform) {
+    if recorder.is_enabled() {
+        let _ = recorder.check(transform);
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn check(_recorder: &Recorder, _transform: &frame_audit::Transform) {}
+
+/// Records a chain's audit.
+#[cfg(feature = "rerun")]
+pub fn chain(
+    recorder: &Recorder,
+    chain: &[frame_audit::Transform],
+    query: Option<frame_audit::Stamp>,
+) {
+    if recorder.is_enabled() {
+        let _ = recorder.audit_chain(chain, query, None);
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn chain(
+    _recorder: &Recorder,
+    _chain: &[frame_audit::Transform],
+    _query: Option<frame_audit::Stamp>,
+) {
+}
+
+/// Records a known point pushed through a chain.
+#[cfg(feature = "rerun")]
+pub fn known_point(
+    recorder: &Recorder,
+    chain: &[frame_audit::Transform],
+    point_m: [f64; 3],
+    expected_m: [f64; 3],
+) {
+    if recorder.is_enabled() {
+        let _ = recorder.known_point(chain, point_m, expected_m, None);
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn known_point(
+    _recorder: &Recorder,
+    _chain: &[frame_audit::Transform],
+    _point_m: [f64; 3],
+    _expected_m: [f64; 3],
+) {
+}
