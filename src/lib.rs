@@ -34,6 +34,7 @@ pub mod frame;
 pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
+pub mod spec;
 pub mod transform;
 pub mod tree;
 

@@ -3,10 +3,21 @@
 //! `frame-audit demo` runs the robot loop of `frame_audit::demo` (also run by
 //! `examples/robot_loop.rs`) with one injected frame mistake, a recorder attached to its
 //! tree, and writes a Rerun recording that shows at which hop the mistake appears.
+//! `check`, `lookup`, `trace` and `tree` audit the user's own robot from a tree file or a
+//! URDF (one file per command under `commands/`).
+
+use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use output::Report as _;
 
-#[path = "../examples/worked_fragments.rs"]
+mod answer;
+mod commands;
+mod input;
+mod output;
+mod recording;
+
+#[path = "../../examples/worked_fragments.rs"]
 #[allow(dead_code)]
 mod worked_fragments;
 
@@ -19,8 +30,12 @@ mod worked_fragments;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    #[command(flatten)]
+    output: output::OutputArgs,
 }
 
+// Parsed once per run: the size of the largest variant does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Command {
     /// Audit a simulated robot (camera mount, optical frame, odometry) with one injected
@@ -36,10 +51,27 @@ enum Command {
     },
     /// Print the worked fragments of the frame-debugging checklist.
     Fragments,
+    #[command(flatten)]
+    Audit(commands::Command),
 }
 
-fn main() -> anyhow::Result<()> {
-    match Cli::parse().command {
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let out = output::Output::new(&cli.output);
+    match cli.command {
+        Command::Audit(command) => command.run(&out).report(&out),
+        other => match run_builtin(other) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(e) => {
+                eprintln!("error: {e:#}");
+                ExitCode::from(2)
+            }
+        },
+    }
+}
+
+fn run_builtin(command: Command) -> anyhow::Result<()> {
+    match command {
         #[cfg(feature = "rerun")]
         Command::Demo { mistake, out } => {
             let outcome = frame_audit::demo::run(mistake, &out)?;
@@ -57,6 +89,8 @@ fn main() -> anyhow::Result<()> {
             );
         }
         Command::Fragments => fragments()?,
+        // `main` runs the audit commands itself, with their exit statuses.
+        Command::Audit(_) => {}
     }
     Ok(())
 }
