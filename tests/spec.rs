@@ -154,7 +154,7 @@ fn a_dynamic_edge_may_hold_one_inline_value() {
     let tree = spec::to_tree(&file, "t.yaml").unwrap();
     assert_eq!(
         tree.latest_common_time("a", "b").unwrap(),
-        Stamp::from_secs_f64(2.5)
+        Stamp::from_secs_f64(2.5).unwrap()
     );
 }
 
@@ -168,7 +168,9 @@ fn a_long_recording_keeps_every_sample() {
         ));
     }
     let tree = spec::to_tree(&yaml(&text).unwrap(), "t.yaml").unwrap();
-    let early = tree.lookup("a", "b", Stamp::from_secs_f64(0.5)).unwrap();
+    let early = tree
+        .lookup("a", "b", Stamp::from_secs_f64(0.5).unwrap())
+        .unwrap();
     assert!((early.apply_point([0.0; 3])[0] - 0.5).abs() < 1e-12);
 }
 

@@ -272,12 +272,12 @@ fn stamp_of(stamp_ns: Option<i64>, stamp_s: Option<f64>) -> Result<(Stamp, Stamp
             Err("both stamp_ns and stamp: give one (nanoseconds or seconds)".to_owned())
         }
         (Some(ns), None) => Ok((Stamp::from_nanos(ns), StampForm::Nanoseconds)),
-        (None, Some(s)) if s.is_finite() && s.abs() <= MAX_STAMP_S => {
-            Ok((Stamp::from_secs_f64(s), StampForm::Seconds))
-        }
-        (None, Some(s)) => Err(format!(
-            "stamp {s} s is not a finite time within +-{MAX_STAMP_S:e} s"
-        )),
+        (None, Some(s)) => match Stamp::from_secs_f64(s) {
+            Ok(stamp) if s.abs() <= MAX_STAMP_S => Ok((stamp, StampForm::Seconds)),
+            _ => Err(format!(
+                "stamp {s} s is not a finite time within +-{MAX_STAMP_S:e} s"
+            )),
+        },
         (None, None) => Ok((Stamp::ZERO, StampForm::Absent)),
     }
 }
@@ -291,7 +291,7 @@ fn seconds_of(stamp: Stamp) -> f64 {
 fn stamp_fields(stamp: Stamp, form: StampForm) -> (Option<i64>, Option<f64>) {
     match form {
         StampForm::Absent if stamp == Stamp::ZERO => (None, None),
-        StampForm::Seconds if Stamp::from_secs_f64(seconds_of(stamp)) == stamp => {
+        StampForm::Seconds if Stamp::from_secs_f64(seconds_of(stamp)) == Ok(stamp) => {
             (None, Some(seconds_of(stamp)))
         }
         _ => (Some(stamp.nanos()), None),

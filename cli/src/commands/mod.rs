@@ -52,8 +52,10 @@ pub fn parse_time(text: &str) -> Result<frame_audit::tree::LookupTime, String> {
             .map_err(|_| format!("{text:?}: expected integer nanoseconds before `ns`"));
     }
     match text.parse::<f64>() {
-        Ok(s) if s.is_finite() && s.abs() <= 9.2e9 => Ok(LookupTime::At(Stamp::from_secs_f64(s))),
-        _ => Err(format!(
+        Ok(s) => Stamp::from_secs_f64(s).map(LookupTime::At).map_err(|e| {
+            format!("{text:?}: {e}; expected `latest`, seconds (1.5) or nanoseconds (1500000000ns)")
+        }),
+        Err(_) => Err(format!(
             "{text:?}: expected `latest`, seconds (1.5) or nanoseconds (1500000000ns)"
         )),
     }
