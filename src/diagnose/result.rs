@@ -1,0 +1,291 @@
+//! What a diagnosis answers: the ranked hypotheses, each naming an edge and a mistake,
+//! serialised exactly as `{"explained": bool, "hypotheses": [...]}`, and a plain-text
+//! form for people.
+
+use std::fmt;
+
+use serde::Serialize;
+
+use super::mistake::{Axis, EdgeSide, Mistake};
+use crate::frame::{FrameId, Stamp};
+
+/// Which reading of the stored chain a hypothesis takes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StoredChain {
+    /// The stored edge holds the mistake: undoing it moves the point onto the expected
+    /// position.
+    HasMistake,
+    /// The stored edge is right and the failing program misused it: making the mistake
+    /// moves the point onto the observed position.
+    Correct,
+}
+
+/// A hypothesis's parameters: which reading, and the variant of the mistake. Fields that
+/// do not apply are left out of the JSON.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Parameters {
+    /// Whether the stored edge holds the mistake or the program made it.
+    pub stored_chain: StoredChain,
+    /// The negated axis ([`Mistake::LeftHandedFlip`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub axis: Option<Axis>,
+    /// The optical end of the edge ([`Mistake::OpticalAsBody`], [`Mistake::BodyAsOptical`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub side: Option<EdgeSide>,
+    /// How many times too long the stored translation is (the unit mistakes).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub translation_scale: Option<f64>,
+    /// The stamp the failing program evaluated the edge at ([`Mistake::StaleTimestamp`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stamp_used_ns: Option<i64>,
+    /// The stamp it should have used.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stamp_right_ns: Option<i64>,
+    /// `stamp_right_ns - stamp_used_ns`: how stale the value was (negative: from the future).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stale_by_ns: Option<i64>,
+    /// True when the query time is past the edge's data, so the right value was
+    /// extrapolated from its two newest samples at constant velocity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub extrapolated: Option<bool>,
+    /// For a pair of mistakes: the second one (on an edge nearer the target).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub together_with: Option<Box<Companion>>,
+}
+
+impl Parameters {
+    /// Parameters for a reading with no variant.
+    pub fn new(stored_chain: StoredChain) -> Parameters {
+        Parameters {
+            stored_chain,
+            axis: None,
+            side: None,
+            translation_scale: None,
+            stamp_used_ns: None,
+            stamp_right_ns: None,
+            stale_by_ns: None,
+            extrapolated: None,
+            together_with: None,
+        }
+    }
+}
+
+/// The second mistake of a pair.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Companion {
+    /// The edge's parent frame.
+    pub parent: FrameId,
+    /// The edge's child frame.
+    pub child: FrameId,
+    /// The mistake.
+    pub mistake: Mistake,
+    /// Its parameters (without a further `together_with`).
+    pub parameters: Parameters,
+}
+
+/// One ranked explanation: an edge, a mistake, and how well undoing it fits the points.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Hypothesis {
+    /// The edge's parent frame.
+    pub parent: FrameId,
+    /// The edge's child frame.
+    pub child: FrameId,
+    /// The mistake.
+    pub mistake: Mistake,
+    /// Its variant and reading.
+    pub parameters: Parameters,
+    /// Root mean square, over the known points, of the distance between the observed
+    /// and the expected position (metres).
+    pub residual_before_m: f64,
+    /// The same after the hypothesis is taken into account: the distance left between
+    /// the corrected chain's point and the expected one, and between the chain with the
+    /// mistake and the observed one (root sum of squares per point, RMS over points).
+    pub residual_after_m: f64,
+    /// The margin to the next hypothesis in the ranking, in `[0, 1]`:
+    /// `1 - (after + f) / (next_after + f)` with `f` a quarter of the tolerance, so two
+    /// hypotheses that fit equally well have confidence 0.
+    pub confidence: f64,
+    /// Where the chain without the mistake puts each known point (target frame, metres).
+    #[serde(skip)]
+    pub corrected_m: Vec<[f64; 3]>,
+    /// Where the chain with the mistake puts each known point (target frame, metres).
+    #[serde(skip)]
+    pub with_mistake_m: Vec<[f64; 3]>,
+}
+
+impl Hypothesis {
+    /// `parent -> child: mistake`, with the second edge of a pair.
+    pub fn headline(&self) -> String {
+        let mut text = format!("{} -> {}: {}", self.parent, self.child, self.mistake);
+        if let Some(other) = &self.parameters.together_with {
+            text.push_str(&format!(
+                " together with {} -> {}: {}",
+                other.parent, other.child, other.mistake
+            ));
+        }
+        text
+    }
+}
+
+/// One known point as the diagnosis used it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PointUsed {
+    /// The point in the source frame (metres).
+    pub source_m: [f64; 3],
+    /// Where it really is in the target frame.
+    pub expected_m: [f64; 3],
+    /// Where the failing program put it (given, or the stored chain's answer).
+    pub observed_m: [f64; 3],
+    /// Where the stored chain puts it.
+    pub stored_m: [f64; 3],
+}
+
+/// The answer of [`super::diagnose`]. Serialises as exactly
+/// `{"explained": bool, "hypotheses": [...]}`; the other fields are for display and
+/// recordings.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Diagnosis {
+    /// Whether the best hypothesis (or pair) brings every point within the tolerance.
+    pub explained: bool,
+    /// The hypotheses, best first. Empty when the chain is correct.
+    pub hypotheses: Vec<Hypothesis>,
+    /// The frame the points are expected in.
+    #[serde(skip)]
+    pub target: FrameId,
+    /// The frame the points are given in.
+    #[serde(skip)]
+    pub source: FrameId,
+    /// The time the chain was evaluated at.
+    #[serde(skip)]
+    pub query: Stamp,
+    /// The points, with where the stored chain and the program put them.
+    #[serde(skip)]
+    pub points: Vec<PointUsed>,
+    /// RMS distance between observed and expected positions (metres).
+    #[serde(skip)]
+    pub residual_before_m: f64,
+    /// The tolerance the points were judged with (metres).
+    #[serde(skip)]
+    pub tolerance_m: f64,
+    /// Edges on the path whose data ends before the query time (they were evaluated at
+    /// their newest sample): `(parent, child, newest stamp)`.
+    #[serde(skip)]
+    pub past_data: Vec<(FrameId, FrameId, Stamp)>,
+    /// Whether every point landed within the tolerance (then there are no hypotheses).
+    #[serde(skip)]
+    pub chain_correct: bool,
+}
+
+impl Diagnosis {
+    /// Whether the chain is correct: every point lands within the tolerance, so there is
+    /// nothing to diagnose.
+    pub fn chain_is_correct(&self) -> bool {
+        self.chain_correct
+    }
+
+    /// The best hypothesis, if the points are explained.
+    pub fn best(&self) -> Option<&Hypothesis> {
+        self.hypotheses.first().filter(|_| self.explained)
+    }
+
+    /// The findings line: names the edge and the mistake, or says why there is none.
+    pub fn findings_line(&self) -> String {
+        let before = self.residual_before_m;
+        if self.chain_is_correct() {
+            return format!(
+                "no diagnosis: the chain is correct (points land within {:.4} m, tolerance {:.4} m)",
+                before, self.tolerance_m
+            );
+        }
+        match (self.explained, self.hypotheses.first()) {
+            (true, Some(best)) => format!(
+                "{} explains the {:.3} m miss (residual after {:.4} m, confidence {:.2})",
+                best.headline(),
+                before,
+                best.residual_after_m,
+                best.confidence
+            ),
+            _ => format!(
+                "not explained: no single mistake (and no pair) brings the points within {:.4} m of the {:.3} m miss",
+                self.tolerance_m, before
+            ),
+        }
+    }
+}
+
+fn seconds(ns: i64) -> String {
+    Stamp::from_nanos(ns).to_string()
+}
+
+impl fmt::Display for Parameters {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut parts = vec![match self.stored_chain {
+            StoredChain::HasMistake => "the stored edge holds it".to_owned(),
+            StoredChain::Correct => "the stored edge is right, the program made it".to_owned(),
+        }];
+        if let Some(axis) = self.axis {
+            parts.push(format!("axis {axis}"));
+        }
+        if let Some(side) = self.side {
+            parts.push(format!("optical end: {side}"));
+        }
+        if let Some(scale) = self.translation_scale {
+            parts.push(format!("translation {scale} times too long"));
+        }
+        if let (Some(used), Some(right)) = (self.stamp_used_ns, self.stamp_right_ns) {
+            parts.push(format!(
+                "evaluated at {} instead of {} ({:.3} s stale{})",
+                seconds(used),
+                seconds(right),
+                (right - used) as f64 * 1e-9,
+                if self.extrapolated == Some(true) {
+                    "; the query is past the edge's data, right value extrapolated"
+                } else {
+                    ""
+                }
+            ));
+        }
+        f.write_str(&parts.join(", "))
+    }
+}
+
+impl fmt::Display for Diagnosis {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "diagnosis of {}_from_{} at {}, {} known point{}",
+            self.target,
+            self.source,
+            self.query,
+            self.points.len(),
+            if self.points.len() == 1 { "" } else { "s" }
+        )?;
+        writeln!(f, "{}", self.findings_line())?;
+        for (parent, child, newest) in &self.past_data {
+            writeln!(
+                f,
+                "note: {parent} -> {child} has no data after {newest}; the query time is past it"
+            )?;
+        }
+        if !self.hypotheses.is_empty() && !self.explained {
+            writeln!(f, "closest hypotheses (none fits):")?;
+        }
+        for (rank, h) in self.hypotheses.iter().enumerate() {
+            writeln!(
+                f,
+                "{:>3}. {}  residual {:.4} m -> {:.4} m  confidence {:.2}",
+                rank + 1,
+                h.headline(),
+                h.residual_before_m,
+                h.residual_after_m,
+                h.confidence
+            )?;
+            writeln!(f, "     {}", h.parameters)?;
+            if let Some(other) = &h.parameters.together_with {
+                writeln!(f, "     second edge: {}", other.parameters)?;
+            }
+        }
+        Ok(())
+    }
+}

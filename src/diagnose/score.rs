@@ -1,0 +1,548 @@
+//! Scoring and ranking: every candidate on every edge, the stale-sample search, and (when
+//! no single candidate fits) pairs of candidates on two edges.
+//!
+//! The chain is split at each hop once: the point before the hop (pushed through the
+//! stored hops below it) and the expected and observed points pulled back into the frame
+//! after the hop (through the inverse of the stored hops above it). A hypothesis on one
+//! edge then costs one pose application and a distance per point, whatever the length of
+//! the chain; rigid hops preserve distances, so the residual is the same as in the target
+//! frame.
+
+use std::cmp::Ordering;
+
+use super::chain::{Chain, Clamp};
+use super::correction::{self, Candidate};
+use super::mistake::Mistake;
+use super::provenance::Provenance;
+use super::result::{Companion, Hypothesis, Parameters, StoredChain};
+use crate::frame::FrameId;
+use crate::tree::{FrameTree, Pose};
+
+/// A point per hop: the stored point before the hop, and the expected and observed
+/// points in the frame after it.
+#[derive(Debug, Clone, Copy)]
+struct AtHop {
+    before: [f64; 3],
+    expected: [f64; 3],
+    observed: [f64; 3],
+}
+
+/// The stale-sample variant of a scored candidate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Stale {
+    used_ns: i64,
+    right_ns: i64,
+    extrapolated: bool,
+}
+
+/// What changed on one edge.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Change {
+    hop: usize,
+    candidate: Candidate,
+    stale: Option<Stale>,
+    /// The edge's value `parent_from_child` in the chain the hypothesis changes: the
+    /// true value (stored chain has the mistake) or the program's (stored is correct).
+    value: Pose,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Scored {
+    changes: Vec<Change>,
+    reading: StoredChain,
+    residual_m: f64,
+}
+
+pub(crate) struct Scorer<'a> {
+    tree: &'a FrameTree,
+    chain: &'a Chain,
+    provenance: &'a Provenance,
+    /// The stored hops as applied.
+    hops: Vec<Pose>,
+    /// `[hop * points + point]`.
+    at_hop: Vec<AtHop>,
+    points: usize,
+    /// Sum over points of |stored - observed|^2: what a reading that keeps the stored
+    /// chain as the program's leaves unexplained.
+    stored_vs_observed: f64,
+    /// Sum over points of |stored - expected|^2.
+    stored_vs_expected: f64,
+    /// Whether any observed point differs from the stored chain's, so the reading "the
+    /// stored chain is correct" can do better than no change at all.
+    try_correct_reading: bool,
+}
+
+fn squared_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    x * x + y * y + z * z
+}
+
+/// Below this squared displacement (metres^2) a changed edge moves no point: the
+/// hypothesis changes nothing and is left out.
+const NO_OP_SQUARED_M: f64 = 1e-18;
+
+impl<'a> Scorer<'a> {
+    /// Splits the chain at every hop for the points `(source, expected, observed)`.
+    pub(crate) fn new(
+        tree: &'a FrameTree,
+        chain: &'a Chain,
+        provenance: &'a Provenance,
+        points: &[([f64; 3], [f64; 3], Option<[f64; 3]>)],
+    ) -> Scorer<'a> {
+        let hops: Vec<Pose> = chain.edges.iter().map(|e| e.hop(&e.value)).collect();
+        let n = hops.len();
+        // above[k]: from the frame after hop k to the target frame, inverted.
+        let mut target_from_after = vec![Pose::IDENTITY; n];
+        for k in (0..n.saturating_sub(1)).rev() {
+            target_from_after[k] = target_from_after[k + 1].compose(&hops[k + 1]);
+        }
+        let after_from_target: Vec<Pose> = target_from_after.iter().map(Pose::inverse).collect();
+        let mut at_hop = vec![
+            AtHop {
+                before: [0.0; 3],
+                expected: [0.0; 3],
+                observed: [0.0; 3],
+            };
+            n * points.len()
+        ];
+        let (mut stored_vs_observed, mut stored_vs_expected) = (0.0, 0.0);
+        let mut try_correct_reading = false;
+        for (i, &(source, expected, observed)) in points.iter().enumerate() {
+            let mut x = source;
+            for (k, hop) in hops.iter().enumerate() {
+                at_hop[k * points.len() + i].before = x;
+                x = hop.apply_point(x);
+            }
+            let observed_m = observed.unwrap_or(x);
+            try_correct_reading |= observed.is_some() && squared_distance(observed_m, x) > 0.0;
+            stored_vs_observed += squared_distance(x, observed_m);
+            stored_vs_expected += squared_distance(x, expected);
+            for k in 0..n {
+                let slot = &mut at_hop[k * points.len() + i];
+                slot.expected = after_from_target[k].apply_point(expected);
+                slot.observed = after_from_target[k].apply_point(observed_m);
+            }
+        }
+        Scorer {
+            tree,
+            chain,
+            provenance,
+            hops,
+            at_hop,
+            points: points.len(),
+            stored_vs_observed,
+            stored_vs_expected,
+            try_correct_reading,
+        }
+    }
+
+    fn rms(&self, sum_squared: f64) -> f64 {
+        (sum_squared / self.points.max(1) as f64).sqrt()
+    }
+
+    /// For the hop `k` replaced by `hop`: the sums of squared distances to the expected
+    /// and the observed points, and how far the points moved.
+    #[inline]
+    fn sums(&self, k: usize, hop: &Pose) -> (f64, f64, f64) {
+        let (mut to_expected, mut to_observed, mut moved) = (0.0, 0.0, 0.0);
+        let stored = &self.hops[k];
+        for slot in &self.at_hop[k * self.points..(k + 1) * self.points] {
+            let y = hop.apply_point(slot.before);
+            to_expected += squared_distance(y, slot.expected);
+            to_observed += squared_distance(y, slot.observed);
+            moved += squared_distance(y, stored.apply_point(slot.before));
+        }
+        (to_expected, to_observed, moved)
+    }
+
+    /// The best reading of one change and its residual, or `None` for a no-op.
+    fn score_change(
+        &self,
+        k: usize,
+        true_value: Option<Pose>,
+        program_value: Option<Pose>,
+    ) -> [Option<(StoredChain, f64, Pose)>; 2] {
+        let edge = &self.chain.edges[k];
+        let mut out = [None, None];
+        if let Some(value) = true_value {
+            let (to_expected, _, moved) = self.sums(k, &edge.hop(&value));
+            if moved > NO_OP_SQUARED_M {
+                out[0] = Some((
+                    StoredChain::HasMistake,
+                    self.rms(to_expected + self.stored_vs_observed),
+                    value,
+                ));
+            }
+        }
+        if self.try_correct_reading {
+            if let Some(value) = program_value {
+                let (_, to_observed, moved) = self.sums(k, &edge.hop(&value));
+                if moved > NO_OP_SQUARED_M {
+                    out[1] = Some((
+                        StoredChain::Correct,
+                        self.rms(to_observed + self.stored_vs_expected),
+                        value,
+                    ));
+                }
+            }
+        }
+        out
+    }
+
+    /// Every single-edge hypothesis, best reading each, unsorted.
+    fn singles(&self) -> Vec<Scored> {
+        let mut out = Vec::new();
+        for (k, edge) in self.chain.edges.iter().enumerate() {
+            let provenance = self.provenance.get(edge.parent, edge.child);
+            for candidate in correction::closed_form_candidates(
+                edge.parent.as_str(),
+                edge.child.as_str(),
+                provenance,
+            ) {
+                let true_value = correction::undo(&candidate, &edge.value, provenance);
+                let program_value = correction::apply(&candidate, &edge.value, provenance);
+                let best = self
+                    .score_change(k, true_value, program_value)
+                    .into_iter()
+                    .flatten()
+                    .min_by(|a, b| a.1.total_cmp(&b.1));
+                if let Some((reading, residual_m, value)) = best {
+                    out.push(Scored {
+                        changes: vec![Change {
+                            hop: k,
+                            candidate,
+                            stale: None,
+                            value,
+                        }],
+                        reading,
+                        residual_m,
+                    });
+                }
+            }
+            if let Some(stale) = self.stale_search(k) {
+                out.push(stale);
+            }
+        }
+        out
+    }
+
+    /// The best stamp for edge `k`: every buffered sample in both readings, and the
+    /// extrapolated value when the query time is past the edge's data.
+    fn stale_search(&self, k: usize) -> Option<Scored> {
+        let edge = &self.chain.edges[k];
+        if edge.is_static {
+            return None;
+        }
+        let query_ns = self.chain.query_ns;
+        let mut best: Option<Scored> = None;
+        let mut consider = |reading: StoredChain, residual_m: f64, value: Pose, stale: Stale| {
+            if best.as_ref().is_none_or(|b| residual_m < b.residual_m) {
+                best = Some(Scored {
+                    changes: vec![Change {
+                        hop: k,
+                        candidate: Candidate::plain(Mistake::StaleTimestamp),
+                        stale: Some(stale),
+                        value,
+                    }],
+                    reading,
+                    residual_m,
+                });
+            }
+        };
+        if let (Some(Clamp::PastNewest(newest_ns)), Some(value)) = (edge.clamp, edge.extrapolated) {
+            let [has_mistake, _] = self.score_change(k, Some(value), None);
+            if let Some((reading, residual_m, value)) = has_mistake {
+                let stale = Stale {
+                    used_ns: newest_ns,
+                    right_ns: query_ns,
+                    extrapolated: true,
+                };
+                consider(reading, residual_m, value, stale);
+            }
+        }
+        let evaluated_ns = match edge.clamp {
+            Some(Clamp::PastNewest(ns) | Clamp::BeforeOldest(ns)) => ns,
+            None => query_ns,
+        };
+        self.chain.for_each_sample(self.tree, k, |stamp_ns, pose| {
+            let hop = edge.hop(pose);
+            let (to_expected, to_observed, moved) = self.sums(k, &hop);
+            if moved <= NO_OP_SQUARED_M {
+                return;
+            }
+            // Stored chain has the mistake: the edge should have been read at this stamp.
+            let residual_m = self.rms(to_expected + self.stored_vs_observed);
+            let stale = Stale {
+                used_ns: evaluated_ns,
+                right_ns: stamp_ns,
+                extrapolated: false,
+            };
+            consider(StoredChain::HasMistake, residual_m, *pose, stale);
+            if self.try_correct_reading {
+                // Stored chain is right: the program read this (older) sample.
+                let residual_m = self.rms(to_observed + self.stored_vs_expected);
+                let stale = Stale {
+                    used_ns: stamp_ns,
+                    right_ns: evaluated_ns,
+                    extrapolated: false,
+                };
+                consider(StoredChain::Correct, residual_m, *pose, stale);
+            }
+        });
+        best
+    }
+
+    /// Pairs of closed-form candidates on two different edges, in one reading each.
+    fn pairs(&self) -> Vec<Scored> {
+        let n = self.chain.edges.len();
+        let per_edge: Vec<Vec<(Candidate, Option<Pose>, Option<Pose>)>> = self
+            .chain
+            .edges
+            .iter()
+            .map(|edge| {
+                let provenance = self.provenance.get(edge.parent, edge.child);
+                correction::closed_form_candidates(
+                    edge.parent.as_str(),
+                    edge.child.as_str(),
+                    provenance,
+                )
+                .into_iter()
+                .map(|c| {
+                    (
+                        c,
+                        correction::undo(&c, &edge.value, provenance),
+                        correction::apply(&c, &edge.value, provenance),
+                    )
+                })
+                .collect()
+            })
+            .collect();
+        let mut readings = vec![StoredChain::HasMistake];
+        if self.try_correct_reading {
+            readings.push(StoredChain::Correct);
+        }
+        let mut out = Vec::new();
+        for j in 0..n {
+            for k in j + 1..n {
+                for reading in &readings {
+                    let pick = |(_, undone, applied): &(Candidate, Option<Pose>, Option<Pose>)| {
+                        match reading {
+                            StoredChain::HasMistake => *undone,
+                            StoredChain::Correct => *applied,
+                        }
+                    };
+                    for first in &per_edge[j] {
+                        let Some(first_value) = pick(first) else {
+                            continue;
+                        };
+                        let first_hop = self.chain.edges[j].hop(&first_value);
+                        // The points just below hop k with hop j changed.
+                        let below_k: Vec<[f64; 3]> = (0..self.points)
+                            .map(|i| {
+                                let mut x =
+                                    first_hop.apply_point(self.at_hop[j * self.points + i].before);
+                                for hop in &self.hops[j + 1..k] {
+                                    x = hop.apply_point(x);
+                                }
+                                x
+                            })
+                            .collect();
+                        for second in &per_edge[k] {
+                            let Some(second_value) = pick(second) else {
+                                continue;
+                            };
+                            let second_hop = self.chain.edges[k].hop(&second_value);
+                            let mut sum = 0.0;
+                            let mut moved = 0.0;
+                            for (i, x) in below_k.iter().enumerate() {
+                                let slot = &self.at_hop[k * self.points + i];
+                                let y = second_hop.apply_point(*x);
+                                moved += squared_distance(y, self.hops[k].apply_point(slot.before));
+                                sum += match reading {
+                                    StoredChain::HasMistake => squared_distance(y, slot.expected),
+                                    StoredChain::Correct => squared_distance(y, slot.observed),
+                                };
+                            }
+                            if moved <= NO_OP_SQUARED_M {
+                                continue;
+                            }
+                            let constant = match reading {
+                                StoredChain::HasMistake => self.stored_vs_observed,
+                                StoredChain::Correct => self.stored_vs_expected,
+                            };
+                            out.push(Scored {
+                                changes: vec![
+                                    Change {
+                                        hop: j,
+                                        candidate: first.0,
+                                        stale: None,
+                                        value: first_value,
+                                    },
+                                    Change {
+                                        hop: k,
+                                        candidate: second.0,
+                                        stale: None,
+                                        value: second_value,
+                                    },
+                                ],
+                                reading: *reading,
+                                residual_m: self.rms(sum + constant),
+                            });
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// Where the chain puts each point with `changes` made (target frame).
+    fn points_with(&self, changes: &[Change], sources: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        sources
+            .iter()
+            .map(|&p| {
+                let mut x = p;
+                for (k, (edge, stored)) in self.chain.edges.iter().zip(&self.hops).enumerate() {
+                    x = match changes.iter().find(|c| c.hop == k) {
+                        Some(change) => edge.hop(&change.value).apply_point(x),
+                        None => stored.apply_point(x),
+                    };
+                }
+                x
+            })
+            .collect()
+    }
+
+    fn parameters(&self, change: &Change, reading: StoredChain) -> Parameters {
+        let mut p = Parameters::new(reading);
+        p.axis = change.candidate.axis;
+        p.side = change.candidate.side;
+        p.translation_scale = change.candidate.mistake.translation_scale();
+        if let Some(stale) = change.stale {
+            p.stamp_used_ns = Some(stale.used_ns);
+            p.stamp_right_ns = Some(stale.right_ns);
+            p.stale_by_ns = Some(stale.right_ns - stale.used_ns);
+            p.extrapolated = Some(stale.extrapolated);
+        }
+        p
+    }
+
+    fn edge_frames(&self, change: &Change) -> (FrameId, FrameId) {
+        let edge = &self.chain.edges[change.hop];
+        (edge.parent, edge.child)
+    }
+
+    /// Ranks and keeps the best `keep`, with confidences and corrected points.
+    fn ranked(
+        &self,
+        mut scored: Vec<Scored>,
+        keep: usize,
+        residual_before_m: f64,
+        floor_m: f64,
+        sources: &[[f64; 3]],
+        stored: &[[f64; 3]],
+    ) -> Vec<Hypothesis> {
+        scored.sort_by(|a, b| {
+            a.residual_m
+                .total_cmp(&b.residual_m)
+                .then_with(|| order_key(a).cmp(&order_key(b)))
+        });
+        let next_residual = |i: usize| {
+            scored
+                .get(i + 1)
+                .map_or(residual_before_m, |s| s.residual_m)
+        };
+        scored
+            .iter()
+            .take(keep)
+            .enumerate()
+            .filter_map(|(i, s)| {
+                let first = s.changes.first()?;
+                let (parent, child) = self.edge_frames(first);
+                let mut parameters = self.parameters(first, s.reading);
+                if let Some(second) = s.changes.get(1) {
+                    let (parent, child) = self.edge_frames(second);
+                    parameters.together_with = Some(Box::new(Companion {
+                        parent,
+                        child,
+                        mistake: second.candidate.mistake,
+                        parameters: self.parameters(second, s.reading),
+                    }));
+                }
+                let confidence =
+                    (1.0 - (s.residual_m + floor_m) / (next_residual(i) + floor_m)).clamp(0.0, 1.0);
+                let changed = self.points_with(&s.changes, sources);
+                let (corrected_m, with_mistake_m) = match s.reading {
+                    StoredChain::HasMistake => (changed, stored.to_vec()),
+                    StoredChain::Correct => (stored.to_vec(), changed),
+                };
+                Some(Hypothesis {
+                    parent,
+                    child,
+                    mistake: first.candidate.mistake,
+                    parameters,
+                    residual_before_m,
+                    residual_after_m: s.residual_m,
+                    confidence,
+                    corrected_m,
+                    with_mistake_m,
+                })
+            })
+            .collect()
+    }
+}
+
+/// Ties are broken by the catalogue's order, then by the hop nearest the source.
+fn order_key(s: &Scored) -> Vec<(Mistake, usize)> {
+    s.changes
+        .iter()
+        .map(|c| (c.candidate.mistake, c.hop))
+        .collect()
+}
+
+/// What the search found.
+pub(crate) struct Ranking {
+    pub(crate) explained: bool,
+    pub(crate) hypotheses: Vec<Hypothesis>,
+}
+
+/// Singles first; pairs only when no single candidate fits within `tolerance_m`.
+pub(crate) fn rank(
+    scorer: &Scorer<'_>,
+    tolerance_m: f64,
+    keep: usize,
+    search_pairs: bool,
+    residual_before_m: f64,
+    sources: &[[f64; 3]],
+    stored: &[[f64; 3]],
+) -> Ranking {
+    let floor_m = tolerance_m / 4.0;
+    let singles = scorer.singles();
+    let best_single = singles
+        .iter()
+        .map(|s| s.residual_m)
+        .min_by(|a, b| a.partial_cmp(b).unwrap_or(Ordering::Equal));
+    if best_single.is_some_and(|r| r <= tolerance_m) || !search_pairs {
+        let explained = best_single.is_some_and(|r| r <= tolerance_m);
+        return Ranking {
+            explained,
+            hypotheses: scorer.ranked(singles, keep, residual_before_m, floor_m, sources, stored),
+        };
+    }
+    let pairs = scorer.pairs();
+    let best_pair = pairs
+        .iter()
+        .map(|s| s.residual_m)
+        .fold(f64::INFINITY, f64::min);
+    if best_pair <= tolerance_m {
+        Ranking {
+            explained: true,
+            hypotheses: scorer.ranked(pairs, keep, residual_before_m, floor_m, sources, stored),
+        }
+    } else {
+        Ranking {
+            explained: false,
+            hypotheses: scorer.ranked(singles, keep, residual_before_m, floor_m, sources, stored),
+        }
+    }
+}
