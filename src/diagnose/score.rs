@@ -442,16 +442,27 @@ impl<'a> Scorer<'a> {
         sources: &[[f64; 3]],
         stored: &[[f64; 3]],
     ) -> Vec<Hypothesis> {
+        // A stamp picked among the buffer's samples can fit a noisy point by chance; it
+        // is ranked as if its residual were one noise floor worse (added in quadrature).
+        // Closed forms and the extrapolation are single candidates and rank as they fit.
+        let key = |s: &Scored| {
+            if s.changes
+                .iter()
+                .any(|c| c.stale.is_some_and(|st| !st.extrapolated))
+            {
+                s.residual_m.hypot(floor_m)
+            } else {
+                s.residual_m
+            }
+        };
+        // Keys equal to a nanometre are a tie, broken by the catalogue's order (an exact
+        // tie is an equivalence one point cannot split, not a rounding accident).
         scored.sort_by(|a, b| {
-            a.residual_m
-                .total_cmp(&b.residual_m)
+            quantized(key(a))
+                .cmp(&quantized(key(b)))
                 .then_with(|| order_key(a).cmp(&order_key(b)))
         });
-        let next_residual = |i: usize| {
-            scored
-                .get(i + 1)
-                .map_or(residual_before_m, |s| s.residual_m)
-        };
+        let next_key = |i: usize| scored.get(i + 1).map_or(residual_before_m, key);
         scored
             .iter()
             .take(keep)
@@ -469,8 +480,12 @@ impl<'a> Scorer<'a> {
                         parameters: self.parameters(second, s.reading),
                     }));
                 }
-                let confidence =
-                    (1.0 - (s.residual_m + floor_m) / (next_residual(i) + floor_m)).clamp(0.0, 1.0);
+                let (this, next) = (key(s), next_key(i));
+                let confidence = if quantized(next) <= quantized(this) {
+                    0.0
+                } else {
+                    (1.0 - (this + floor_m) / (next + floor_m)).clamp(0.0, 1.0)
+                };
                 let changed = self.points_with(&s.changes, sources);
                 let (corrected_m, with_mistake_m) = match s.reading {
                     StoredChain::HasMistake => (changed, stored.to_vec()),
@@ -491,6 +506,14 @@ impl<'a> Scorer<'a> {
             .collect()
     }
 }
+
+/// Residuals in units of `TIE_M`, so equal residuals compare equal whatever the rounding.
+fn quantized(residual_m: f64) -> i64 {
+    (residual_m / TIE_M).round() as i64
+}
+
+/// Two residuals closer than this (metres) are a tie.
+const TIE_M: f64 = 1e-9;
 
 /// Ties are broken by the catalogue's order, then by the hop nearest the source.
 fn order_key(s: &Scored) -> Vec<(Mistake, usize)> {
