@@ -477,13 +477,17 @@ fn build_tree(
     target_edge: Option<usize>,
     injection: Option<Injection>,
 ) -> FrameTree {
+    let injections: Vec<(usize, Injection)> = target_edge.zip(injection).into_iter().collect();
+    build_tree_with(def, &injections)
+}
+
+fn build_tree_with(def: &TreeDef, injections: &[(usize, Injection)]) -> FrameTree {
     let tree = FrameTree::new();
     for (i, e) in def.edges.iter().enumerate() {
-        let inj = if Some(i) == target_edge {
-            injection
-        } else {
-            None
-        };
+        let inj = injections
+            .iter()
+            .find(|(k, _)| *k == i)
+            .map(|(_, inj)| *inj);
         match e.motion {
             None => {
                 let (rpy, t) = e.at(0.0);
@@ -845,4 +849,136 @@ fn points_measured_to_three_millimetres_still_rank_the_right_answer_first() {
         );
     }
     assert!(hits * 100 >= visible * 95, "{hits}/{visible}");
+}
+
+/// Two mistakes on two edges of the path, from one exact point: the diagnosis finds the
+/// pair, or says it cannot explain the point; it never names one wrong mistake with
+/// confidence.
+#[test]
+fn two_mistakes_are_found_as_a_pair_or_left_unexplained() {
+    let mistakes = [
+        Mistake::InvertedEdge,
+        Mistake::TranslationMmAsM,
+        Mistake::RotationTransposed,
+        Mistake::QuaternionWxyzAsXyzw,
+        Mistake::TranslationCmAsM,
+        Mistake::TranslationInChildFrame,
+    ];
+    let (mut pairs_found, mut unexplained, mut low_confidence, mut cancelled, mut cases) =
+        (0, 0, 0, 0, 0);
+    let mut wrong_pairs = Vec::new();
+    let mut effectively_single = 0;
+    for def in trees() {
+        let path = path_edges(&def);
+        let mut combos = Vec::new();
+        for (a, &j) in path.iter().enumerate() {
+            for &k in &path[a + 1..] {
+                combos.push((j, k));
+            }
+        }
+        for (n, &(j, k)) in combos.iter().take(12).enumerate() {
+            let first = Injection::Plain(mistakes[n % mistakes.len()]);
+            let second = Injection::Plain(mistakes[(n / 2 + 3) % mistakes.len()]);
+            let injections = [(j, first), (k, second)];
+            let tree = build_tree_with(&def, &injections);
+            let truth_tree = build_tree(&def, None, None);
+            let expected = apply(
+                &truth_tree.lookup(def.target, def.source, query()).unwrap(),
+                def.point,
+            );
+            let q = Query::new(def.target, def.source, query()).unwrap();
+            let d = diagnose::diagnose(
+                &tree,
+                &q,
+                &[KnownPoint::new(def.point, expected)],
+                &provenance(&def, None, None),
+                &Options::default(),
+            )
+            .unwrap();
+            // A mistake that by itself does not move the point (a unit mistake on a zero
+            // translation) is no second mistake: such a case is a single one.
+            let moves = |inj: (usize, Injection)| {
+                let alone = build_tree_with(&def, &[inj]);
+                let landed = apply(
+                    &alone.lookup(def.target, def.source, query()).unwrap(),
+                    def.point,
+                );
+                (0..3)
+                    .map(|i| (landed[i] - expected[i]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+                    > 0.02
+            };
+            if !(moves(injections[0]) && moves(injections[1])) {
+                effectively_single += 1;
+                continue;
+            }
+            cases += 1;
+            let case = format!(
+                "{}: {} on {} -> {} and {} on {} -> {}",
+                def.name,
+                first.label(),
+                def.edges[j].parent,
+                def.edges[j].child,
+                second.label(),
+                def.edges[k].parent,
+                def.edges[k].child
+            );
+            if d.chain_is_correct() {
+                cancelled += 1;
+                continue;
+            }
+            let Some(top) = d.hypotheses.first().filter(|_| d.explained) else {
+                unexplained += 1;
+                continue;
+            };
+            match &top.parameters.together_with {
+                Some(other) => {
+                    let named = [
+                        (top.parent.as_str(), top.child.as_str(), top.mistake),
+                        (other.parent.as_str(), other.child.as_str(), other.mistake),
+                    ];
+                    let truth = injections.map(|(i, inj)| {
+                        (
+                            def.edges[i].parent.as_str(),
+                            def.edges[i].child.as_str(),
+                            inj.mistake(),
+                        )
+                    });
+                    if truth.iter().all(|t| named.contains(t)) {
+                        pairs_found += 1;
+                    } else if top.confidence < 0.5 {
+                        low_confidence += 1;
+                    } else {
+                        wrong_pairs.push(format!(
+                            "{case}: named {} (confidence {:.2})",
+                            top.headline(),
+                            top.confidence
+                        ));
+                    }
+                }
+                None => {
+                    assert!(
+                        top.confidence < 0.5,
+                        "{case}: a confident single answer for two mistakes:\n{d}"
+                    );
+                    low_confidence += 1;
+                }
+            }
+        }
+    }
+    println!(
+        "two mistakes, {cases} cases: {pairs_found} found as the pair, {unexplained} unexplained, \
+         {low_confidence} explained with confidence < 0.5, {cancelled} cancel out on this point, \
+         {} confident wrong pairs ({effectively_single} more cases left out: one of the \
+         two mistakes alone does not move the point)",
+        wrong_pairs.len()
+    );
+    for w in &wrong_pairs {
+        println!("  confident wrong pair: {w}");
+    }
+    assert!(
+        pairs_found * 2 >= cases,
+        "only {pairs_found} of {cases} pairs found"
+    );
 }
