@@ -30,6 +30,7 @@ pub mod check;
 pub mod convention;
 #[cfg(feature = "rerun")]
 pub mod demo;
+pub mod diagnose;
 pub mod frame;
 pub mod observe;
 #[cfg(feature = "rerun")]
