@@ -26,6 +26,7 @@
 //! ```
 #![deny(missing_docs)]
 
+pub mod bag;
 pub mod check;
 pub mod convention;
 pub mod frame;

@@ -10,6 +10,8 @@ use clap::{Parser, Subcommand};
 #[allow(dead_code)]
 mod robot_loop;
 
+mod bag_command;
+
 #[path = "../examples/worked_fragments.rs"]
 #[allow(dead_code)]
 mod worked_fragments;
@@ -40,6 +42,9 @@ enum Command {
     },
     /// Print the worked fragments of the frame-debugging checklist.
     Fragments,
+    /// Audit ROS 2 bags (MCAP, sqlite3 .db3, rosbag2 directories) for every frame problem:
+    /// exit 0 when nothing reaches warning, 1 otherwise, 2 on a file that cannot be read.
+    Bag(bag_command::BagArgs),
 }
 
 fn main() -> anyhow::Result<()> {
@@ -57,6 +62,7 @@ fn main() -> anyhow::Result<()> {
             );
         }
         Command::Fragments => fragments()?,
+        Command::Bag(args) => std::process::exit(bag_command::run(&args)?),
     }
     Ok(())
 }

@@ -1,0 +1,60 @@
+//! The library's own geometry checks ([`crate::check::audit_transform`]: determinant,
+//! orthonormality, inverse round trip, distance preservation, unit plausibility, the
+//! optical convention) on the bag's samples.
+//!
+//! A sample built from a finite quaternion that tf2 accepts is normalised into an exact
+//! rotation, so the rigidity checks can only fail on the translation's size (unit
+//! plausibility) or on the rotation of an optical frame pair. The audit therefore runs the
+//! full check on the first sample of each edge, on every static sample, on every sample of
+//! an edge that names an optical frame, and on any sample longer than the robot's extent:
+//! the same findings as checking every sample, at a fraction of the cost.
+
+use super::cdr::TransformSample;
+use super::edge::EdgeState;
+use super::finding::{BagCheck, FindingSet};
+use super::options::BagOptions;
+use crate::check::{CheckKind, audit_transform};
+use crate::frame::Stamp;
+use crate::transform::Transform;
+
+/// Runs the geometry checks on one accepted sample when it could produce a finding.
+pub(crate) fn observe(
+    edge: &EdgeState,
+    sample: &TransformSample<'_>,
+    log_ns: i64,
+    options: &BagOptions,
+    findings: &mut FindingSet,
+) {
+    let [x, y, z] = sample.translation_m;
+    let long = (x * x + y * y + z * z).sqrt() > options.tolerances.robot_extent_m;
+    if !(edge.count <= 1 || edge.is_static || edge.geometry_every_sample || long) {
+        return;
+    }
+    let mut builder = Transform::builder(sample.parent, sample.child)
+        .quat_xyzw(sample.rotation_xyzw)
+        .translation_m(sample.translation_m)
+        .stamp(Stamp::from_nanos(sample.stamp_ns));
+    if edge.is_static {
+        builder = builder.static_edge();
+    }
+    // Refused samples never get here; what remains (a name that is only slashes, or "/a"
+    // against "a") is reported by the structure checks.
+    let Ok(transform) = builder.build() else {
+        return;
+    };
+    for finding in audit_transform(&transform, &options.tolerances) {
+        if matches!(finding.check, CheckKind::Finite | CheckKind::QuaternionNorm) {
+            continue; // the sample checks judge these with tf2's thresholds
+        }
+        let topic = &edge.topic;
+        findings.add(
+            BagCheck::Geometry(finding.check),
+            finding.severity,
+            &edge.parent,
+            &edge.child,
+            log_ns,
+            finding.measured,
+            || format!("{} (on {topic})", finding.message),
+        );
+    }
+}

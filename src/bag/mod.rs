@@ -1,0 +1,189 @@
+//! ROS 2 bag audit: every frame problem in a recording, grouped by check and edge, with a
+//! count and the first and last log time.
+//!
+//! Reads `tf2_msgs/msg/TFMessage` on `/tf` and `/tf_static` (and any topic named in
+//! [`BagOptions::extra_topics`]), CDR little- or big-endian, from MCAP files (streamed; a
+//! truncated file is read as far as it goes), rosbag2 sqlite3 files (`.db3`) and rosbag2
+//! directories (`metadata.yaml`). Memory grows with the number of edges and frames, not
+//! with the length of the bag.
+//!
+//! | family | checks |
+//! |---|---|
+//! | samples tf2 refuses | `non_finite`, `quaternion_invalid`, `empty_frame`, `self_parent` |
+//! | accepted, not to be trusted | `quaternion_untrusted` |
+//! | structure | `two_parents`, `cycle`, `disconnected`, `leading_slash`, `frame_not_in_tree` |
+//! | time | `stall`, `stamp_backwards`, `repeated_stamp`, `stamp_ahead_of_log`, `delay`, `clock_domain` |
+//! | statics | `static_changed`, `static_late`, `static_and_dynamic` |
+//! | geometry | the library's [`crate::check::audit_transform`] checks, by their own names |
+//! | the file | `unknown_schema`, `undecodable`, `no_transforms`, `truncated` |
+//!
+//! ```no_run
+//! use frame_audit::bag::{BagOptions, audit_bag};
+//! let report = audit_bag("run.mcap".as_ref(), &BagOptions::default())?;
+//! println!("{report}");
+//! println!("{}", serde_json::to_string_pretty(&report).unwrap());
+//! # Ok::<(), frame_audit::bag::BagError>(())
+//! ```
+
+mod audit;
+mod cdr;
+mod channel;
+mod directory;
+mod edge;
+mod error;
+mod finding;
+mod gaps;
+mod geometry_checks;
+mod mcap_reader;
+mod options;
+#[cfg(feature = "rerun")]
+pub mod recording;
+mod report;
+mod sample_checks;
+mod sqlite_reader;
+mod static_checks;
+mod structure_checks;
+mod time_checks;
+
+use std::io::Read;
+use std::path::Path;
+
+use rayon::prelude::*;
+
+pub use cdr::{CdrError, TransformSample, decode_header, decode_tf_message};
+pub use directory::expand_bag_paths;
+pub use edge::EdgeReport;
+pub use error::BagError;
+pub use finding::{BagCheck, BagFinding};
+pub use options::BagOptions;
+pub use report::{BagReport, BagSummary, FleetError, FleetFinding, FleetReport};
+
+use audit::Auditor;
+
+/// Which storage a file holds, from its first bytes.
+fn storage_of(path: &Path) -> Result<(&'static str, std::fs::File, u64), BagError> {
+    let io = |source| BagError::Io {
+        path: path.to_owned(),
+        source,
+    };
+    let mut file = std::fs::File::open(path).map_err(io)?;
+    let len = file.metadata().map_err(io)?.len();
+    if len == 0 {
+        return Err(BagError::Empty {
+            path: path.to_owned(),
+        });
+    }
+    let mut head = [0u8; 16];
+    let mut filled = 0;
+    while filled < head.len() {
+        let Some(rest) = head.get_mut(filled..) else {
+            break;
+        };
+        match file.read(rest).map_err(io)? {
+            0 => break,
+            n => filled += n,
+        }
+    }
+    let head = head.get(..filled).unwrap_or(&[]);
+    // Reopen so the reader starts at byte 0.
+    let file = std::fs::File::open(path).map_err(io)?;
+    if head.starts_with(mcap_reader::MAGIC) {
+        Ok(("mcap", file, len))
+    } else if head.starts_with(sqlite_reader::MAGIC) {
+        Ok(("sqlite3", file, len))
+    } else {
+        Err(BagError::UnknownFormat {
+            path: path.to_owned(),
+            first_bytes: head.iter().take(8).copied().collect(),
+        })
+    }
+}
+
+fn read_file(path: &Path, auditor: &mut Auditor) -> Result<&'static str, BagError> {
+    let (storage, file, len) = storage_of(path)?;
+    match storage {
+        "mcap" => mcap_reader::read(path, file, len, auditor)?,
+        _ => sqlite_reader::read(path, auditor)?,
+    }
+    Ok(storage)
+}
+
+/// Audits one bag: an `.mcap` file, a `.db3` file, or a rosbag2 directory.
+///
+/// # Errors
+///
+/// [`BagError`] when the path cannot be read as a bag at all: missing, empty, neither MCAP
+/// nor sqlite3, broken before the first record, or a malformed `metadata.yaml`. Problems
+/// inside a readable bag (a truncated tail, an unknown schema, an undecodable message) are
+/// findings of the report instead.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::bag::{BagError, BagOptions, audit_bag};
+/// let dir = std::env::temp_dir().join("frame-audit-doc-empty.mcap");
+/// std::fs::write(&dir, b"")?;
+/// let error = audit_bag(&dir, &BagOptions::default()).unwrap_err();
+/// assert!(matches!(error, BagError::Empty { .. }));
+/// # Ok::<(), std::io::Error>(())
+/// ```
+pub fn audit_bag(path: &Path, options: &BagOptions) -> Result<BagReport, BagError> {
+    let mut auditor = Auditor::new(options.clone());
+    let storage = if path.is_dir() {
+        let (storage, files) = directory::bag_files(path)?;
+        for file in &files {
+            read_file(file, &mut auditor)?;
+        }
+        if storage == "sqlite3" {
+            "sqlite3"
+        } else {
+            "mcap"
+        }
+    } else {
+        read_file(path, &mut auditor)?
+    };
+    Ok(auditor.finish(&path.display().to_string(), storage))
+}
+
+/// Audits many bags in parallel and combines them: each bag's report, the bags that
+/// could not be read, and every finding with its bag, most severe first.
+pub fn audit_bags(paths: &[std::path::PathBuf], options: &BagOptions) -> FleetReport {
+    let results: Vec<(String, Result<BagReport, BagError>)> = paths
+        .par_iter()
+        .map(|p| (p.display().to_string(), audit_bag(p, options)))
+        .collect();
+    let mut fleet = FleetReport {
+        bags: Vec::new(),
+        errors: Vec::new(),
+        findings: Vec::new(),
+    };
+    for (bag, result) in results {
+        match result {
+            Ok(report) => {
+                fleet
+                    .findings
+                    .extend(report.findings.iter().map(|f| FleetFinding {
+                        bag: bag.clone(),
+                        finding: f.clone(),
+                    }));
+                fleet.bags.push(report);
+            }
+            Err(error) => fleet.errors.push(FleetError {
+                bag,
+                error: error.to_string(),
+            }),
+        }
+    }
+    fleet.findings.sort_by(|a, b| {
+        b.finding
+            .severity
+            .cmp(&a.finding.severity)
+            .then(a.bag.cmp(&b.bag))
+            .then(
+                a.finding
+                    .first_log_time_ns
+                    .cmp(&b.finding.first_log_time_ns),
+            )
+    });
+    fleet
+}

@@ -1,0 +1,193 @@
+//! The bag report: what was read, the tree's edges with their statistics, and the grouped
+//! findings; as JSON (serde) and as a human report (`Display`).
+
+use std::collections::{BTreeMap, HashSet};
+use std::fmt;
+
+use serde::Serialize;
+
+use super::edge::EdgeReport;
+use super::finding::BagFinding;
+use crate::check::Severity;
+
+/// What was read.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BagSummary {
+    /// The bag's path as given.
+    pub path: String,
+    /// `"mcap"` or `"sqlite3"`.
+    pub storage: String,
+    /// Log time from the first to the last message, seconds.
+    pub duration_s: f64,
+    /// Messages read, on every topic.
+    pub messages: u64,
+    /// Transforms read (every `TransformStamped`, refused ones included).
+    pub transforms: u64,
+}
+
+/// The audit of one bag.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BagReport {
+    /// What was read.
+    pub bag: BagSummary,
+    /// Every edge, sorted by parent, child, static.
+    pub edges: Vec<EdgeReport>,
+    /// The grouped findings, most severe first.
+    pub findings: Vec<BagFinding>,
+}
+
+impl BagReport {
+    /// The most severe finding's severity, if there is any finding.
+    pub fn worst(&self) -> Option<Severity> {
+        self.findings.iter().map(|f| f.severity).max()
+    }
+
+    /// Whether any finding reaches warning.
+    pub fn has_problems(&self) -> bool {
+        self.worst().is_some_and(|s| s >= Severity::Warn)
+    }
+}
+
+fn opt(value: Option<f64>, scale: f64, unit: &str, digits: usize) -> String {
+    value.map_or("-".to_owned(), |v| format!("{:.digits$} {unit}", v * scale))
+}
+
+fn write_edge(f: &mut fmt::Formatter<'_>, depth: usize, edge: &EdgeReport) -> fmt::Result {
+    let indent = "  ".repeat(depth);
+    if edge.is_static {
+        writeln!(
+            f,
+            "{indent}{} [static, {} sample(s) on {}]",
+            edge.child, edge.count, edge.topic
+        )
+    } else {
+        writeln!(
+            f,
+            "{indent}{} [{}, median gap {}, max gap {}, delay mean {} max {}, {} samples on {}, \
+             stamps {:.3} .. {:.3} s]",
+            edge.child,
+            opt(edge.rate_hz, 1.0, "Hz", 1),
+            opt(edge.median_gap_s, 1e3, "ms", 1),
+            opt(edge.max_gap_s, 1e3, "ms", 1),
+            opt(edge.delay_mean_s, 1e3, "ms", 2),
+            opt(edge.delay_max_s, 1e3, "ms", 2),
+            edge.count,
+            edge.topic,
+            edge.first_stamp_ns as f64 * 1e-9,
+            edge.last_stamp_ns as f64 * 1e-9
+        )
+    }
+}
+
+impl fmt::Display for BagReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let b = &self.bag;
+        writeln!(
+            f,
+            "bag {} ({}): {:.3} s, {} messages, {} transforms, {} edges",
+            b.path,
+            b.storage,
+            b.duration_s,
+            b.messages,
+            b.transforms,
+            self.edges.len()
+        )?;
+        let mut children: BTreeMap<&str, Vec<&EdgeReport>> = BTreeMap::new();
+        for edge in &self.edges {
+            children.entry(&edge.parent).or_default().push(edge);
+        }
+        let has_parent: HashSet<&str> = self.edges.iter().map(|e| e.child.as_str()).collect();
+        let mut roots: Vec<&str> = children
+            .keys()
+            .copied()
+            .filter(|p| !has_parent.contains(p))
+            .collect();
+        // A tree that is all cycle has no root: start it anywhere.
+        let mut shown: HashSet<&str> = HashSet::new();
+        let mut pending: Vec<&str> = children.keys().copied().collect();
+        pending.retain(|p| !roots.contains(p));
+        roots.extend(pending);
+        for root in roots {
+            if shown.contains(root) {
+                continue;
+            }
+            writeln!(f, "{root}")?;
+            shown.insert(root);
+            let mut stack: Vec<(usize, &EdgeReport)> = children
+                .get(root)
+                .map(|v| v.iter().rev().map(|e| (1, *e)).collect())
+                .unwrap_or_default();
+            while let Some((depth, edge)) = stack.pop() {
+                write_edge(f, depth, edge)?;
+                if !shown.insert(edge.child.as_str()) {
+                    continue; // a second parent or a cycle: list the frame once
+                }
+                if let Some(grand) = children.get(edge.child.as_str()) {
+                    stack.extend(grand.iter().rev().map(|e| (depth + 1, *e)));
+                }
+            }
+        }
+        if self.findings.is_empty() {
+            writeln!(f, "no findings")?;
+        } else {
+            writeln!(f, "{} finding(s), most severe first:", self.findings.len())?;
+            for finding in &self.findings {
+                writeln!(f, "  {finding}")?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One finding of a fleet report, with the bag it came from.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FleetFinding {
+    /// The bag's path.
+    pub bag: String,
+    /// The finding.
+    #[serde(flatten)]
+    pub finding: BagFinding,
+}
+
+/// A bag that could not be read, in a fleet report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FleetError {
+    /// The bag's path.
+    pub bag: String,
+    /// Why it could not be read.
+    pub error: String,
+}
+
+/// The audit of many bags: each bag's own report, the bags that could not be read, and
+/// every finding with its bag, most severe first.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FleetReport {
+    /// Each readable bag's report, in the order given.
+    pub bags: Vec<BagReport>,
+    /// Bags that could not be read.
+    pub errors: Vec<FleetError>,
+    /// Every finding of every bag, most severe first.
+    pub findings: Vec<FleetFinding>,
+}
+
+impl fmt::Display for FleetReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for bag in &self.bags {
+            writeln!(f, "{bag}")?;
+        }
+        for error in &self.errors {
+            writeln!(f, "unreadable: {}: {}", error.bag, error.error)?;
+        }
+        writeln!(
+            f,
+            "fleet: {} bag(s) read, {} unreadable, {} finding(s):",
+            self.bags.len(),
+            self.errors.len(),
+            self.findings.len()
+        )?;
+        for finding in &self.findings {
+            writeln!(f, "  {}: {}", finding.bag, finding.finding)?;
+        }
+        Ok(())
+    }
+}
