@@ -302,6 +302,7 @@ impl Auditor {
                 duration_s: (self.last_log_ns - bag_first) as f64 * 1e-9,
                 messages: self.messages,
                 transforms: self.transforms,
+                first_log_time_ns: bag_first,
             },
             edges,
             findings: self.findings.into_sorted(),

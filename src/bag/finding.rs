@@ -128,14 +128,35 @@ pub struct BagFinding {
     pub message: String,
 }
 
-impl fmt::Display for BagFinding {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl BagFinding {
+    /// Writes the finding with its log times in seconds after `start_ns` (the bag's first
+    /// message), as the human report shows them.
+    pub(crate) fn write_relative(&self, f: &mut fmt::Formatter<'_>, start_ns: i64) -> fmt::Result {
+        self.write_head(f)?;
+        write!(
+            f,
+            " x{} (log +{:.3} .. +{:.3} s): {}",
+            self.count,
+            (self.first_log_time_ns - start_ns) as f64 * 1e-9,
+            (self.last_log_time_ns - start_ns) as f64 * 1e-9,
+            self.message
+        )
+    }
+
+    fn write_head(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "[{}] {}", self.severity, self.check)?;
         match (self.parent.is_empty(), self.child.is_empty()) {
             (true, true) => {}
             (true, false) => write!(f, " {}", self.child)?,
             _ => write!(f, " {} -> {}", self.parent, self.child)?,
         }
+        Ok(())
+    }
+}
+
+impl fmt::Display for BagFinding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.write_head(f)?;
         write!(
             f,
             " x{} (log {:.3} .. {:.3} s): {}",

@@ -23,6 +23,9 @@ pub struct BagSummary {
     pub messages: u64,
     /// Transforms read (every `TransformStamped`, refused ones included).
     pub transforms: u64,
+    /// Log time of the first message, nanoseconds (the human report's time origin).
+    #[serde(skip)]
+    pub first_log_time_ns: i64,
 }
 
 /// The audit of one bag.
@@ -52,7 +55,12 @@ fn opt(value: Option<f64>, scale: f64, unit: &str, digits: usize) -> String {
     value.map_or("-".to_owned(), |v| format!("{:.digits$} {unit}", v * scale))
 }
 
-fn write_edge(f: &mut fmt::Formatter<'_>, depth: usize, edge: &EdgeReport) -> fmt::Result {
+fn write_edge(
+    f: &mut fmt::Formatter<'_>,
+    depth: usize,
+    edge: &EdgeReport,
+    start_ns: i64,
+) -> fmt::Result {
     let indent = "  ".repeat(depth);
     if edge.is_static {
         writeln!(
@@ -64,7 +72,7 @@ fn write_edge(f: &mut fmt::Formatter<'_>, depth: usize, edge: &EdgeReport) -> fm
         writeln!(
             f,
             "{indent}{} [{}, median gap {}, max gap {}, delay mean {} max {}, {} samples on {}, \
-             stamps {:.3} .. {:.3} s]",
+             stamps +{:.3} .. +{:.3} s]",
             edge.child,
             opt(edge.rate_hz, 1.0, "Hz", 1),
             opt(edge.median_gap_s, 1e3, "ms", 1),
@@ -73,8 +81,8 @@ fn write_edge(f: &mut fmt::Formatter<'_>, depth: usize, edge: &EdgeReport) -> fm
             opt(edge.delay_max_s, 1e3, "ms", 2),
             edge.count,
             edge.topic,
-            edge.first_stamp_ns as f64 * 1e-9,
-            edge.last_stamp_ns as f64 * 1e-9
+            (edge.first_stamp_ns - start_ns) as f64 * 1e-9,
+            (edge.last_stamp_ns - start_ns) as f64 * 1e-9
         )
     }
 }
@@ -84,10 +92,11 @@ impl fmt::Display for BagReport {
         let b = &self.bag;
         writeln!(
             f,
-            "bag {} ({}): {:.3} s, {} messages, {} transforms, {} edges",
+            "bag {} ({}): {:.3} s from log time {:.3} s, {} messages, {} transforms, {} edges",
             b.path,
             b.storage,
             b.duration_s,
+            b.first_log_time_ns as f64 * 1e-9,
             b.messages,
             b.transforms,
             self.edges.len()
@@ -118,7 +127,7 @@ impl fmt::Display for BagReport {
                 .map(|v| v.iter().rev().map(|e| (1, *e)).collect())
                 .unwrap_or_default();
             while let Some((depth, edge)) = stack.pop() {
-                write_edge(f, depth, edge)?;
+                write_edge(f, depth, edge, b.first_log_time_ns)?;
                 if !shown.insert(edge.child.as_str()) {
                     continue; // a second parent or a cycle: list the frame once
                 }
@@ -132,7 +141,9 @@ impl fmt::Display for BagReport {
         } else {
             writeln!(f, "{} finding(s), most severe first:", self.findings.len())?;
             for finding in &self.findings {
-                writeln!(f, "  {finding}")?;
+                f.write_str("  ")?;
+                finding.write_relative(f, b.first_log_time_ns)?;
+                writeln!(f)?;
             }
         }
         Ok(())
