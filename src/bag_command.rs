@@ -89,11 +89,36 @@ fn print_one(report: &bag::BagReport, json: bool) -> anyhow::Result<()> {
     Ok(())
 }
 
+#[cfg(feature = "rerun")]
+fn record(
+    paths: &[PathBuf],
+    rrd: &std::path::Path,
+    options: &BagOptions,
+    json: bool,
+) -> anyhow::Result<i32> {
+    let Some(path) = paths.first() else {
+        return Ok(2);
+    };
+    match bag::recording::record_bag(path, rrd, options) {
+        Ok(report) => {
+            print_one(&report, json)?;
+            eprintln!("recording: {}", rrd.display());
+            Ok(i32::from(report.has_problems()))
+        }
+        Err(bag::recording::RecordError::Bag(e)) => {
+            eprintln!("frame-audit bag: {e}");
+            Ok(2)
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
 fn record(
     _paths: &[PathBuf],
     _rrd: &std::path::Path,
     _options: &BagOptions,
     _json: bool,
 ) -> anyhow::Result<i32> {
-    anyhow::bail!("--rrd is not written yet")
+    anyhow::bail!("--rrd needs frame-audit built with the `rerun` feature")
 }

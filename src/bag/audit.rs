@@ -21,8 +21,16 @@ struct Schema {
     text: Option<String>,
 }
 
+/// Sees every accepted sample as the audit streams it (the Rerun recording of a bag).
+pub(crate) trait SampleObserver {
+    /// One sample of edge number `edge` (stable for the bag), accepted by the sample
+    /// checks; `rotation_xyzw` as published.
+    fn sample(&mut self, edge: usize, is_static: bool, sample: &TransformSample<'_>, log_ns: i64);
+}
+
 /// Streams one bag (possibly several files of one bag directory) through the checks.
-pub(crate) struct Auditor {
+pub(crate) struct Auditor<'o> {
+    observer: Option<&'o mut dyn SampleObserver>,
     options: BagOptions,
     schemas: HashMap<u32, Schema>,
     channels: HashMap<u32, ChannelRole>,
@@ -39,9 +47,10 @@ pub(crate) struct Auditor {
     saw_transform_topic: bool,
 }
 
-impl Auditor {
-    pub(crate) fn new(options: BagOptions) -> Auditor {
+impl<'o> Auditor<'o> {
+    pub(crate) fn new(options: BagOptions) -> Auditor<'o> {
         Auditor {
+            observer: None,
             options,
             schemas: HashMap::new(),
             channels: HashMap::new(),
@@ -57,6 +66,11 @@ impl Auditor {
             last_log_ns: 0,
             saw_transform_topic: false,
         }
+    }
+
+    /// Lets `observer` see every accepted sample.
+    pub(crate) fn observe_with(&mut self, observer: &'o mut dyn SampleObserver) {
+        self.observer = Some(observer);
     }
 
     /// Registers a schema (MCAP: before the channels that use it).
@@ -221,6 +235,9 @@ impl Auditor {
             );
         }
         geometry_checks::observe(edge, sample, log_ns, &self.options, &mut self.findings);
+        if let Some(observer) = self.observer.as_deref_mut() {
+            observer.sample(index, is_static, sample, log_ns);
+        }
     }
 
     /// Notes that reading stopped early (a truncated or corrupt file).

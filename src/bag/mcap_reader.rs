@@ -3,7 +3,6 @@
 //! file read in bounded pieces, chunks decompressed (zstd, lz4) in parallel batches and
 //! then audited in file order.
 
-use std::fs::File;
 use std::io::Read;
 use std::path::Path;
 
@@ -120,7 +119,7 @@ fn flush(batch: &mut Vec<PendingChunk>, auditor: &mut Auditor) -> Result<(), Str
 /// `truncated` finding and the audit keeps what was read.
 pub(crate) fn read(
     path: &Path,
-    mut file: File,
+    mut file: impl Read,
     file_len: u64,
     auditor: &mut Auditor,
 ) -> Result<(), BagError> {

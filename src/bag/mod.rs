@@ -128,7 +128,19 @@ fn read_file(path: &Path, auditor: &mut Auditor) -> Result<&'static str, BagErro
 /// # Ok::<(), std::io::Error>(())
 /// ```
 pub fn audit_bag(path: &Path, options: &BagOptions) -> Result<BagReport, BagError> {
+    audit_bag_observed(path, options, None)
+}
+
+/// [`audit_bag`], with an observer that sees every accepted sample.
+pub(crate) fn audit_bag_observed(
+    path: &Path,
+    options: &BagOptions,
+    observer: Option<&mut dyn audit::SampleObserver>,
+) -> Result<BagReport, BagError> {
     let mut auditor = Auditor::new(options.clone());
+    if let Some(observer) = observer {
+        auditor.observe_with(observer);
+    }
     let storage = if path.is_dir() {
         let (storage, files) = directory::bag_files(path)?;
         for file in &files {
@@ -143,6 +155,42 @@ pub fn audit_bag(path: &Path, options: &BagOptions) -> Result<BagReport, BagErro
         read_file(path, &mut auditor)?
     };
     Ok(auditor.finish(&path.display().to_string(), storage))
+}
+
+/// Audits an MCAP file held in memory (`name` stands for its path in the report).
+///
+/// # Errors
+///
+/// As [`audit_bag`] for an MCAP file.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::bag::{BagError, BagOptions, audit_mcap_bytes};
+/// let garbage = b"\x89MCAP0\r\n\x07\x00\x00";
+/// let error = audit_mcap_bytes("garbage.mcap", garbage, &BagOptions::default()).unwrap_err();
+/// assert!(matches!(error, BagError::Mcap { .. }));
+/// ```
+pub fn audit_mcap_bytes(
+    name: &str,
+    bytes: &[u8],
+    options: &BagOptions,
+) -> Result<BagReport, BagError> {
+    let path = Path::new(name);
+    if bytes.is_empty() {
+        return Err(BagError::Empty {
+            path: path.to_owned(),
+        });
+    }
+    if !bytes.starts_with(mcap_reader::MAGIC) {
+        return Err(BagError::UnknownFormat {
+            path: path.to_owned(),
+            first_bytes: bytes.iter().take(8).copied().collect(),
+        });
+    }
+    let mut auditor = Auditor::new(options.clone());
+    mcap_reader::read(path, bytes, bytes.len() as u64, &mut auditor)?;
+    Ok(auditor.finish(name, "mcap"))
 }
 
 /// Audits many bags in parallel and combines them: each bag's report, the bags that

@@ -1,1 +1,387 @@
-//! Rerun recording of a bag audit (placeholder, filled in below).
+//! A Rerun recording of a bag audit: the tree over time (named frames, one `Transform3D`
+//! row per accepted sample, on the bag's `log_time` and `stamp` timelines), per-edge rate
+//! and delay series, and the findings as text log lines at their log times, with a
+//! blueprint that opens on the findings.
+//!
+//! Written straight to a [`rerun::RecordingStream`] while the audit streams the bag:
+//! samples are buffered per edge and sent as columns, so memory stays at a few thousand
+//! rows per edge whatever the bag's length.
+
+use std::collections::HashSet;
+use std::path::Path;
+
+use rerun::blueprint::components::PanelState;
+use rerun::blueprint::{
+    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel,
+    TimeSeriesView, Vertical,
+};
+use rerun::{EntityPath, RecordingStream, TimeColumn};
+use thiserror::Error;
+
+use super::audit::SampleObserver;
+use super::cdr::TransformSample;
+use super::{BagError, BagOptions, BagReport, audit_bag_observed};
+use crate::check::Severity;
+
+/// The bag's log time (when the recorder received each message). Not `log_time`: the
+/// Rerun SDK fills that one with the wall clock of the audit itself.
+pub const TIMELINE_LOG_TIME: &str = "bag_log_time";
+/// The transforms' own stamps.
+pub const TIMELINE_STAMP: &str = "stamp";
+/// The 3D view's origin: the root frame the view renders in, z up.
+pub const SCENE: &str = "scene";
+/// One entity per edge: `tree/<parent>/<child>`.
+pub const TREE: &str = "tree";
+/// One labelled axes per frame: `frames/<frame>`.
+pub const FRAMES: &str = "frames";
+/// The findings, one text line at the first (and one at the last) occurrence.
+pub const FINDINGS: &str = "findings";
+/// Samples per second of each dynamic edge, per second of log time.
+pub const RATE: &str = "rate_hz";
+/// Mean stamp-to-log delay of each dynamic edge, per second of log time.
+pub const DELAY: &str = "delay_s";
+
+/// Rows buffered per edge before they are sent as one column chunk.
+const FLUSH_ROWS: usize = 8_192;
+/// Width of the rate and delay buckets, nanoseconds of log time.
+const BUCKET_NS: i64 = 1_000_000_000;
+
+/// Why a bag recording could not be written.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum RecordError {
+    /// The bag could not be read.
+    #[error(transparent)]
+    Bag(#[from] BagError),
+    /// Rerun refused the recording or a row.
+    #[error("cannot write the recording {path}: {reason}")]
+    Rerun {
+        /// The `.rrd` file.
+        path: String,
+        /// What Rerun said.
+        reason: String,
+    },
+}
+
+#[derive(Default)]
+struct EdgeRows {
+    entity: Option<EntityPath>,
+    parent: String,
+    child: String,
+    label: String,
+    is_static: bool,
+    log_ns: Vec<i64>,
+    stamp_ns: Vec<i64>,
+    translation: Vec<[f32; 3]>,
+    quaternion: Vec<rerun::Quaternion>,
+    bucket_start_ns: Option<i64>,
+    bucket_count: u64,
+    bucket_delay_sum_s: f64,
+    series_time_ns: Vec<i64>,
+    series_rate_hz: Vec<f64>,
+    series_delay_s: Vec<f64>,
+}
+
+struct BagRecorder {
+    rec: RecordingStream,
+    edges: Vec<EdgeRows>,
+    frames: HashSet<String>,
+    error: Option<String>,
+}
+
+fn part(name: &str) -> rerun::EntityPathPart {
+    // An empty part cannot be named; the sample checks refuse empty frames anyway.
+    rerun::EntityPathPart::new(if name.is_empty() { "_" } else { name })
+}
+
+impl BagRecorder {
+    fn note_frame(&mut self, frame: &str) {
+        if self.frames.contains(frame) {
+            return;
+        }
+        self.frames.insert(frame.to_owned());
+        let entity = EntityPath::from(vec![part(FRAMES), part(frame)]);
+        let result = self.rec.log_static(
+            entity,
+            &[
+                &rerun::CoordinateFrame::new(frame) as &dyn rerun::AsComponents,
+                &rerun::TransformAxes3D::new(0.1_f32).with_show_frame(true),
+            ],
+        );
+        self.keep(result);
+    }
+
+    fn keep<T, E: std::fmt::Display>(&mut self, result: Result<T, E>) {
+        if let Err(e) = result
+            && self.error.is_none()
+        {
+            self.error = Some(e.to_string());
+        }
+    }
+
+    fn flush_edge(&mut self, index: usize) {
+        let Some(edge) = self.edges.get_mut(index) else {
+            return;
+        };
+        let Some(entity) = edge.entity.clone() else {
+            return;
+        };
+        let mut results: Vec<Result<(), String>> = Vec::new();
+        if !edge.log_ns.is_empty() {
+            let n = edge.log_ns.len();
+            let times = [
+                TimeColumn::new_timestamp_nanos_since_epoch(
+                    TIMELINE_LOG_TIME,
+                    std::mem::take(&mut edge.log_ns),
+                ),
+                TimeColumn::new_timestamp_nanos_since_epoch(
+                    TIMELINE_STAMP,
+                    std::mem::take(&mut edge.stamp_ns),
+                ),
+            ];
+            let columns = rerun::Transform3D::update_fields()
+                .with_many_translation(std::mem::take(&mut edge.translation))
+                .with_many_quaternion(std::mem::take(&mut edge.quaternion))
+                .with_many_parent_frame(std::iter::repeat_n(edge.parent.as_str(), n))
+                .with_many_child_frame(std::iter::repeat_n(edge.child.as_str(), n))
+                .columns_of_unit_batches();
+            results.push(columns.map_err(|e| e.to_string()).and_then(|c| {
+                self.rec
+                    .send_columns(entity, times, c)
+                    .map_err(|e| e.to_string())
+            }));
+        }
+        if !edge.series_time_ns.is_empty() {
+            let time = std::mem::take(&mut edge.series_time_ns);
+            for (root, values) in [
+                (RATE, std::mem::take(&mut edge.series_rate_hz)),
+                (DELAY, std::mem::take(&mut edge.series_delay_s)),
+            ] {
+                let entity = EntityPath::from(vec![part(root), part(&edge.label)]);
+                let times = [TimeColumn::new_timestamp_nanos_since_epoch(
+                    TIMELINE_LOG_TIME,
+                    time.clone(),
+                )];
+                let result = rerun::Scalars::new(values)
+                    .columns_of_unit_batches()
+                    .map_err(|e| e.to_string())
+                    .and_then(|c| {
+                        self.rec
+                            .send_columns(entity, times, c)
+                            .map_err(|e| e.to_string())
+                    });
+                results.push(result);
+            }
+        }
+        for result in results {
+            self.keep(result);
+        }
+    }
+
+    fn close_bucket(edge: &mut EdgeRows) {
+        if let Some(start) = edge.bucket_start_ns
+            && edge.bucket_count > 0
+        {
+            edge.series_time_ns.push(start);
+            edge.series_rate_hz
+                .push(edge.bucket_count as f64 * 1e9 / BUCKET_NS as f64);
+            edge.series_delay_s
+                .push(edge.bucket_delay_sum_s / edge.bucket_count as f64);
+        }
+        edge.bucket_count = 0;
+        edge.bucket_delay_sum_s = 0.0;
+    }
+}
+
+impl SampleObserver for BagRecorder {
+    fn sample(&mut self, index: usize, is_static: bool, sample: &TransformSample<'_>, log_ns: i64) {
+        if self.edges.len() <= index {
+            self.edges.resize_with(index + 1, EdgeRows::default);
+        }
+        let fresh = self.edges.get(index).is_some_and(|e| e.entity.is_none());
+        if fresh {
+            self.note_frame(sample.parent);
+            self.note_frame(sample.child);
+        }
+        let Some(edge) = self.edges.get_mut(index) else {
+            return;
+        };
+        if fresh {
+            let kind = if is_static { "static" } else { "dynamic" };
+            edge.entity = Some(EntityPath::from(vec![
+                part(TREE),
+                part(sample.parent),
+                part(sample.child),
+                part(kind),
+            ]));
+            edge.parent = sample.parent.to_owned();
+            edge.child = sample.child.to_owned();
+            edge.label = format!("{} -> {}", sample.parent, sample.child);
+            edge.is_static = is_static;
+        }
+        let [x, y, z, w] = sample.rotation_xyzw;
+        let norm = (x * x + y * y + z * z + w * w).sqrt();
+        edge.log_ns.push(log_ns);
+        edge.stamp_ns.push(sample.stamp_ns);
+        edge.translation
+            .push(sample.translation_m.map(|v| v as f32));
+        edge.quaternion.push(rerun::Quaternion::from_xyzw(
+            [x / norm, y / norm, z / norm, w / norm].map(|v| v as f32),
+        ));
+        if !is_static {
+            let bucket = log_ns.div_euclid(BUCKET_NS) * BUCKET_NS;
+            if edge.bucket_start_ns != Some(bucket) {
+                BagRecorder::close_bucket(edge);
+                edge.bucket_start_ns = Some(bucket);
+            }
+            edge.bucket_count += 1;
+            edge.bucket_delay_sum_s += log_ns.saturating_sub(sample.stamp_ns) as f64 * 1e-9;
+        }
+        if edge.log_ns.len() >= FLUSH_ROWS {
+            self.flush_edge(index);
+        }
+    }
+}
+
+/// The blueprint: the findings log large at the top left, the tree in 3D below it, rate
+/// and delay per edge on the right; the time panel on the bag's log time with the most
+/// severe finding's time range selected.
+fn blueprint(report: &BagReport) -> Blueprint {
+    let findings = TextLogView::new("findings (most severe first in the report)")
+        .with_origin(format!("/{FINDINGS}"));
+    let tree = Spatial3DView::new("the tree over time")
+        .with_origin(format!("/{SCENE}"))
+        .with_contents([format!("+ /{TREE}/**"), format!("+ /{FRAMES}/**")]);
+    let rate = TimeSeriesView::new("rate per edge [Hz]").with_origin(format!("/{RATE}"));
+    let delay =
+        TimeSeriesView::new("stamp-to-log delay per edge [s]").with_origin(format!("/{DELAY}"));
+    let left = Vertical::new([findings.into(), tree.into()]).with_row_shares(vec![1.0_f32, 1.2]);
+    let right = Vertical::new([rate.into(), delay.into()]);
+    Blueprint::new(
+        Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.4_f32, 1.0]),
+    )
+    .with_time_panel(time_panel(report))
+    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+fn time_panel(report: &BagReport) -> TimePanel {
+    let panel = TimePanel::new()
+        .with_timeline(TIMELINE_LOG_TIME)
+        .with_play_state(rerun::blueprint::components::PlayState::Paused);
+    let Some(worst) = report.findings.first() else {
+        return panel;
+    };
+    // Half a second either side, so a single-sample finding is a visible range.
+    let margin_ns = 500_000_000;
+    let start =
+        rerun::time::TimeInt::new_temporal(worst.first_log_time_ns.saturating_sub(margin_ns));
+    let end = rerun::time::TimeInt::new_temporal(worst.last_log_time_ns.saturating_add(margin_ns));
+    panel.with_time_selection(start..=end)
+}
+
+fn level(severity: Severity) -> &'static str {
+    match severity {
+        Severity::Info => rerun::TextLogLevel::INFO,
+        Severity::Warn => rerun::TextLogLevel::WARN,
+        Severity::Error => rerun::TextLogLevel::ERROR,
+    }
+}
+
+fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String> {
+    for finding in &report.findings {
+        rec.set_timestamp_nanos_since_epoch(TIMELINE_LOG_TIME, finding.first_log_time_ns);
+        let edge = if finding.parent.is_empty() {
+            finding.child.clone()
+        } else {
+            format!("{} -> {}", finding.parent, finding.child)
+        };
+        rec.log(
+            FINDINGS,
+            &rerun::TextLog::new(format!(
+                "[{}] {} {edge} x{}: {}",
+                finding.severity, finding.check, finding.count, finding.message
+            ))
+            .with_level(level(finding.severity)),
+        )
+        .map_err(|e| e.to_string())?;
+        if finding.count > 1 && finding.last_log_time_ns > finding.first_log_time_ns {
+            rec.set_timestamp_nanos_since_epoch(TIMELINE_LOG_TIME, finding.last_log_time_ns);
+            rec.log(
+                FINDINGS,
+                &rerun::TextLog::new(format!(
+                    "[{}] {} {edge}: last of {} occurrences",
+                    finding.severity, finding.check, finding.count
+                ))
+                .with_level(level(finding.severity)),
+            )
+            .map_err(|e| e.to_string())?;
+        }
+    }
+    rec.reset_time();
+    Ok(())
+}
+
+/// Audits the bag at `path` and writes its recording to `out` (an `.rrd` file). Returns
+/// the same report as [`super::audit_bag`].
+///
+/// # Errors
+///
+/// [`RecordError::Bag`] when the bag cannot be read; [`RecordError::Rerun`] when the
+/// recording cannot be written.
+pub fn record_bag(path: &Path, out: &Path, options: &BagOptions) -> Result<BagReport, RecordError> {
+    let rerun_error = |reason: String| RecordError::Rerun {
+        path: out.display().to_string(),
+        reason,
+    };
+    let rec = rerun::RecordingStreamBuilder::new("frame_audit_bag")
+        .save(out)
+        .map_err(|e| rerun_error(e.to_string()))?;
+    let mut recorder = BagRecorder {
+        rec: rec.clone(),
+        edges: Vec::new(),
+        frames: HashSet::new(),
+        error: None,
+    };
+    let report = audit_bag_observed(path, options, Some(&mut recorder))?;
+    for index in 0..recorder.edges.len() {
+        if let Some(edge) = recorder.edges.get_mut(index) {
+            BagRecorder::close_bucket(edge);
+        }
+        recorder.flush_edge(index);
+    }
+    if let Some(reason) = recorder.error.take() {
+        return Err(rerun_error(reason));
+    }
+    // The view renders in the root of the largest tree (the first edge's root).
+    let has_parent: HashSet<&str> = report.edges.iter().map(|e| e.child.as_str()).collect();
+    let root = report
+        .edges
+        .iter()
+        .map(|e| e.parent.as_str())
+        .find(|p| !has_parent.contains(p));
+    if let Some(root) = root {
+        rec.log_static(
+            SCENE,
+            &[
+                &rerun::CoordinateFrame::new(root) as &dyn rerun::AsComponents,
+                &rerun::ViewCoordinates::RIGHT_HAND_Z_UP(),
+            ],
+        )
+        .map_err(|e| rerun_error(e.to_string()))?;
+    }
+    log_findings(&rec, &report).map_err(rerun_error)?;
+    // Sent last: the time selection needs the findings.
+    blueprint(&report)
+        .send(
+            &rec,
+            rerun::blueprint::BlueprintActivation {
+                make_active: true,
+                make_default: true,
+            },
+        )
+        .map_err(|e| rerun_error(e.to_string()))?;
+    rec.flush_blocking()
+        .map_err(|e| rerun_error(e.to_string()))?;
+    Ok(report)
+}
