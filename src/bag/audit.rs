@@ -37,7 +37,8 @@ pub(crate) struct Auditor<'o> {
     frame_index: HashMap<String, u32>,
     edge_index: HashMap<(u32, u32, bool), usize>,
     edges: Vec<EdgeState>,
-    frame_uses: BTreeMap<String, NameUse>,
+    /// Uses of each frame, by the frame's number in `frame_index`.
+    frame_uses: Vec<NameUse>,
     header_uses: BTreeMap<String, NameUse>,
     findings: FindingSet,
     messages: u64,
@@ -57,7 +58,7 @@ impl<'o> Auditor<'o> {
             frame_index: HashMap::new(),
             edge_index: HashMap::new(),
             edges: Vec::new(),
-            frame_uses: BTreeMap::new(),
+            frame_uses: Vec::new(),
             header_uses: BTreeMap::new(),
             findings: FindingSet::default(),
             messages: 0,
@@ -173,18 +174,18 @@ impl<'o> Auditor<'o> {
     }
 
     fn frame(&mut self, name: &str, log_ns: i64, topic: &str) -> u32 {
-        if let Some(used) = self.frame_uses.get_mut(name) {
+        let id = match self.frame_index.get(name) {
+            Some(&id) => id,
+            None => {
+                let id = self.frame_uses.len() as u32;
+                self.frame_index.insert(name.to_owned(), id);
+                self.frame_uses.push(NameUse::default());
+                id
+            }
+        };
+        if let Some(used) = self.frame_uses.get_mut(id as usize) {
             used.add(log_ns, topic);
-        } else {
-            let mut used = NameUse::default();
-            used.add(log_ns, topic);
-            self.frame_uses.insert(name.to_owned(), used);
         }
-        if let Some(&id) = self.frame_index.get(name) {
-            return id;
-        }
-        let id = self.frame_index.len() as u32;
-        self.frame_index.insert(name.to_owned(), id);
         id
     }
 
@@ -285,12 +286,16 @@ impl<'o> Auditor<'o> {
         structure_checks::two_parents(&self.edges, &mut self.findings);
         structure_checks::cycles(&self.edges, &mut self.findings);
         structure_checks::disconnected(&self.edges, &mut self.findings);
-        structure_checks::leading_slash(&self.frame_uses, &mut self.findings);
-        structure_checks::frames_not_in_tree(
-            &self.header_uses,
-            &self.frame_uses,
-            &mut self.findings,
-        );
+        let frame_uses: BTreeMap<String, NameUse> = self
+            .frame_index
+            .iter()
+            .filter_map(|(name, &id)| {
+                let used = self.frame_uses.get(id as usize)?;
+                Some((name.clone(), used.clone()))
+            })
+            .collect();
+        structure_checks::leading_slash(&frame_uses, &mut self.findings);
+        structure_checks::frames_not_in_tree(&self.header_uses, &frame_uses, &mut self.findings);
         if !self.saw_transform_topic {
             let messages = self.messages;
             self.findings.add(

@@ -135,7 +135,7 @@ impl BagFinding {
         self.write_head(f)?;
         write!(
             f,
-            " x{} (log +{:.3} .. +{:.3} s): {}",
+            " x{} (log {:+.3} .. {:+.3} s): {}",
             self.count,
             (self.first_log_time_ns - start_ns) as f64 * 1e-9,
             (self.last_log_time_ns - start_ns) as f64 * 1e-9,

@@ -72,7 +72,7 @@ fn write_edge(
         writeln!(
             f,
             "{indent}{} [{}, median gap {}, max gap {}, delay mean {} max {}, {} samples on {}, \
-             stamps +{:.3} .. +{:.3} s]",
+             stamps {:+.3} .. {:+.3} s]",
             edge.child,
             opt(edge.rate_hz, 1.0, "Hz", 1),
             opt(edge.median_gap_s, 1e3, "ms", 1),

@@ -384,10 +384,10 @@ def make_small(out):
 
 
 def make_fleet(path, frames=200, hz=100, duration_s=120.0):
-    """A fleet robot's bag: `frames` frames, the dynamic ones at `hz` in one /tf message per
-    tick, a few statics, zstd chunks. ~200 frames x 100 Hz x 120 s = ~2.4 M transforms."""
-    statics = 20
-    dynamic = frames - statics
+    """A fleet robot's bag: `frames` dynamic edges at `hz` in one /tf message per tick, ten
+    statics, zstd chunks: 200 edges x 100 Hz x 120 s = 2.4 M transforms."""
+    statics = 10
+    dynamic = frames
     edges = [("map", "odom")] + [(("odom" if i == 0 else f"link_{i - 1}"), f"link_{i}") for i in range(dynamic - 1)]
     static_edges = [(f"link_{i}", f"sensor_{i}") for i in range(statics)]
     text, _ = TS.generate_msgdef(TF, ros_version=2)
