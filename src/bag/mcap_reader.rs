@@ -1,14 +1,15 @@
 //! Streams an MCAP file through the auditor with the `mcap` crate's sans-IO linear reader:
 //! no summary or footer needed (a crashed recorder's file is read as far as it goes), the
-//! file read in bounded pieces, chunks decompressed (zstd, lz4) in parallel batches and
-//! then audited in file order.
+//! file read in bounded pieces. Two stages on two cores: a thread reads the file and
+//! decompresses the chunks (zstd, lz4), the caller's thread audits them in file order; a
+//! bounded channel between them keeps a few chunks in memory at most.
 
 use std::io::Read;
 use std::path::Path;
 
 use mcap::records::{ChunkHeader, Record};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
-use rayon::prelude::*;
+use std::sync::mpsc::{Receiver, SyncSender, sync_channel};
 
 use super::audit::Auditor;
 use super::error::BagError;
@@ -21,9 +22,8 @@ pub(crate) const MAGIC: &[u8] = b"\x89MCAP0\r\n";
 const READ_PIECE: usize = 4 << 20;
 /// Records (chunks included) larger than this are refused as corrupt.
 const RECORD_LIMIT: usize = 1 << 30;
-/// Chunks decompressed together: enough to keep both cores busy, few enough to keep
-/// memory at a few chunks.
-const CHUNK_BATCH: usize = 8;
+/// Decompressed chunks (or loose records) in flight between the two stages.
+const IN_FLIGHT: usize = 8;
 
 struct PendingChunk {
     header: ChunkHeader,
@@ -102,11 +102,137 @@ fn read_chunk_records(data: &[u8], auditor: &mut Auditor) -> Result<(), String> 
     Ok(())
 }
 
-fn flush(batch: &mut Vec<PendingChunk>, auditor: &mut Auditor) -> Result<(), String> {
-    let decompressed: Vec<Result<Vec<u8>, String>> = batch.par_iter().map(decompress).collect();
-    batch.clear();
-    for chunk in decompressed {
-        read_chunk_records(&chunk?, auditor)?;
+/// What the reading stage hands the auditing stage, in file order.
+enum Piece {
+    /// The records of one decompressed chunk.
+    Chunk(Vec<u8>),
+    /// One record outside any chunk.
+    Record { opcode: u8, body: Vec<u8> },
+    /// Reading stopped: where (bytes read) and why.
+    Stopped { offset: u64, reason: String },
+    /// The file is not an MCAP file at all.
+    Fatal(BagError),
+}
+
+/// The reading stage: file -> records -> decompressed chunks, sent in order. Returns when
+/// the file ends, breaks, or the auditing stage hangs up.
+fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
+    let options = LinearReaderOptions::default()
+        .with_emit_chunks(true)
+        .with_skip_end_magic(false)
+        .with_record_length_limit(RECORD_LIMIT);
+    let mut reader = LinearReader::new_with_options(options);
+    let mut offset: u64 = 0;
+    let mut records: u64 = 0;
+    let stop = |offset: u64, reason: String| Piece::Stopped { offset, reason };
+    while let Some(event) = reader.next_event() {
+        let piece = match event {
+            Ok(LinearReadEvent::ReadRequest(need)) => {
+                let buffer = reader.insert(need.clamp(1, READ_PIECE));
+                match file.read(buffer) {
+                    Ok(read) => {
+                        reader.notify_read(read);
+                        offset += read as u64;
+                        continue;
+                    }
+                    Err(source) => Piece::Fatal(BagError::Io {
+                        path: path.to_owned(),
+                        source,
+                    }),
+                }
+            }
+            Ok(LinearReadEvent::Record { opcode, data }) => {
+                records += 1;
+                if records == 1 && opcode != mcap::records::op::HEADER {
+                    Piece::Fatal(BagError::Mcap {
+                        path: path.to_owned(),
+                        offset: MAGIC.len() as u64,
+                        reason: format!(
+                            "the magic is followed by a record with opcode {opcode:#04x}, not \
+                             the header record every MCAP file starts with"
+                        ),
+                    })
+                } else if opcode == mcap::records::op::CHUNK {
+                    match mcap::parse_record(opcode, data) {
+                        Ok(Record::Chunk { header, data }) => {
+                            let chunk = PendingChunk {
+                                header,
+                                compressed: data.into_owned(),
+                            };
+                            match decompress(&chunk) {
+                                Ok(records) => Piece::Chunk(records),
+                                Err(e) => stop(offset, format!("a chunk is corrupt: {e}")),
+                            }
+                        }
+                        Ok(_) => continue,
+                        Err(e) => stop(offset, format!("a chunk record is malformed: {e}")),
+                    }
+                } else {
+                    Piece::Record {
+                        opcode,
+                        body: data.to_vec(),
+                    }
+                }
+            }
+            Err(e) => {
+                let reason = match e {
+                    mcap::McapError::UnexpectedEof => {
+                        "the file ends inside a record or before its footer".to_owned()
+                    }
+                    other => other.to_string(),
+                };
+                if records == 0 {
+                    Piece::Fatal(BagError::Mcap {
+                        path: path.to_owned(),
+                        offset,
+                        reason,
+                    })
+                } else {
+                    stop(offset, reason)
+                }
+            }
+        };
+        let last = matches!(piece, Piece::Stopped { .. } | Piece::Fatal(_));
+        if out.send(piece).is_err() || last {
+            return;
+        }
+    }
+}
+
+/// The auditing stage: every piece into the auditor, in order.
+fn audit_stage(
+    path: &Path,
+    file_len: u64,
+    pieces: &Receiver<Piece>,
+    auditor: &mut Auditor,
+) -> Result<(), BagError> {
+    for piece in pieces {
+        let stopped = match piece {
+            Piece::Chunk(data) => match read_chunk_records(&data, auditor) {
+                Ok(()) => None,
+                Err(reason) => Some((None, format!("a chunk is corrupt: {reason}"))),
+            },
+            Piece::Record { opcode, body } => match mcap::parse_record(opcode, &body) {
+                Ok(record) => {
+                    dispatch(record, auditor);
+                    None
+                }
+                Err(e) => Some((
+                    None,
+                    format!("a record with opcode {opcode:#04x} is malformed: {e}"),
+                )),
+            },
+            Piece::Stopped { offset, reason } => Some((Some(offset), reason)),
+            Piece::Fatal(error) => return Err(error),
+        };
+        if let Some((offset, reason)) = stopped {
+            let at = match offset {
+                Some(offset) => format!("byte {offset} of {file_len} of {}", path.display()),
+                None => format!("a record of {}", path.display()),
+            };
+            auditor.stopped(&at, &reason);
+            return Ok(());
+        }
     }
     Ok(())
 }
@@ -115,114 +241,21 @@ fn flush(batch: &mut Vec<PendingChunk>, auditor: &mut Auditor) -> Result<(), Str
 ///
 /// # Errors
 ///
-/// [`BagError::Mcap`] when the file breaks before its first record; later breaks are a
-/// `truncated` finding and the audit keeps what was read.
+/// [`BagError::Mcap`] when the file breaks before its first record (or has no header
+/// record after the magic); later breaks are a `truncated` finding and the audit keeps
+/// what was read.
 pub(crate) fn read(
     path: &Path,
-    mut file: impl Read,
+    file: impl Read + Send,
     file_len: u64,
     auditor: &mut Auditor,
 ) -> Result<(), BagError> {
-    let options = LinearReaderOptions::default()
-        .with_emit_chunks(true)
-        .with_skip_end_magic(false)
-        .with_record_length_limit(RECORD_LIMIT);
-    let mut reader = LinearReader::new_with_options(options);
-    let mut offset: u64 = 0;
-    let mut records: u64 = 0;
-    let mut batch: Vec<PendingChunk> = Vec::new();
-    let mut failure: Option<String> = None;
-    while let Some(event) = reader.next_event() {
-        match event {
-            Ok(LinearReadEvent::ReadRequest(need)) => {
-                let piece = reader.insert(need.clamp(1, READ_PIECE));
-                let read = match file.read(piece) {
-                    Ok(read) => read,
-                    Err(source) => {
-                        return Err(BagError::Io {
-                            path: path.to_owned(),
-                            source,
-                        });
-                    }
-                };
-                reader.notify_read(read);
-                offset += read as u64;
-            }
-            Ok(LinearReadEvent::Record { opcode, data }) => {
-                records += 1;
-                if records == 1 && opcode != mcap::records::op::HEADER {
-                    return Err(BagError::Mcap {
-                        path: path.to_owned(),
-                        offset: MAGIC.len() as u64,
-                        reason: format!(
-                            "the magic is followed by a record with opcode {opcode:#04x}, not the \
-                             header record every MCAP file starts with"
-                        ),
-                    });
-                }
-                let record = match mcap::parse_record(opcode, data) {
-                    Ok(record) => record,
-                    Err(e) => {
-                        failure = Some(format!(
-                            "a record with opcode {opcode:#04x} is malformed: {e}"
-                        ));
-                        break;
-                    }
-                };
-                match record {
-                    Record::Chunk { header, data } => {
-                        batch.push(PendingChunk {
-                            header,
-                            compressed: data.into_owned(),
-                        });
-                        if batch.len() >= CHUNK_BATCH
-                            && let Err(e) = flush(&mut batch, auditor)
-                        {
-                            failure = Some(format!("a chunk is corrupt: {e}"));
-                            break;
-                        }
-                    }
-                    other => {
-                        // Records outside chunks must follow the chunks before them.
-                        if let Err(e) = flush(&mut batch, auditor) {
-                            failure = Some(format!("a chunk is corrupt: {e}"));
-                            break;
-                        }
-                        dispatch(other, auditor);
-                    }
-                }
-            }
-            Err(e) => {
-                failure = Some(match e {
-                    mcap::McapError::UnexpectedEof => {
-                        "the file ends inside a record or before its footer".to_owned()
-                    }
-                    other => other.to_string(),
-                });
-                break;
-            }
-        }
-    }
-    if failure.is_none() {
-        if let Err(e) = flush(&mut batch, auditor) {
-            failure = Some(format!("a chunk is corrupt: {e}"));
-        }
-    } else {
-        // Chunks read whole before the break are still audited.
-        let _ = flush(&mut batch, auditor);
-    }
-    if let Some(reason) = failure {
-        if records == 0 {
-            return Err(BagError::Mcap {
-                path: path.to_owned(),
-                offset,
-                reason,
-            });
-        }
-        auditor.stopped(
-            &format!("byte {offset} of {file_len} of {}", path.display()),
-            &reason,
-        );
-    }
-    Ok(())
+    let (sender, receiver) = sync_channel(IN_FLIGHT);
+    std::thread::scope(|scope| {
+        scope.spawn(move || read_stage(path, file, &sender));
+        let result = audit_stage(path, file_len, &receiver, auditor);
+        // Hang up before the scope joins the reading stage, which may be blocked sending.
+        drop(receiver);
+        result
+    })
 }
