@@ -321,7 +321,7 @@ impl<'o> Auditor<'o> {
             bag: BagSummary {
                 path: path.to_owned(),
                 storage: storage.to_owned(),
-                duration_s: (self.last_log_ns - bag_first) as f64 * 1e-9,
+                duration_s: self.last_log_ns.saturating_sub(bag_first) as f64 * 1e-9,
                 messages: self.messages,
                 transforms: self.transforms,
                 first_log_time_ns: bag_first,

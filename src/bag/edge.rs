@@ -112,7 +112,7 @@ impl EdgeState {
 
     /// Publication rate over log time (`None` for static edges and single samples).
     pub(crate) fn rate_hz(&self) -> Option<f64> {
-        let span_s = (self.last_log_ns - self.first_log_ns) as f64 * 1e-9;
+        let span_s = self.last_log_ns.saturating_sub(self.first_log_ns) as f64 * 1e-9;
         (!self.is_static && self.count >= 2 && span_s > 0.0)
             .then(|| (self.count - 1) as f64 / span_s)
     }

@@ -137,8 +137,8 @@ impl BagFinding {
             f,
             " x{} (log {:+.3} .. {:+.3} s): {}",
             self.count,
-            (self.first_log_time_ns - start_ns) as f64 * 1e-9,
-            (self.last_log_time_ns - start_ns) as f64 * 1e-9,
+            self.first_log_time_ns.saturating_sub(start_ns) as f64 * 1e-9,
+            self.last_log_time_ns.saturating_sub(start_ns) as f64 * 1e-9,
             self.message
         )
     }

@@ -22,6 +22,8 @@ pub(crate) const MAGIC: &[u8] = b"\x89MCAP0\r\n";
 const READ_PIECE: usize = 4 << 20;
 /// Records (chunks included) larger than this are refused as corrupt.
 const RECORD_LIMIT: usize = 1 << 30;
+/// What a chunk's buffer starts at; it grows from there as the data comes.
+const INITIAL_CHUNK_CAPACITY: usize = 16 << 20;
 /// Decompressed chunks (or loose records) in flight between the two stages.
 const IN_FLIGHT: usize = 8;
 
@@ -30,33 +32,35 @@ struct PendingChunk {
     compressed: Vec<u8>,
 }
 
+/// Decompresses into a buffer that grows with the data actually produced (capped at what
+/// the header claims), so a corrupt header cannot make it allocate a gigabyte up front.
 fn decompress(chunk: &PendingChunk) -> Result<Vec<u8>, String> {
     let size = usize::try_from(chunk.header.uncompressed_size).unwrap_or(usize::MAX);
     if size > RECORD_LIMIT {
         return Err(format!("chunk claims {size} uncompressed bytes"));
     }
-    let data = match chunk.header.compression.as_str() {
-        "" => chunk.compressed.clone(),
-        "zstd" => zstd::bulk::decompress(&chunk.compressed, size).map_err(|e| e.to_string())?,
-        "lz4" => {
-            let mut decoder =
-                lz4::Decoder::new(chunk.compressed.as_slice()).map_err(|e| e.to_string())?;
-            let mut out = Vec::with_capacity(size);
-            (&mut decoder)
-                .take(size as u64 + 1)
-                .read_to_end(&mut out)
-                .map_err(|e| e.to_string())?;
-            out
+    let compressed = chunk.compressed.as_slice();
+    let mut out = Vec::with_capacity(size.min(INITIAL_CHUNK_CAPACITY));
+    let limit = size as u64 + 1;
+    let read = match chunk.header.compression.as_str() {
+        "" => {
+            out.extend_from_slice(compressed);
+            Ok(out.len())
         }
+        "zstd" => zstd::stream::read::Decoder::new(compressed)
+            .and_then(|decoder| decoder.take(limit).read_to_end(&mut out)),
+        "lz4" => lz4::Decoder::new(compressed)
+            .and_then(|decoder| decoder.take(limit).read_to_end(&mut out)),
         other => return Err(format!("unsupported chunk compression \"{other}\"")),
     };
-    if data.len() != size {
+    read.map_err(|e| e.to_string())?;
+    if out.len() != size {
         return Err(format!(
             "chunk decompressed to {} bytes, its header says {size}",
-            data.len()
+            out.len()
         ));
     }
-    Ok(data)
+    Ok(out)
 }
 
 /// Hands one (non-chunk) record to the auditor.

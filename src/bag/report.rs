@@ -81,8 +81,8 @@ fn write_edge(
             opt(edge.delay_max_s, 1e3, "ms", 2),
             edge.count,
             edge.topic,
-            (edge.first_stamp_ns - start_ns) as f64 * 1e-9,
-            (edge.last_stamp_ns - start_ns) as f64 * 1e-9
+            edge.first_stamp_ns.saturating_sub(start_ns) as f64 * 1e-9,
+            edge.last_stamp_ns.saturating_sub(start_ns) as f64 * 1e-9
         )
     }
 }

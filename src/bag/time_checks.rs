@@ -32,7 +32,7 @@ pub(crate) fn observe(
     );
     if let Some(previous_ns) = previous {
         if stamp_ns < previous_ns {
-            let back_s = secs(previous_ns - stamp_ns);
+            let back_s = secs(previous_ns.saturating_sub(stamp_ns));
             findings.add(
                 BagCheck::StampBackwards,
                 Severity::Warn,
@@ -91,8 +91,8 @@ pub(crate) fn observe(
         // A stamp on another clock says nothing about delay or lead.
         return;
     }
-    if -delay_ns > options.max_stamp_lead_ns {
-        let lead_s = secs(-delay_ns);
+    if delay_ns.saturating_neg() > options.max_stamp_lead_ns {
+        let lead_s = secs(delay_ns.saturating_neg());
         findings.add(
             BagCheck::StampAheadOfLog,
             Severity::Warn,
@@ -165,7 +165,10 @@ pub(crate) fn finish(edge: &EdgeState, options: &BagOptions, findings: &mut Find
         parent,
         child,
         count,
-        (first.end_log_ns - first.gap_ns, last.end_log_ns),
+        (
+            first.end_log_ns.saturating_sub(first.gap_ns),
+            last.end_log_ns,
+        ),
         secs(worst),
         || {
             format!(
