@@ -117,3 +117,21 @@ pub(crate) fn static_and_dynamic(
         },
     );
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_angle_between_quaternions_is_exact_for_small_and_opposite_signs() {
+        let identity = [0.0, 0.0, 0.0, 1.0];
+        let half = 1e-7_f64 / 2.0;
+        let tiny = [0.0, 0.0, half.sin(), half.cos()];
+        assert!((angle_between_rad(identity, tiny) - 1e-7).abs() < 1e-15);
+        // q and -q are the same rotation.
+        assert!(angle_between_rad(identity, [0.0, 0.0, 0.0, -1.0]).abs() < 1e-15);
+        let quarter = std::f64::consts::FRAC_PI_4;
+        let yaw_90 = [0.0, 0.0, quarter.sin(), quarter.cos()];
+        assert!((angle_between_rad(identity, yaw_90) - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+    }
+}

@@ -335,3 +335,61 @@ pub(crate) fn frames_not_in_tree(
         );
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn edge(parent: &str, child: &str, first_log_ns: i64) -> EdgeState {
+        let mut e = EdgeState::new(parent, child, false, "/tf");
+        e.observe(first_log_ns, first_log_ns);
+        e
+    }
+
+    #[test]
+    fn a_rootless_cycle_is_reported_once_on_its_last_edge() {
+        let edges = [
+            edge("map", "odom", 0),
+            edge("x", "y", 10),
+            edge("y", "z", 20),
+            edge("z", "x", 30),
+        ];
+        let mut findings = FindingSet::default();
+        cycles(&edges, &mut findings);
+        let found = findings.into_sorted();
+        assert_eq!(found.len(), 1, "{found:#?}");
+        assert_eq!(
+            (found[0].parent.as_str(), found[0].child.as_str()),
+            ("z", "x")
+        );
+        assert!(found[0].message.contains("3 edges"), "{}", found[0].message);
+    }
+
+    #[test]
+    fn a_tree_has_no_cycle_and_one_component() {
+        let edges = [
+            edge("map", "odom", 0),
+            edge("odom", "base_link", 0),
+            edge("base_link", "laser", 0),
+            edge("base_link", "camera", 0),
+        ];
+        let mut findings = FindingSet::default();
+        cycles(&edges, &mut findings);
+        disconnected(&edges, &mut findings);
+        two_parents(&edges, &mut findings);
+        assert!(findings.into_sorted().is_empty());
+    }
+
+    #[test]
+    fn a_second_tree_names_both_roots() {
+        let edges = [edge("map", "odom", 0), edge("r2/odom", "r2/base", 5)];
+        let mut findings = FindingSet::default();
+        disconnected(&edges, &mut findings);
+        let found = findings.into_sorted();
+        assert_eq!(found.len(), 1);
+        assert_eq!(
+            (found[0].parent.as_str(), found[0].child.as_str()),
+            ("map", "r2/odom")
+        );
+    }
+}

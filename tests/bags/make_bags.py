@@ -388,7 +388,9 @@ def make_fleet(path, frames=200, hz=100, duration_s=120.0):
     statics, zstd chunks: 200 edges x 100 Hz x 120 s = 2.4 M transforms."""
     statics = 10
     dynamic = frames
-    edges = [("map", "odom")] + [(("odom" if i == 0 else f"link_{i - 1}"), f"link_{i}") for i in range(dynamic - 1)]
+    # A bushy tree, as a robot's is: each link carries three more.
+    edges = [("map", "odom")] + [(("odom" if i == 0 else f"link_{(i - 1) // 3}"), f"link_{i}")
+                                 for i in range(dynamic - 1)]
     static_edges = [(f"link_{i}", f"sensor_{i}") for i in range(statics)]
     text, _ = TS.generate_msgdef(TF, ros_version=2)
     with open(path, "wb") as f:
