@@ -12,6 +12,9 @@ const BINS: usize = 1_200;
 #[derive(Debug, Clone)]
 pub(crate) struct GapHistogram {
     counts: Box<[u32; BINS]>,
+    /// Sum of the gaps in each bin, so the median is the mean of its bin (exact when the
+    /// gaps there are all equal, as a steady publisher's are).
+    sums_ns: Box<[u64; BINS]>,
     total: u64,
 }
 
@@ -19,6 +22,7 @@ impl Default for GapHistogram {
     fn default() -> Self {
         GapHistogram {
             counts: Box::new([0; BINS]),
+            sums_ns: Box::new([0; BINS]),
             total: 0,
         }
     }
@@ -43,8 +47,10 @@ fn bin_center_ns(bin: usize) -> f64 {
 
 impl GapHistogram {
     pub(crate) fn add(&mut self, gap_ns: i64) {
-        if let Some(count) = self.counts.get_mut(bin_of(gap_ns)) {
+        let bin = bin_of(gap_ns);
+        if let (Some(count), Some(sum)) = (self.counts.get_mut(bin), self.sums_ns.get_mut(bin)) {
             *count = count.saturating_add(1);
+            *sum = sum.saturating_add(gap_ns.max(0) as u64);
         }
         self.total += 1;
     }
@@ -59,7 +65,12 @@ impl GapHistogram {
         for (bin, &count) in self.counts.iter().enumerate() {
             seen += u64::from(count);
             if seen >= half {
-                return Some(bin_center_ns(bin));
+                let sum = self.sums_ns.get(bin).copied().unwrap_or(0);
+                return Some(if count > 0 && sum < u64::MAX {
+                    sum as f64 / f64::from(count)
+                } else {
+                    bin_center_ns(bin)
+                });
             }
         }
         None
@@ -85,7 +96,7 @@ mod tests {
         }
         h.add(2_000_000_000);
         let median = h.median_ns().unwrap();
-        assert!((median / 1e7 - 1.0).abs() < 0.01, "{median}");
+        assert_eq!(median, 1e7);
         assert_eq!(h.count_above(median * 10.0), 1);
         assert_eq!(h.count_above(5e9), 0);
     }
