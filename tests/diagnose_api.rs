@@ -29,7 +29,7 @@ fn robot(inverted_mount: bool) -> FrameTree {
             &Transform::builder("odom", "base_link")
                 .rpy(0.0, 0.0, 0.2 * time_s)
                 .translation_m([0.5 * time_s, 0.1, 0.0])
-                .stamp(Stamp::from_secs_f64(time_s))
+                .stamp(Stamp::from_secs_f64(time_s).unwrap())
                 .build()
                 .unwrap(),
         )
@@ -39,12 +39,12 @@ fn robot(inverted_mount: bool) -> FrameTree {
 }
 
 fn query() -> Query {
-    Query::new("odom", "camera_link", Stamp::from_secs_f64(1.5)).unwrap()
+    Query::new("odom", "camera_link", Stamp::from_secs_f64(1.5).unwrap()).unwrap()
 }
 
 fn truth(p: [f64; 3]) -> [f64; 3] {
     robot(false)
-        .lookup("odom", "camera_link", Stamp::from_secs_f64(1.5))
+        .lookup("odom", "camera_link", Stamp::from_secs_f64(1.5).unwrap())
         .unwrap()
         .apply_point(p)
 }
@@ -97,7 +97,7 @@ fn a_stale_sample_read_by_the_program_is_found_from_the_observed_point() {
     // The stored tree is right; the program read odometry 0.4 s old.
     let tree = robot(false);
     let p = [1.2, -0.3, 0.4];
-    let stale = Stamp::from_secs_f64(1.1);
+    let stale = Stamp::from_secs_f64(1.1).unwrap();
     let odom_from_base_stale = tree.lookup("odom", "base_link", stale).unwrap();
     let base_from_camera = tree
         .lookup("base_link", "camera_link", Stamp::ZERO)
@@ -124,7 +124,7 @@ fn query_time_past_the_data_names_the_newest_sample() {
     // Odometry stops at 2 s; the program asks at 2.4 s and gets the 2 s pose.
     let tree = robot(false);
     let p = [1.2, -0.3, 0.4];
-    let late = Stamp::from_secs_f64(2.4);
+    let late = Stamp::from_secs_f64(2.4).unwrap();
     // Where the camera point really is at 2.4 s: the motion continued.
     let odom_from_base = Transform::builder("odom", "base_link")
         .rpy(0.0, 0.0, 0.2 * 2.4)
@@ -149,7 +149,7 @@ fn query_time_past_the_data_names_the_newest_sample() {
     assert_eq!(best.parameters.extrapolated, Some(true));
     assert_eq!(
         best.parameters.stamp_used_ns,
-        Some(Stamp::from_secs_f64(2.0).nanos())
+        Some(Stamp::from_secs_f64(2.0).unwrap().nanos())
     );
     assert_eq!(d.past_data.len(), 1);
     assert!(d.to_string().contains("no data after 2.000000000s"), "{d}");

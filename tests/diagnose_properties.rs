@@ -34,7 +34,7 @@ fn build(edges: &[EdgeCase]) -> FrameTree {
             Transform::builder(parent.as_str(), child.as_str())
                 .rpy(e.rpy[0], e.rpy[1], yaw)
                 .translation_m(e.t)
-                .stamp(Stamp::from_secs_f64(time_s))
+                .stamp(Stamp::from_secs_f64(time_s).unwrap())
                 .build()
                 .unwrap()
         };
@@ -65,7 +65,7 @@ proptest! {
         let tree = build(&edges);
         let target = "f0";
         let source = format!("f{}", edges.len());
-        let query = Stamp::from_secs_f64(query_s);
+        let query = Stamp::from_secs_f64(query_s).unwrap();
         let truth = tree.lookup(target, source.as_str(), query).unwrap();
         let known: Vec<KnownPoint> = (0..points)
             .map(|i| {

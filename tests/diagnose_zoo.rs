@@ -506,7 +506,8 @@ fn build_tree_with(def: &TreeDef, injections: &[(usize, Injection)]) -> FrameTre
                         break;
                     }
                     let (rpy, t) = e.at(time_s);
-                    let sample = injected(e, rpy, t, inj).with_stamp(Stamp::from_secs_f64(time_s));
+                    let sample =
+                        injected(e, rpy, t, inj).with_stamp(Stamp::from_secs_f64(time_s).unwrap());
                     tree.set_transform(&sample).unwrap();
                 }
             }
@@ -591,7 +592,7 @@ fn applies(def: &TreeDef, edge_index: usize, injection: Injection) -> bool {
 }
 
 fn query() -> Stamp {
-    Stamp::from_secs_f64(QUERY_S)
+    Stamp::from_secs_f64(QUERY_S).unwrap()
 }
 
 fn apply(t: &Transform, p: [f64; 3]) -> [f64; 3] {
@@ -643,7 +644,8 @@ fn known_point(
         };
         let stale = Stamp::from_secs_f64(
             ((QUERY_S - STALE_BY_S) / SAMPLE_PERIOD_S).round() * SAMPLE_PERIOD_S,
-        );
+        )
+        .unwrap();
         let to_first = truth_tree.lookup(first, def.source, query()).unwrap();
         let across = truth_tree.lookup(second, first, stale).unwrap();
         let to_target = truth_tree.lookup(def.target, second, query()).unwrap();

@@ -96,6 +96,9 @@ pub enum Status {
     Clean,
     /// A finding or a failed answer (exit 1).
     Findings,
+    /// Some input could not be read, and the command has already said so in its report
+    /// (exit 2; a combined bag report with unreadable bags).
+    Unreadable,
 }
 
 /// A command's outcome: a status, or input it could not use (exit 2).
@@ -120,6 +123,7 @@ impl Report for Outcome {
         match self {
             Ok(Status::Clean) => ExitCode::SUCCESS,
             Ok(Status::Findings) => ExitCode::from(1),
+            Ok(Status::Unreadable) => ExitCode::from(2),
             Err(BadInput(error)) => {
                 let message = format!("{error:#}");
                 if out.json {

@@ -8,7 +8,7 @@
 use nalgebra::{Quaternion, UnitQuaternion};
 
 use super::error::DiagnoseError;
-use crate::frame::{FrameId, LengthUnit, Stamp};
+use crate::frame::{FrameId, FrameName, LengthUnit, Stamp};
 use crate::tree::{FrameTree, HopDirection, Inner, Pose};
 
 /// Where the query time falls outside an edge's buffered data.
@@ -129,7 +129,10 @@ fn edges_of(inner: &Inner, frames: &[FrameId], query_ns: i64) -> Option<Vec<Chai
     let mut edges = Vec::with_capacity(frames.len().saturating_sub(1));
     for pair in frames.windows(2) {
         let (from, into) = (pair[0], pair[1]);
-        let (from_node, into_node) = (inner.node(from)?, inner.node(into)?);
+        let (from_node, into_node) = (
+            inner.find(FrameName::Id(from))?,
+            inner.find(FrameName::Id(into))?,
+        );
         // Going up, `from` is the child; going down, `into` is.
         let from_parent = inner.nodes.get(from_node as usize)?.parent();
         let (child_node, direction) = if from_parent == into_node {

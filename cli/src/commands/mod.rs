@@ -4,6 +4,7 @@
 
 use crate::output::{Outcome, Output};
 
+mod bag;
 mod check;
 mod lookup;
 mod trace;
@@ -22,6 +23,9 @@ pub enum Command {
     Trace(trace::Args),
     /// The tree as indented text, Graphviz DOT or tf2-style YAML.
     Tree(tree::Args),
+    /// Audit ROS 2 bags (MCAP, sqlite3 .db3, rosbag2 directories) for every frame problem:
+    /// exit 0 when nothing reaches warning, 1 otherwise, 2 on a file that cannot be read.
+    Bag(bag::Args),
 }
 
 impl Command {
@@ -31,6 +35,7 @@ impl Command {
             Command::Lookup(args) => args.run(out),
             Command::Trace(args) => args.run(out),
             Command::Tree(args) => args.run(out),
+            Command::Bag(args) => args.run(out),
         }
     }
 }
