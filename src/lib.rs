@@ -28,6 +28,7 @@
 
 pub mod check;
 pub mod convention;
+pub mod evidence;
 pub mod frame;
 #[cfg(feature = "rerun")]
 pub mod record;

@@ -31,7 +31,7 @@ mod units;
 
 use std::fmt;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::frame::{LengthUnit, Stamp};
 use crate::transform::{EdgeLabel, Transform, TransformError};
@@ -218,7 +218,8 @@ impl fmt::Display for Finding {
 
 /// Every tolerance the checks use, in one place. The defaults suit f64 data and f32 data
 /// converted to f64 (f32 rounding leaves residuals near 1e-7, below every default).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Tolerances {
     /// Identity check, translation residual (default 1e-6 m).
     pub identity_m: f64,

@@ -4,7 +4,7 @@
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::buffer::{Bracket, Miss};
 use super::pose::Pose;
@@ -13,7 +13,7 @@ use crate::frame::{FrameId, FrameRef, LengthUnit, Stamp};
 use crate::transform::{Authority, EdgeLabel, Transform};
 
 /// Which way a hop crosses its edge.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum HopDirection {
     /// From the child up to the parent: applies `parent_from_child`.
