@@ -32,6 +32,7 @@ pub mod convention;
 #[cfg(feature = "rerun")]
 pub mod demo;
 pub mod diagnose;
+pub mod evidence;
 pub mod frame;
 pub mod observe;
 #[cfg(feature = "rerun")]
