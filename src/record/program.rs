@@ -105,7 +105,7 @@ impl Recorder {
     /// use frame_audit::Stamp;
     ///
     /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
-    /// let now = Stamp::from_secs_f64(2.0);
+    /// let now = Stamp::from_secs_f64(2.0)?;
     /// recorder.log_target("cup", "odom", [2.4, 0.6, 0.45], now)?;
     /// recorder.log_observed("gripper", "odom", [2.4, 0.8, 0.45], now)?;
     /// recorder.log_event(EventLevel::Warn, "reach missed the cup by 0.2 m", now);

@@ -497,13 +497,13 @@ impl FrameTree {
     /// let at = |s| Stamp::from_secs_f64(s);
     /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
     ///     tree.set_transform(
-    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)).build()?,
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)?).build()?,
     ///     )?;
     /// }
-    /// let odom_from_base = tree.lookup("odom", "base_link", at(1.5))?;
+    /// let odom_from_base = tree.lookup("odom", "base_link", at(1.5)?)?;
     /// assert_eq!(odom_from_base.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
-    /// assert!(matches!(tree.lookup("odom", "base_link", at(3.0)), Err(TreeError::Extrapolation { .. })));
-    /// assert!(matches!(tree.lookup("odom", "base_lnk", at(1.5)), Err(TreeError::UnknownFrame { .. })));
+    /// assert!(matches!(tree.lookup("odom", "base_link", at(3.0)?), Err(TreeError::Extrapolation { .. })));
+    /// assert!(matches!(tree.lookup("odom", "base_lnk", at(1.5)?), Err(TreeError::UnknownFrame { .. })));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[inline]

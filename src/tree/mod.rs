@@ -555,8 +555,8 @@ impl FrameTree {
     ///
     /// let tree = FrameTree::new();
     /// let at = |s| Stamp::from_secs_f64(s);
-    /// tree.set_transform(&Transform::builder("odom", "base_link").stamp(at(1.0)).build()?)?;
-    /// let other_parent = Transform::builder("map", "base_link").stamp(at(2.0)).build()?;
+    /// tree.set_transform(&Transform::builder("odom", "base_link").stamp(at(1.0)?).build()?)?;
+    /// let other_parent = Transform::builder("map", "base_link").stamp(at(2.0)?).build()?;
     /// assert!(matches!(tree.set_transform(&other_parent), Err(TreeError::Reparent { .. })));
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```

@@ -31,9 +31,9 @@
 //! let failures = Failures::default();
 //! tree.attach(&failures); // the one added line; the code below is unchanged
 //! tree.set_transform(
-//!     &Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)).build()?,
+//!     &Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)?).build()?,
 //! )?;
-//! assert!(tree.lookup("odom", "base_link", Stamp::from_secs_f64(5.0)).is_err());
+//! assert!(tree.lookup("odom", "base_link", Stamp::from_secs_f64(5.0)?).is_err());
 //! assert!(failures.0.lock().unwrap()[0].contains("extrapolat"));
 //! tree.detach();
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -398,7 +398,7 @@ impl FrameTree {
     /// let tree = FrameTree::new();
     /// tree.set_static_transform(&Transform::builder("base_link", "camera_link").build()?)?;
     /// tree.set_transform(
-    ///     &Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)).build()?,
+    ///     &Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)?).build()?,
     /// )?;
     /// tree.clear();
     /// assert!(tree.lookup("base_link", "camera_link", LookupTime::Latest).is_ok());
