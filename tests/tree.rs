@@ -571,9 +571,21 @@ fn concurrent_writers_and_readers_see_consistent_snapshots() {
         .into_iter()
         .enumerate()
         .map(|(i, handle)| {
-            let tree = Arc::clone(&tree);
+            let (tree, checked) = (Arc::clone(&tree), Arc::clone(&checked));
             std::thread::spawn(move || {
                 for k in 0..SAMPLES {
+                    if k == SAMPLES - 1 {
+                        // On a loaded machine the writers can finish before a reader is
+                        // scheduled: hold the last sample back until readers have checked
+                        // answers while writing was still under way (or give up after 10 s,
+                        // and the assertion below reports it).
+                        let deadline = std::time::Instant::now() + Duration::from_secs(10);
+                        while checked.load(Ordering::Relaxed) == 0
+                            && std::time::Instant::now() < deadline
+                        {
+                            std::thread::yield_now();
+                        }
+                    }
                     let t_ns = k * 10 * MS;
                     let (x, yaw) = value_at(i, t_ns as f64);
                     let sample = EdgeSample {
