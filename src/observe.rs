@@ -76,6 +76,15 @@ static LISTENERS: AtomicUsize = AtomicUsize::new(0);
 
 static GLOBAL: RwLock<Option<Arc<dyn Observer>>> = RwLock::new(None);
 
+/// How many defaults are in force (global, scoped on any thread), checked before the
+/// thread-local and the lock.
+static DEFAULTS: AtomicUsize = AtomicUsize::new(0);
+
+/// Whether a composition listener is in force anywhere (a hint, like [`listening`]).
+pub(crate) fn has_default() -> bool {
+    DEFAULTS.load(Ordering::Acquire) != 0
+}
+
 thread_local! {
     static SCOPED: RefCell<Option<Arc<dyn Observer>>> = const { RefCell::new(None) };
     // Above zero while this thread runs a listener or the inside of a reported call.
@@ -134,6 +143,7 @@ pub fn set_global(observer: Arc<dyn Observer>) -> Option<Arc<dyn Observer>> {
     let previous = slot.replace(observer);
     if previous.is_none() {
         listener_added();
+        DEFAULTS.fetch_add(1, Ordering::Release);
     }
     previous
 }
@@ -143,6 +153,7 @@ pub fn clear_global() -> Option<Arc<dyn Observer>> {
     let previous = GLOBAL.write().unwrap_or_else(|e| e.into_inner()).take();
     if previous.is_some() {
         listener_gone();
+        DEFAULTS.fetch_sub(1, Ordering::Release);
     }
     previous
 }
@@ -156,9 +167,11 @@ pub fn with_default<R>(observer: Arc<dyn Observer>, f: impl FnOnce() -> R) -> R 
             let previous = self.0.take();
             SCOPED.with(|s| *s.borrow_mut() = previous);
             listener_gone();
+            DEFAULTS.fetch_sub(1, Ordering::Release);
         }
     }
     listener_added();
+    DEFAULTS.fetch_add(1, Ordering::Release);
     let _restore = Restore(SCOPED.with(|s| s.borrow_mut().replace(observer)));
     f()
 }
@@ -174,6 +187,9 @@ pub fn current() -> Option<Arc<dyn Observer>> {
 
 #[cold]
 fn current_slow() -> Option<Arc<dyn Observer>> {
+    if !has_default() {
+        return None;
+    }
     SCOPED
         .with(|s| s.borrow().clone())
         .or_else(|| GLOBAL.read().unwrap_or_else(|e| e.into_inner()).clone())

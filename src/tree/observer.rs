@@ -40,6 +40,7 @@
 //! ```
 
 use std::cell::RefCell;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, RwLock};
 use std::time::{Duration, Instant};
 
@@ -242,11 +243,17 @@ pub struct ClearEvent {
 /// A tree's attached observer.
 #[derive(Default)]
 pub(crate) struct ObserverSlot {
+    // Checked before the lock, so a tree with nothing attached skips it while other trees
+    // in the process listen.
+    present: AtomicBool,
     attached: RwLock<Option<Arc<dyn TreeObserver>>>,
 }
 
 impl ObserverSlot {
     fn get(&self) -> Option<Arc<dyn TreeObserver>> {
+        if !self.present.load(Ordering::Acquire) {
+            return None;
+        }
         self.attached
             .read()
             .unwrap_or_else(|e| e.into_inner())
@@ -255,6 +262,7 @@ impl ObserverSlot {
 
     fn replace(&self, observer: Option<Arc<dyn TreeObserver>>) -> Option<Arc<dyn TreeObserver>> {
         let mut slot = self.attached.write().unwrap_or_else(|e| e.into_inner());
+        self.present.store(observer.is_some(), Ordering::Release);
         let previous = std::mem::replace(&mut *slot, observer);
         match (previous.is_some(), slot.is_some()) {
             (false, true) => observe::listener_added(),
@@ -285,6 +293,10 @@ impl Drop for ObserverSlot {
 
 static GLOBAL: RwLock<Option<Arc<dyn TreeObserver>>> = RwLock::new(None);
 
+/// How many defaults are in force (the global one, scoped ones on any thread): checked
+/// before the thread-local and the lock.
+static DEFAULTS: AtomicUsize = AtomicUsize::new(0);
+
 thread_local! {
     static SCOPED: RefCell<Option<Arc<dyn TreeObserver>>> = const { RefCell::new(None) };
 }
@@ -296,6 +308,7 @@ pub fn set_global(observer: Arc<dyn TreeObserver>) -> Option<Arc<dyn TreeObserve
     let previous = slot.replace(observer);
     if previous.is_none() {
         observe::listener_added();
+        DEFAULTS.fetch_add(1, Ordering::Release);
     }
     previous
 }
@@ -305,6 +318,7 @@ pub fn clear_global() -> Option<Arc<dyn TreeObserver>> {
     let previous = GLOBAL.write().unwrap_or_else(|e| e.into_inner()).take();
     if previous.is_some() {
         observe::listener_gone();
+        DEFAULTS.fetch_sub(1, Ordering::Release);
     }
     previous
 }
@@ -318,14 +332,19 @@ pub fn with_default<R>(observer: Arc<dyn TreeObserver>, f: impl FnOnce() -> R) -
             let previous = self.0.take();
             SCOPED.with(|s| *s.borrow_mut() = previous);
             observe::listener_gone();
+            DEFAULTS.fetch_sub(1, Ordering::Release);
         }
     }
     observe::listener_added();
+    DEFAULTS.fetch_add(1, Ordering::Release);
     let _restore = Restore(SCOPED.with(|s| s.borrow_mut().replace(observer)));
     f()
 }
 
 fn default_observer() -> Option<Arc<dyn TreeObserver>> {
+    if DEFAULTS.load(Ordering::Acquire) == 0 {
+        return None;
+    }
     SCOPED
         .with(|s| s.borrow().clone())
         .or_else(|| GLOBAL.read().unwrap_or_else(|e| e.into_inner()).clone())
@@ -418,24 +437,36 @@ impl FrameTree {
 
     /// The observed path's entry: `None` (one relaxed load) when nothing listens, and
     /// `None` inside an observed call or an observer, so the quiet re-entry runs the
-    /// plain method.
+    /// plain method. Also `None` when this tree has no observer and there is no default,
+    /// except for the calls that run checks ([`FrameTree::observed_checking`]).
     #[inline(always)]
     pub(crate) fn observed(&self) -> Option<Observed> {
         if !observe::listening() {
             return None;
         }
-        self.observed_slow()
+        self.observed_slow(false)
+    }
+
+    /// [`FrameTree::observed`] for a call that runs checks internally (an insert): with a
+    /// composition listener in force it runs quiet, so the tree's own checks are not
+    /// reported as the program's.
+    #[inline(always)]
+    pub(crate) fn observed_checking(&self) -> Option<Observed> {
+        if !observe::listening() {
+            return None;
+        }
+        self.observed_slow(true)
     }
 
     #[cold]
     #[inline(never)]
-    fn observed_slow(&self) -> Option<Observed> {
+    fn observed_slow(&self, runs_checks: bool) -> Option<Observed> {
         if observe::is_quiet() {
             return None;
         }
-        Some(Observed {
-            observer: self.observer.get().or_else(default_observer),
-        })
+        let observer = self.observer.get().or_else(default_observer);
+        (observer.is_some() || (runs_checks && observe::has_default()))
+            .then_some(Observed { observer })
     }
 
     /// The declared unit, static flag and authority of `child`'s edge (for handle inserts,
