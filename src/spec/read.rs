@@ -221,7 +221,11 @@ fn validate(
                 let text: Vec<&str> = path.iter().map(|f| f.as_str()).collect();
                 return Err(edge_error(
                     index,
-                    format!("the edges close a cycle: {}", text.join(" -> ")),
+                    format!(
+                        "the edges close a cycle: {} (each frame followed by its parent); a tree \
+                         has no cycle",
+                        text.join(" -> ")
+                    ),
                 ));
             }
             if steps > parent_of.len() {

@@ -214,8 +214,20 @@ impl Args {
             report.file_finding(&finding);
         }
         for refused in &loaded.refused {
+            let subject = match refused {
+                spec::SpecError::Edge { parent, child, .. } => Subject::Edge {
+                    parent: parent.clone(),
+                    child: child.clone(),
+                },
+                spec::SpecError::Sample { index, .. } => loaded
+                    .file
+                    .edges
+                    .get(*index)
+                    .map_or(Subject::File { frame: None }, edge_subject),
+                _ => Subject::File { frame: None },
+            };
             report.add(
-                Subject::File { frame: None },
+                subject,
                 "tree_insert",
                 Severity::Error,
                 refused.to_string(),

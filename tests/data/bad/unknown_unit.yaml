@@ -1,0 +1,7 @@
+schema_version: 1
+edges:
+  - parent: base_link
+    child: camera_link
+    unit: km
+    rpy: [0, 0, 0]
+    translation: [0, 0, 0]
