@@ -37,16 +37,9 @@ fn viewer_on_path() -> bool {
 #[cfg(feature = "rerun")]
 pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
     use frame_audit::record::RecorderOptions;
-    use std::sync::Arc;
-
-    let options = RecorderOptions {
-        // The file's own values are the reference the residual per hop is measured against.
-        nominal: Some(Arc::new(frame_audit::spec::to_tree(
-            &loaded.file,
-            &loaded.name,
-        )?)),
-        ..RecorderOptions::default()
-    };
+    // No nominal tree: the file is the only source of values, so a residual against it
+    // would be zero at every hop.
+    let options = RecorderOptions::default();
     let recorder = match (&out.rrd, out.spawn) {
         (Some(_), true) => anyhow::bail!("give --rrd PATH or --spawn, not both"),
         (Some(path), false) => Recorder::to_file(path, options)?,

@@ -3,7 +3,13 @@
 #![no_main]
 
 use frame_audit::spec::{self, FileFormat};
+use frame_audit::tree::export::EdgeSamples;
 use libfuzzer_sys::fuzz_target;
+
+fn sorted(mut edges: Vec<EdgeSamples>) -> Vec<EdgeSamples> {
+    edges.sort_by(|a, b| (a.parent.as_str(), a.child.as_str()).cmp(&(b.parent.as_str(), b.child.as_str())));
+    edges
+}
 
 fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
@@ -26,7 +32,7 @@ fuzz_target!(|data: &[u8]| {
             let written = spec::to_string(&exported, out_format).expect("a tree's file writes");
             let again = spec::read_str("again", &written, out_format).expect("a written file reads");
             let rebuilt = spec::to_tree(&again, "again").expect("a written file builds");
-            assert_eq!(rebuilt.export_edges(), tree.export_edges());
+            assert_eq!(sorted(rebuilt.export_edges()), sorted(tree.export_edges()));
         }
     }
 });
