@@ -9,12 +9,15 @@ use std::path::{Path, PathBuf};
 
 use common::{data, run, run_with_stdin};
 
-/// The official Rerun CLI: `FRAME_AUDIT_RERUN_CLI`, else the project's shared copy.
+/// The official Rerun CLI: `FRAME_AUDIT_RERUN_CLI`, else the project's shared copy beside
+/// the repository.
 fn rerun_cli() -> Option<PathBuf> {
+    let beside = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/tools/rerun");
     std::env::var_os("FRAME_AUDIT_RERUN_CLI")
         .map(PathBuf::from)
-        .or_else(|| Some(PathBuf::from("/work/shared/tools/rerun")))
-        .filter(|p| p.is_file())
+        .into_iter()
+        .chain([beside, PathBuf::from("/work/shared/tools/rerun")])
+        .find(|p| p.is_file())
 }
 
 fn verify(path: &Path) {

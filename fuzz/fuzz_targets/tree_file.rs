@@ -6,7 +6,10 @@ use frame_audit::spec::{self, FileFormat};
 use frame_audit::tree::export::EdgeSamples;
 use libfuzzer_sys::fuzz_target;
 
+/// The edges that hold samples (an edge whose every sample was refused has nothing to
+/// write), by name.
 fn sorted(mut edges: Vec<EdgeSamples>) -> Vec<EdgeSamples> {
+    edges.retain(|e| !e.samples.is_empty());
     edges.sort_by(|a, b| (a.parent.as_str(), a.child.as_str()).cmp(&(b.parent.as_str(), b.child.as_str())));
     edges
 }
