@@ -12,6 +12,10 @@
 //! - Angles are radians; quaternion order is in the name (`quat_xyzw`, `quat_wxyz`).
 //! - Roll-pitch-yaw is ROS's: fixed axes X, Y, Z, `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 //!
+//! When a check says a point lands in the wrong place, [`diagnose`] names the edge and
+//! the mistake (inverted, a unit mix-up, optical read as body, a stale sample, ...) from
+//! one known point; its module docs are the guide.
+//!
 //! ```
 //! use frame_audit::{check, LengthUnit, Transform};
 //!

@@ -59,8 +59,8 @@ impl EdgeDef {
         let (mut rpy, mut t) = (self.rpy, self.t);
         if let Some(m) = self.motion {
             rpy[m.angle] += m.rate_rad_s * time_s;
-            for i in 0..3 {
-                t[i] += m.velocity_m_s[i] * time_s;
+            for (v, speed) in t.iter_mut().zip(m.velocity_m_s) {
+                *v += speed * time_s;
             }
         }
         (rpy, t)
@@ -737,6 +737,8 @@ fn classify(d: &Diagnosis, def: &TreeDef, edge_index: usize, injection: Injectio
 struct Tally {
     cases: usize,
     hits: usize,
+    /// The trees on which the mistake was named first at least once.
+    hit_trees: std::collections::BTreeSet<&'static str>,
     ties: Vec<String>,
     invisible: Vec<String>,
     misses: Vec<String>,
@@ -767,7 +769,10 @@ fn run_zoo(noisy: bool) -> BTreeMap<String, Tally> {
                 let tally = tallies.entry(injection.label()).or_default();
                 tally.cases += 1;
                 match classify(&d, &def, edge_index, injection) {
-                    Outcome::Hit => tally.hits += 1,
+                    Outcome::Hit => {
+                        tally.hits += 1;
+                        tally.hit_trees.insert(def.name);
+                    }
                     Outcome::Tie(with) => tally.ties.push(format!("{case}: tied with {with}")),
                     Outcome::Invisible(moved) => tally
                         .invisible
@@ -831,7 +836,12 @@ fn every_mistake_on_five_trees_is_named_from_one_exact_point() {
             t.misses.len(),
             t.misses.join("\n")
         );
-        assert!(t.hits >= 5, "{name}: only {} hits", t.hits);
+        assert_eq!(
+            t.hit_trees.len(),
+            5,
+            "{name}: named first on {:?} only",
+            t.hit_trees
+        );
     }
     assert_eq!(tallies.len(), all_injections().len());
 }

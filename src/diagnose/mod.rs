@@ -84,6 +84,8 @@ pub mod correction;
 mod error;
 mod mistake;
 mod provenance;
+#[cfg(feature = "rerun")]
+pub mod recording;
 mod result;
 mod score;
 
@@ -287,6 +289,18 @@ pub fn diagnose(
             _ => None,
         })
         .collect();
+    let mut path = vec![query.source];
+    path.extend(chain.edges.iter().map(|e| match e.direction {
+        crate::tree::HopDirection::Up => e.parent,
+        crate::tree::HopDirection::Down => e.child,
+    }));
+    let stored_origins_m = (0..=chain.edges.len())
+        .map(|start| {
+            chain.edges[start..]
+                .iter()
+                .fold([0.0; 3], |x, e| e.hop(&e.value).apply_point(x))
+        })
+        .collect();
     let mut diagnosis = Diagnosis {
         explained: false,
         hypotheses: Vec::new(),
@@ -297,6 +311,8 @@ pub fn diagnose(
         residual_before_m,
         tolerance_m: options.tolerance_m,
         past_data,
+        path,
+        stored_origins_m,
         chain_correct: false,
     };
     // A chain that puts every point where it should be is not diagnosed at all.
@@ -308,12 +324,8 @@ pub fn diagnose(
         diagnosis.chain_correct = true;
         return Ok(diagnosis);
     }
-    let triples: Vec<_> = points
-        .iter()
-        .map(|p| (p.source_m, p.expected_m, p.observed_m))
-        .collect();
     let sources: Vec<[f64; 3]> = points.iter().map(|p| p.source_m).collect();
-    let scorer = score::Scorer::new(tree, &chain, provenance, &triples);
+    let scorer = score::Scorer::new(tree, &chain, provenance, points);
     let ranking = score::rank(
         &scorer,
         options.tolerance_m,

@@ -112,6 +112,23 @@ pub struct Hypothesis {
     /// Where the chain with the mistake puts each known point (target frame, metres).
     #[serde(skip)]
     pub with_mistake_m: Vec<[f64; 3]>,
+    /// The origins of the path's frames (source first, as [`Diagnosis::path`]) in the
+    /// target frame, as this hypothesis's chain places them: the corrected chain when the
+    /// stored edge holds the mistake, the chain with the mistake when it is right.
+    #[serde(skip)]
+    pub chain_origins_m: Vec<[f64; 3]>,
+}
+
+impl Hypothesis {
+    /// Where this hypothesis moves each known point: the corrected chain's point (which
+    /// should be the expected one) when the stored edge holds the mistake, or the
+    /// mistaken chain's point (which should be the observed one) when it is right.
+    pub fn predicted_m(&self) -> &[[f64; 3]] {
+        match self.parameters.stored_chain {
+            StoredChain::HasMistake => &self.corrected_m,
+            StoredChain::Correct => &self.with_mistake_m,
+        }
+    }
 }
 
 impl Hypothesis {
@@ -172,6 +189,12 @@ pub struct Diagnosis {
     /// their newest sample): `(parent, child, newest stamp)`.
     #[serde(skip)]
     pub past_data: Vec<(FrameId, FrameId, Stamp)>,
+    /// The frames of the path, from the source to the target.
+    #[serde(skip)]
+    pub path: Vec<FrameId>,
+    /// The origins of those frames in the target frame, as the stored chain places them.
+    #[serde(skip)]
+    pub stored_origins_m: Vec<[f64; 3]>,
     /// Whether every point landed within the tolerance (then there are no hypotheses).
     #[serde(skip)]
     pub chain_correct: bool,

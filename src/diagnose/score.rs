@@ -10,6 +10,7 @@
 
 use std::cmp::Ordering;
 
+use super::KnownPoint;
 use super::chain::{Chain, Clamp};
 use super::correction::{self, Candidate};
 use super::mistake::Mistake;
@@ -33,6 +34,23 @@ struct Stale {
     used_ns: i64,
     right_ns: i64,
     extrapolated: bool,
+}
+
+/// A candidate with the edge's value undone (stored edge has the mistake) and applied
+/// (the program made it).
+struct Variant {
+    candidate: Candidate,
+    undone: Option<Pose>,
+    applied: Option<Pose>,
+}
+
+impl Variant {
+    fn value(&self, reading: StoredChain) -> Option<Pose> {
+        match reading {
+            StoredChain::HasMistake => self.undone,
+            StoredChain::Correct => self.applied,
+        }
+    }
 }
 
 /// What changed on one edge.
@@ -87,7 +105,7 @@ impl<'a> Scorer<'a> {
         tree: &'a FrameTree,
         chain: &'a Chain,
         provenance: &'a Provenance,
-        points: &[([f64; 3], [f64; 3], Option<[f64; 3]>)],
+        points: &[KnownPoint],
     ) -> Scorer<'a> {
         let hops: Vec<Pose> = chain.edges.iter().map(|e| e.hop(&e.value)).collect();
         let n = hops.len();
@@ -107,7 +125,8 @@ impl<'a> Scorer<'a> {
         ];
         let (mut stored_vs_observed, mut stored_vs_expected) = (0.0, 0.0);
         let mut try_correct_reading = false;
-        for (i, &(source, expected, observed)) in points.iter().enumerate() {
+        for (i, point) in points.iter().enumerate() {
+            let (source, expected, observed) = (point.source_m, point.expected_m, point.observed_m);
             let mut x = source;
             for (k, hop) in hops.iter().enumerate() {
                 at_hop[k * points.len() + i].before = x;
@@ -117,10 +136,10 @@ impl<'a> Scorer<'a> {
             try_correct_reading |= observed.is_some() && squared_distance(observed_m, x) > 0.0;
             stored_vs_observed += squared_distance(x, observed_m);
             stored_vs_expected += squared_distance(x, expected);
-            for k in 0..n {
+            for (k, back) in after_from_target.iter().enumerate() {
                 let slot = &mut at_hop[k * points.len() + i];
-                slot.expected = after_from_target[k].apply_point(expected);
-                slot.observed = after_from_target[k].apply_point(observed_m);
+                slot.expected = back.apply_point(expected);
+                slot.observed = back.apply_point(observed_m);
             }
         }
         Scorer {
@@ -174,16 +193,16 @@ impl<'a> Scorer<'a> {
                 ));
             }
         }
-        if self.try_correct_reading {
-            if let Some(value) = program_value {
-                let (_, to_observed, moved) = self.sums(k, &edge.hop(&value));
-                if moved > NO_OP_SQUARED_M {
-                    out[1] = Some((
-                        StoredChain::Correct,
-                        self.rms(to_observed + self.stored_vs_expected),
-                        value,
-                    ));
-                }
+        if self.try_correct_reading
+            && let Some(value) = program_value
+        {
+            let (_, to_observed, moved) = self.sums(k, &edge.hop(&value));
+            if moved > NO_OP_SQUARED_M {
+                out[1] = Some((
+                    StoredChain::Correct,
+                    self.rms(to_observed + self.stored_vs_expected),
+                    value,
+                ));
             }
         }
         out
@@ -295,7 +314,7 @@ impl<'a> Scorer<'a> {
     /// Pairs of closed-form candidates on two different edges, in one reading each.
     fn pairs(&self) -> Vec<Scored> {
         let n = self.chain.edges.len();
-        let per_edge: Vec<Vec<(Candidate, Option<Pose>, Option<Pose>)>> = self
+        let per_edge: Vec<Vec<Variant>> = self
             .chain
             .edges
             .iter()
@@ -307,12 +326,10 @@ impl<'a> Scorer<'a> {
                     provenance,
                 )
                 .into_iter()
-                .map(|c| {
-                    (
-                        c,
-                        correction::undo(&c, &edge.value, provenance),
-                        correction::apply(&c, &edge.value, provenance),
-                    )
+                .map(|candidate| Variant {
+                    candidate,
+                    undone: correction::undo(&candidate, &edge.value, provenance),
+                    applied: correction::apply(&candidate, &edge.value, provenance),
                 })
                 .collect()
             })
@@ -325,14 +342,8 @@ impl<'a> Scorer<'a> {
         for j in 0..n {
             for k in j + 1..n {
                 for reading in &readings {
-                    let pick = |(_, undone, applied): &(Candidate, Option<Pose>, Option<Pose>)| {
-                        match reading {
-                            StoredChain::HasMistake => *undone,
-                            StoredChain::Correct => *applied,
-                        }
-                    };
                     for first in &per_edge[j] {
-                        let Some(first_value) = pick(first) else {
+                        let Some(first_value) = first.value(*reading) else {
                             continue;
                         };
                         let first_hop = self.chain.edges[j].hop(&first_value);
@@ -348,7 +359,7 @@ impl<'a> Scorer<'a> {
                             })
                             .collect();
                         for second in &per_edge[k] {
-                            let Some(second_value) = pick(second) else {
+                            let Some(second_value) = second.value(*reading) else {
                                 continue;
                             };
                             let second_hop = self.chain.edges[k].hop(&second_value);
@@ -374,13 +385,13 @@ impl<'a> Scorer<'a> {
                                 changes: vec![
                                     Change {
                                         hop: j,
-                                        candidate: first.0,
+                                        candidate: first.candidate,
                                         stale: None,
                                         value: first_value,
                                     },
                                     Change {
                                         hop: k,
-                                        candidate: second.0,
+                                        candidate: second.candidate,
                                         stale: None,
                                         value: second_value,
                                     },
@@ -400,17 +411,33 @@ impl<'a> Scorer<'a> {
     fn points_with(&self, changes: &[Change], sources: &[[f64; 3]]) -> Vec<[f64; 3]> {
         sources
             .iter()
-            .map(|&p| {
-                let mut x = p;
-                for (k, (edge, stored)) in self.chain.edges.iter().zip(&self.hops).enumerate() {
-                    x = match changes.iter().find(|c| c.hop == k) {
-                        Some(change) => edge.hop(&change.value).apply_point(x),
-                        None => stored.apply_point(x),
-                    };
-                }
-                x
-            })
+            .map(|&p| self.points_with_from(changes, 0, p))
             .collect()
+    }
+
+    /// The origins of the path's frames (source first) in the target frame, with
+    /// `changes` made.
+    fn origins_with(&self, changes: &[Change]) -> Vec<[f64; 3]> {
+        (0..=self.hops.len())
+            .map(|start| self.points_with_from(changes, start, [0.0; 3]))
+            .collect()
+    }
+
+    fn points_with_from(&self, changes: &[Change], start: usize, mut x: [f64; 3]) -> [f64; 3] {
+        for (k, (edge, stored)) in self
+            .chain
+            .edges
+            .iter()
+            .zip(&self.hops)
+            .enumerate()
+            .skip(start)
+        {
+            x = match changes.iter().find(|c| c.hop == k) {
+                Some(change) => edge.hop(&change.value).apply_point(x),
+                None => stored.apply_point(x),
+            };
+        }
+        x
     }
 
     fn parameters(&self, change: &Change, reading: StoredChain) -> Parameters {
@@ -501,6 +528,7 @@ impl<'a> Scorer<'a> {
                     confidence,
                     corrected_m,
                     with_mistake_m,
+                    chain_origins_m: self.origins_with(&s.changes),
                 })
             })
             .collect()
