@@ -54,24 +54,60 @@ fn rgb(c: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(c[0], c[1], c[2])
 }
 
-/// The blueprint: the 3D scene on the left, the findings line and the report on the right.
+/// The blueprint: the 3D scene on top; the findings line and the report below it, full
+/// width (the viewer's notices open over the top right corner, where no text is).
 pub fn blueprint() -> Blueprint {
-    let scene = Spatial3DView::new("observed (red), true (green), hypotheses (numbered)")
-        .with_origin(format!("/{SCENE}"));
+    let scene = Spatial3DView::new(
+        "red: observed, green: true point, grey: frames as stored, blue: as corrected by #1",
+    )
+    .with_origin(format!("/{SCENE}"));
     let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
     let report = TextDocumentView::new("diagnosis").with_origin(format!("/{REPORT}"));
     Blueprint::new(
-        Horizontal::new([
+        Vertical::new([
             scene.into(),
-            Vertical::new([findings.into(), report.into()])
-                .with_row_shares(vec![0.35_f32, 1.0])
+            Horizontal::new([findings.into(), report.into()])
+                .with_column_shares(vec![1.0_f32, 1.0])
                 .into(),
         ])
-        .with_column_shares(vec![1.4_f32, 1.0]),
+        .with_row_shares(vec![1.6_f32, 1.0]),
     )
-    .with_time_panel(TimePanel::from_state(PanelState::Collapsed))
+    .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The diagnosis as markdown that wraps in a narrow panel.
+fn report_markdown(diagnosis: &Diagnosis) -> String {
+    let mut text = format!(
+        "**{}_from_{}** at {}, {} known point(s)\n\n**{}**\n\n",
+        diagnosis.target,
+        diagnosis.source,
+        diagnosis.query,
+        diagnosis.points.len(),
+        diagnosis.findings_line()
+    );
+    for (parent, child, newest) in &diagnosis.past_data {
+        text.push_str(&format!(
+            "Note: {parent} -> {child} has no data after {newest}; the query time is past it.\n\n"
+        ));
+    }
+    for (rank, h) in diagnosis.hypotheses.iter().enumerate() {
+        text.push_str(&format!(
+            "{}. **{}**: residual {:.4} m -> {:.4} m, confidence {:.2}; {}\n",
+            rank + 1,
+            h.headline(),
+            h.residual_before_m,
+            h.residual_after_m,
+            h.confidence,
+            h.parameters
+        ));
+    }
+    text
 }
 
 /// Logs `diagnosis` (its `top` best hypotheses) and the blueprint to `rec`.
@@ -129,19 +165,27 @@ pub fn log_diagnosis(
         EXPECTED,
         &rerun::Points3D::new(expected.clone())
             .with_colors([rgb(GREEN)])
-            .with_radii([rerun::Radius::new_ui_points(9.0)])
-            .with_labels((0..points.len()).map(|i| format!("true point {}", i + 1)))
+            .with_radii([rerun::Radius::new_ui_points(11.0)])
+            // One label per pair: the observed point is close by, and its own label
+            // would sit on this one.
+            .with_labels((0..points.len()).map(|i| {
+                format!(
+                    "true point {}; red: observed, {:.3} m off",
+                    i + 1,
+                    miss_m(i)
+                )
+            }))
             .with_show_labels(true),
     )?;
     rec.log_static(
         OBSERVED,
         &rerun::Points3D::new(observed.clone())
             .with_colors([rgb(RED)])
-            .with_radii([rerun::Radius::new_ui_points(9.0)])
+            .with_radii([rerun::Radius::new_ui_points(11.0)])
             .with_labels(
                 (0..points.len()).map(|i| format!("observed {}: {:.3} m off", i + 1, miss_m(i))),
             )
-            .with_show_labels(true),
+            .with_show_labels(false),
     )?;
     rec.log_static(
         MISS,
@@ -155,26 +199,38 @@ pub fn log_diagnosis(
         .with_colors([rgb(RED)])
         .with_radii([rerun::Radius::new_ui_points(1.5)]),
     )?;
+    // Only the frames the best hypothesis moves: frames it leaves in place (often far
+    // away, like map and odom) would shrink the picture around the points.
+    let best = diagnosis.hypotheses.first().filter(|_| diagnosis.explained);
+    let moved: Vec<usize> = match best {
+        Some(h) => (0..diagnosis.path.len())
+            .filter(
+                |&i| match (diagnosis.stored_origins_m.get(i), h.chain_origins_m.get(i)) {
+                    (Some(a), Some(b)) => distance(*a, *b) > 1e-6,
+                    _ => false,
+                },
+            )
+            .collect(),
+        None => (0..diagnosis.path.len()).collect(),
+    };
     log_chain(
         rec,
         STORED_CHAIN,
         diagnosis,
         &diagnosis.stored_origins_m,
+        &moved,
         GREY,
-        "stored",
+        true,
     )?;
-    if let Some(best) = diagnosis.hypotheses.first().filter(|_| diagnosis.explained) {
-        let which = match best.parameters.stored_chain {
-            StoredChain::HasMistake => "corrected",
-            StoredChain::Correct => "as the program used it",
-        };
+    if let Some(best) = best {
         log_chain(
             rec,
             CORRECTED_CHAIN,
             diagnosis,
             &best.chain_origins_m,
+            &moved,
             BLUE,
-            which,
+            false,
         )?;
     }
     for (rank, h) in diagnosis.hypotheses.iter().take(top).enumerate() {
@@ -196,7 +252,7 @@ pub fn log_diagnosis(
                     h.headline(),
                     h.residual_after_m
                 )])
-                .with_show_labels(rank < 3),
+                .with_show_labels(rank < 3 && away_from_known_points(diagnosis, h.predicted_m())),
         )?;
     }
     let level = if diagnosis.chain_is_correct() {
@@ -212,35 +268,58 @@ pub fn log_diagnosis(
     )?;
     rec.log_static(
         REPORT,
-        &rerun::TextDocument::new(format!("```text\n{diagnosis}```\n"))
+        &rerun::TextDocument::new(report_markdown(diagnosis))
             .with_media_type(rerun::MediaType::markdown()),
     )?;
     Ok(())
 }
 
+/// Whether every point of `predicted` is more than 5 cm from the true and observed
+/// points, so its label does not sit on theirs.
+fn away_from_known_points(diagnosis: &Diagnosis, predicted: &[[f64; 3]]) -> bool {
+    predicted.iter().zip(&diagnosis.points).all(|(p, known)| {
+        distance(*p, known.expected_m) > 0.05 && distance(*p, known.observed_m) > 0.05
+    })
+}
+
+/// Logs the origins of the frames `which` (indices into the path) as a line and labelled
+/// points; frames at the same place share one label.
 fn log_chain(
     rec: &RecordingStream,
     entity: &str,
     diagnosis: &Diagnosis,
     origins_m: &[[f64; 3]],
+    which: &[usize],
     colour: [u8; 3],
-    which: &str,
+    labelled: bool,
 ) -> Result<(), rerun::RecordingStreamError> {
-    let origins: Vec<[f32; 3]> = origins_m.iter().copied().map(f32s).collect();
+    let mut places: Vec<([f64; 3], String)> = Vec::new();
+    for &i in which {
+        let (Some(origin), Some(frame)) = (origins_m.get(i), diagnosis.path.get(i)) else {
+            continue;
+        };
+        match places.last_mut() {
+            Some((at, names)) if distance(*at, *origin) < 0.01 => {
+                names.push_str(" = ");
+                names.push_str(frame.as_str());
+            }
+            _ => places.push((*origin, frame.as_str().to_owned())),
+        }
+    }
+    let origins: Vec<[f32; 3]> = places.iter().map(|(o, _)| f32s(*o)).collect();
     rec.log_static(
         format!("{entity}/path"),
         &rerun::LineStrips3D::new([origins.clone()])
             .with_colors([rgb(colour)])
-            .with_radii([rerun::Radius::new_ui_points(2.0)])
-            .with_labels([format!("chain {which}")]),
+            .with_radii([rerun::Radius::new_ui_points(2.0)]),
     )?;
     rec.log_static(
         format!("{entity}/frames"),
         &rerun::Points3D::new(origins)
             .with_colors([rgb(colour)])
             .with_radii([rerun::Radius::new_ui_points(4.0)])
-            .with_labels(diagnosis.path.iter().map(|f| f.as_str().to_owned()))
-            .with_show_labels(which == "stored"),
+            .with_labels(places.into_iter().map(|(_, names)| names))
+            .with_show_labels(labelled),
     )?;
     Ok(())
 }

@@ -95,6 +95,10 @@ fn squared_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     x * x + y * y + z * z
 }
 
+/// An observed point this close (squared, metres^2: a micrometre) to the stored chain's
+/// is the stored chain's own answer, given back: rounding, not a second reading.
+const SAME_POINT_SQUARED_M: f64 = 1e-12;
+
 /// Below this squared displacement (metres^2) a changed edge moves no point: the
 /// hypothesis changes nothing and is left out.
 const NO_OP_SQUARED_M: f64 = 1e-18;
@@ -133,7 +137,8 @@ impl<'a> Scorer<'a> {
                 x = hop.apply_point(x);
             }
             let observed_m = observed.unwrap_or(x);
-            try_correct_reading |= observed.is_some() && squared_distance(observed_m, x) > 0.0;
+            try_correct_reading |=
+                observed.is_some() && squared_distance(observed_m, x) > SAME_POINT_SQUARED_M;
             stored_vs_observed += squared_distance(x, observed_m);
             stored_vs_expected += squared_distance(x, expected);
             for (k, back) in after_from_target.iter().enumerate() {
@@ -482,6 +487,9 @@ impl<'a> Scorer<'a> {
                 s.residual_m
             }
         };
+        // A hypothesis that leaves the points further off than no change at all is no
+        // alternative.
+        scored.retain(|s| s.residual_m < residual_before_m);
         // Keys equal to a nanometre are a tie, broken by the catalogue's order (an exact
         // tie is an equivalence one point cannot split, not a rounding accident).
         scored.sort_by(|a, b| {
