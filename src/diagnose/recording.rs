@@ -1,0 +1,325 @@
+//! A diagnosis in a Rerun recording: the observed point, the true point, where the top
+//! hypotheses' chains put it, the chain's frame origins as stored and as corrected, and a
+//! findings line naming the edge and the mistake.
+//!
+//! Everything is logged static (a diagnosis is one picture, not a time series) under
+//! `diagnosis/`, with a blueprint that shows the 3D scene next to the report.
+
+use rerun::RecordingStream;
+use rerun::blueprint::components::PanelState;
+use rerun::blueprint::{
+    Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView,
+    TextDocumentView, TextLogView, TimePanel, Vertical,
+};
+
+use super::result::{Diagnosis, StoredChain};
+
+/// The 3D scene's root (z up, in the diagnosis's target frame).
+pub const SCENE: &str = "diagnosis";
+/// Where the known points really are.
+pub const EXPECTED: &str = "diagnosis/points/true";
+/// Where the failing program put them.
+pub const OBSERVED: &str = "diagnosis/points/observed";
+/// A line from each observed point to its true position.
+pub const MISS: &str = "diagnosis/points/miss";
+/// The path's frame origins as the stored chain places them.
+pub const STORED_CHAIN: &str = "diagnosis/chain/stored";
+/// The path's frame origins as the best hypothesis's chain places them.
+pub const CORRECTED_CHAIN: &str = "diagnosis/chain/corrected";
+/// `diagnosis/hypotheses/<rank>`: where each top hypothesis puts the points.
+pub const HYPOTHESES: &str = "diagnosis/hypotheses";
+/// The findings line.
+pub const FINDINGS: &str = "findings";
+/// The whole diagnosis as text.
+pub const REPORT: &str = "report";
+
+const GREEN: [u8; 3] = [40, 200, 80];
+const RED: [u8; 3] = [230, 50, 40];
+const GREY: [u8; 3] = [150, 150, 150];
+const BLUE: [u8; 3] = [60, 140, 255];
+/// Colours of hypotheses 1, 2, 3, ... (the best is the strongest).
+const RANKS: [[u8; 3]; 5] = [
+    [60, 140, 255],
+    [250, 190, 40],
+    [200, 110, 230],
+    [120, 220, 220],
+    [240, 140, 160],
+];
+
+fn f32s(v: [f64; 3]) -> [f32; 3] {
+    v.map(|x| x as f32)
+}
+
+fn rgb(c: [u8; 3]) -> rerun::Color {
+    rerun::Color::from_rgb(c[0], c[1], c[2])
+}
+
+/// The blueprint: the 3D scene on top; the findings line and the report below it, full
+/// width (the viewer's notices open over the top right corner, where no text is).
+pub fn blueprint() -> Blueprint {
+    let scene = Spatial3DView::new(
+        "red: observed, green: true point, grey: frames as stored, blue: as corrected by #1",
+    )
+    .with_origin(format!("/{SCENE}"));
+    let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
+    let report = TextDocumentView::new("diagnosis").with_origin(format!("/{REPORT}"));
+    Blueprint::new(
+        Vertical::new([
+            scene.into(),
+            Horizontal::new([findings.into(), report.into()])
+                .with_column_shares(vec![1.0_f32, 1.0])
+                .into(),
+        ])
+        .with_row_shares(vec![1.6_f32, 1.0]),
+    )
+    .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
+    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The diagnosis as markdown that wraps in a narrow panel.
+fn report_markdown(diagnosis: &Diagnosis) -> String {
+    let mut text = format!(
+        "**{}_from_{}** at {}, {} known point(s)\n\n**{}**\n\n",
+        diagnosis.target,
+        diagnosis.source,
+        diagnosis.query,
+        diagnosis.points.len(),
+        diagnosis.findings_line()
+    );
+    for (parent, child, newest) in &diagnosis.past_data {
+        text.push_str(&format!(
+            "Note: {parent} -> {child} has no data after {newest}; the query time is past it.\n\n"
+        ));
+    }
+    for (rank, h) in diagnosis.hypotheses.iter().enumerate() {
+        text.push_str(&format!(
+            "{}. **{}**: residual {:.4} m -> {:.4} m, confidence {:.2}; {}\n",
+            rank + 1,
+            h.headline(),
+            h.residual_before_m,
+            h.residual_after_m,
+            h.confidence,
+            h.parameters
+        ));
+    }
+    text
+}
+
+/// Logs `diagnosis` (its `top` best hypotheses) and the blueprint to `rec`.
+///
+/// # Errors
+/// Rerun's error when a row cannot be logged or the blueprint cannot be sent.
+///
+/// # Examples
+/// ```
+/// use frame_audit::diagnose::{self, recording, KnownPoint, Options, Provenance, Query};
+/// use frame_audit::tree::FrameTree;
+/// use frame_audit::{Stamp, Transform};
+///
+/// let tree = FrameTree::new();
+/// tree.set_static_transform(
+///     &Transform::builder("base_link", "lidar").translation_m([250.0, 0.0, 400.0]).build()?,
+/// )?;
+/// let query = Query::new("base_link", "lidar", Stamp::ZERO)?;
+/// let point = KnownPoint::new([2.0, 1.0, 0.0], [2.25, 1.0, 0.4]);
+/// let found = diagnose::diagnose(&tree, &query, &[point], &Provenance::new(), &Options::default())?;
+/// let (rec, storage) = rerun::RecordingStreamBuilder::new("diagnosis").memory()?;
+/// recording::log_diagnosis(&rec, &found, 3)?;
+/// rec.flush_blocking()?;
+/// assert!(!storage.take().is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn log_diagnosis(
+    rec: &RecordingStream,
+    diagnosis: &Diagnosis,
+    top: usize,
+) -> Result<(), rerun::RecordingStreamError> {
+    // Rerun's blueprint sender panics when RERUN=off disables the stream.
+    if rec.is_enabled() && rerun::decide_logging_enabled(true) {
+        blueprint().send(
+            rec,
+            BlueprintActivation {
+                make_active: true,
+                make_default: true,
+            },
+        )?;
+    }
+    rec.log_static(SCENE, &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    let points = &diagnosis.points;
+    let expected: Vec<[f32; 3]> = points.iter().map(|p| f32s(p.expected_m)).collect();
+    let observed: Vec<[f32; 3]> = points.iter().map(|p| f32s(p.observed_m)).collect();
+    let miss_m = |i: usize| {
+        points.get(i).map_or(0.0, |p| {
+            (0..3)
+                .map(|k| (p.observed_m[k] - p.expected_m[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        })
+    };
+    rec.log_static(
+        EXPECTED,
+        &rerun::Points3D::new(expected.clone())
+            .with_colors([rgb(GREEN)])
+            .with_radii([rerun::Radius::new_ui_points(11.0)])
+            // One label per pair: the observed point is close by, and its own label
+            // would sit on this one.
+            .with_labels((0..points.len()).map(|i| {
+                format!(
+                    "true point {}; red: observed, {:.3} m off",
+                    i + 1,
+                    miss_m(i)
+                )
+            }))
+            .with_show_labels(true),
+    )?;
+    rec.log_static(
+        OBSERVED,
+        &rerun::Points3D::new(observed.clone())
+            .with_colors([rgb(RED)])
+            .with_radii([rerun::Radius::new_ui_points(11.0)])
+            .with_labels(
+                (0..points.len()).map(|i| format!("observed {}: {:.3} m off", i + 1, miss_m(i))),
+            )
+            .with_show_labels(false),
+    )?;
+    rec.log_static(
+        MISS,
+        &rerun::LineStrips3D::new(
+            observed
+                .iter()
+                .zip(&expected)
+                .map(|(o, e)| vec![*o, *e])
+                .collect::<Vec<_>>(),
+        )
+        .with_colors([rgb(RED)])
+        .with_radii([rerun::Radius::new_ui_points(1.5)]),
+    )?;
+    // Only the frames the best hypothesis moves: frames it leaves in place (often far
+    // away, like map and odom) would shrink the picture around the points.
+    let best = diagnosis.hypotheses.first().filter(|_| diagnosis.explained);
+    let moved: Vec<usize> = match best {
+        Some(h) => (0..diagnosis.path.len())
+            .filter(
+                |&i| match (diagnosis.stored_origins_m.get(i), h.chain_origins_m.get(i)) {
+                    (Some(a), Some(b)) => distance(*a, *b) > 1e-6,
+                    _ => false,
+                },
+            )
+            .collect(),
+        None => (0..diagnosis.path.len()).collect(),
+    };
+    log_chain(
+        rec,
+        STORED_CHAIN,
+        diagnosis,
+        &diagnosis.stored_origins_m,
+        &moved,
+        GREY,
+        true,
+    )?;
+    if let Some(best) = best {
+        log_chain(
+            rec,
+            CORRECTED_CHAIN,
+            diagnosis,
+            &best.chain_origins_m,
+            &moved,
+            BLUE,
+            false,
+        )?;
+    }
+    for (rank, h) in diagnosis.hypotheses.iter().take(top).enumerate() {
+        let colour = RANKS.get(rank).copied().unwrap_or(GREY);
+        let predicted: Vec<[f32; 3]> = h.predicted_m().iter().copied().map(f32s).collect();
+        let against = match h.parameters.stored_chain {
+            StoredChain::HasMistake => "true point",
+            StoredChain::Correct => "observed point",
+        };
+        // Smaller than the known points, so the best one shows inside the point it hits.
+        rec.log_static(
+            format!("{HYPOTHESES}/{}", rank + 1),
+            &rerun::Points3D::new(predicted)
+                .with_colors([rgb(colour)])
+                .with_radii([rerun::Radius::new_ui_points(5.0 - rank as f32 * 0.6)])
+                .with_labels([format!(
+                    "#{} {} ({:.4} m from the {against})",
+                    rank + 1,
+                    h.headline(),
+                    h.residual_after_m
+                )])
+                .with_show_labels(rank < 3 && away_from_known_points(diagnosis, h.predicted_m())),
+        )?;
+    }
+    let level = if diagnosis.chain_is_correct() {
+        rerun::TextLogLevel::INFO
+    } else if diagnosis.explained {
+        rerun::TextLogLevel::WARN
+    } else {
+        rerun::TextLogLevel::ERROR
+    };
+    rec.log_static(
+        FINDINGS,
+        &rerun::TextLog::new(diagnosis.findings_line()).with_level(level),
+    )?;
+    rec.log_static(
+        REPORT,
+        &rerun::TextDocument::new(report_markdown(diagnosis))
+            .with_media_type(rerun::MediaType::markdown()),
+    )?;
+    Ok(())
+}
+
+/// Whether every point of `predicted` is more than 5 cm from the true and observed
+/// points, so its label does not sit on theirs.
+fn away_from_known_points(diagnosis: &Diagnosis, predicted: &[[f64; 3]]) -> bool {
+    predicted.iter().zip(&diagnosis.points).all(|(p, known)| {
+        distance(*p, known.expected_m) > 0.05 && distance(*p, known.observed_m) > 0.05
+    })
+}
+
+/// Logs the origins of the frames `which` (indices into the path) as a line and labelled
+/// points; frames at the same place share one label.
+fn log_chain(
+    rec: &RecordingStream,
+    entity: &str,
+    diagnosis: &Diagnosis,
+    origins_m: &[[f64; 3]],
+    which: &[usize],
+    colour: [u8; 3],
+    labelled: bool,
+) -> Result<(), rerun::RecordingStreamError> {
+    let mut places: Vec<([f64; 3], String)> = Vec::new();
+    for &i in which {
+        let (Some(origin), Some(frame)) = (origins_m.get(i), diagnosis.path.get(i)) else {
+            continue;
+        };
+        match places.last_mut() {
+            Some((at, names)) if distance(*at, *origin) < 0.01 => {
+                names.push_str(" = ");
+                names.push_str(frame.as_str());
+            }
+            _ => places.push((*origin, frame.as_str().to_owned())),
+        }
+    }
+    let origins: Vec<[f32; 3]> = places.iter().map(|(o, _)| f32s(*o)).collect();
+    rec.log_static(
+        format!("{entity}/path"),
+        &rerun::LineStrips3D::new([origins.clone()])
+            .with_colors([rgb(colour)])
+            .with_radii([rerun::Radius::new_ui_points(2.0)]),
+    )?;
+    rec.log_static(
+        format!("{entity}/frames"),
+        &rerun::Points3D::new(origins)
+            .with_colors([rgb(colour)])
+            .with_radii([rerun::Radius::new_ui_points(4.0)])
+            .with_labels(places.into_iter().map(|(_, names)| names))
+            .with_show_labels(labelled),
+    )?;
+    Ok(())
+}
