@@ -30,7 +30,8 @@ pub const TIMELINE_LOG_TIME: &str = "bag_log_time";
 pub const TIMELINE_STAMP: &str = "stamp";
 /// The 3D view's origin: the root frame the view renders in, z up.
 pub const SCENE: &str = "scene";
-/// One entity per edge: `tree/<parent>/<child>`.
+/// The edges into each child frame: `tree/<child>` (dynamic, over time) and
+/// `tree/<child>/static`.
 pub const TREE: &str = "tree";
 /// One labelled axes per frame: `frames/<frame>`.
 pub const FRAMES: &str = "frames";
@@ -207,13 +208,14 @@ impl SampleObserver for BagRecorder {
             return;
         };
         if fresh {
-            let kind = if is_static { "static" } else { "dynamic" };
-            edge.entity = Some(EntityPath::from(vec![
-                part(TREE),
-                part(sample.parent),
-                part(sample.child),
-                part(kind),
-            ]));
+            // Rerun lets one temporal and one static entity define a child frame, no more:
+            // every dynamic edge of a child shares `tree/<child>` (so a re-parented frame
+            // flips parent as tf2 does) and every static one `tree/<child>/static`.
+            let mut parts = vec![part(TREE), part(sample.child)];
+            if is_static {
+                parts.push(part("static"));
+            }
+            edge.entity = Some(EntityPath::from(parts));
             edge.parent = sample.parent.to_owned();
             edge.child = sample.child.to_owned();
             edge.label = format!("{} -> {}", sample.parent, sample.child);
@@ -221,22 +223,34 @@ impl SampleObserver for BagRecorder {
         }
         let [x, y, z, w] = sample.rotation_xyzw;
         let norm = (x * x + y * y + z * z + w * w).sqrt();
+        let quaternion = rerun::Quaternion::from_xyzw(
+            [x / norm, y / norm, z / norm, w / norm].map(|v| v as f32),
+        );
+        if is_static {
+            // Static edges hold at every time; like tf2, the latest value wins.
+            let Some(entity) = edge.entity.clone() else {
+                return;
+            };
+            let row = rerun::Transform3D::from_translation(sample.translation_m.map(|v| v as f32))
+                .with_quaternion(quaternion)
+                .with_parent_frame(sample.parent)
+                .with_child_frame(sample.child);
+            let result = self.rec.log_static(entity, &row);
+            self.keep(result);
+            return;
+        }
         edge.log_ns.push(log_ns);
         edge.stamp_ns.push(sample.stamp_ns);
         edge.translation
             .push(sample.translation_m.map(|v| v as f32));
-        edge.quaternion.push(rerun::Quaternion::from_xyzw(
-            [x / norm, y / norm, z / norm, w / norm].map(|v| v as f32),
-        ));
-        if !is_static {
-            let bucket = log_ns.div_euclid(BUCKET_NS) * BUCKET_NS;
-            if edge.bucket_start_ns != Some(bucket) {
-                BagRecorder::close_bucket(edge);
-                edge.bucket_start_ns = Some(bucket);
-            }
-            edge.bucket_count += 1;
-            edge.bucket_delay_sum_s += log_ns.saturating_sub(sample.stamp_ns) as f64 * 1e-9;
+        edge.quaternion.push(quaternion);
+        let bucket = log_ns.div_euclid(BUCKET_NS) * BUCKET_NS;
+        if edge.bucket_start_ns != Some(bucket) {
+            BagRecorder::close_bucket(edge);
+            edge.bucket_start_ns = Some(bucket);
         }
+        edge.bucket_count += 1;
+        edge.bucket_delay_sum_s += log_ns.saturating_sub(sample.stamp_ns) as f64 * 1e-9;
         if edge.log_ns.len() >= FLUSH_ROWS {
             self.flush_edge(index);
         }
