@@ -30,7 +30,7 @@ const REACH_S: f64 = 10.0;
 fn odom_from_base(time_s: f64) -> anyhow::Result<Transform> {
     Ok(Transform::builder("odom", "base_link")
         .translation_m([1.0 + SPEED_M_S * (time_s - 5.0), 0.0, 0.0])
-        .stamp(Stamp::from_secs_f64(time_s))
+        .stamp(Stamp::from_secs_f64(time_s)?)
         .authority("wheel_odometry")
         .build()?)
 }
@@ -100,7 +100,7 @@ fn main() -> anyhow::Result<()> {
         miss_m * 100.0
     );
 
-    let query = Query::new("map", "camera_optical_frame", Stamp::from_secs_f64(REACH_S))?;
+    let query = Query::new("map", "camera_optical_frame", Stamp::from_secs_f64(REACH_S)?)?;
     let point = KnownPoint::new(cup_in_optical, cup_in_map).observed(reached);
     let diagnosis = diagnose::diagnose(
         &tree,
