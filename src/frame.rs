@@ -34,7 +34,22 @@ pub enum FrameError {
 
 /// The name `given` refers to under the name policy (leading `/`s stripped), or why it
 /// names no frame. Nothing is interned.
+#[inline]
 pub(crate) fn checked_name(given: &str) -> Result<&str, FrameError> {
+    // The common name starts and ends with a visible ASCII character other than `/`:
+    // two byte tests, no UTF-8 decoding (lookups by `&str` pass here every time).
+    if let (Some(&first), Some(&last)) = (given.as_bytes().first(), given.as_bytes().last())
+        && first != b'/'
+        && first.is_ascii_graphic()
+        && last.is_ascii_graphic()
+    {
+        return Ok(given);
+    }
+    checked_name_slow(given)
+}
+
+#[cold]
+fn checked_name_slow(given: &str) -> Result<&str, FrameError> {
     let stripped = given.trim_start_matches('/');
     if stripped.is_empty() {
         return Err(FrameError::EmptyName {

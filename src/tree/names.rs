@@ -63,89 +63,137 @@ impl BuildHasher for BuildIdHasher {
     }
 }
 
-/// A fast string hash keyed per table with a random seed, so names chosen from outside
-/// cannot be crafted to collide in every process (SipHash costs more than the rest of a
-/// two-edge lookup).
-#[derive(Clone, Copy)]
-pub(crate) struct NameHasher {
-    state: u64,
-    seed: u64,
+/// A name's 64-bit hash, keyed per table with a random seed so names chosen from outside
+/// cannot be crafted to collide in every process. Names up to 16 bytes (nearly all frame
+/// names) take one multiply: SipHash costs more than the rest of a two-edge lookup.
+#[inline]
+fn name_hash(seed: u64, text: &str) -> u64 {
+    let bytes = text.as_bytes();
+    let len = bytes.len();
+    let word = |at: usize| {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(&bytes[at..at + 8]);
+        u64::from_le_bytes(w)
+    };
+    let half = |at: usize| {
+        let mut w = [0u8; 4];
+        w.copy_from_slice(&bytes[at..at + 4]);
+        u64::from(u32::from_le_bytes(w))
+    };
+    let start = seed ^ (len as u64).wrapping_mul(MIX);
+    // The first and last bytes, overlapping: every byte counts, with no loop.
+    let (a, b) = match len {
+        0 => (0, 0),
+        1..=3 => (
+            u64::from(bytes[0]) | u64::from(bytes[len / 2]) << 8,
+            u64::from(bytes[len - 1]),
+        ),
+        4..=7 => (half(0), half(len - 4)),
+        8..=16 => (word(0), word(len - 8)),
+        _ => {
+            let mut state = start;
+            let mut at = 0;
+            while at + 16 < len {
+                state = folded_multiply(word(at) ^ state, word(at + 8) ^ seed.rotate_left(17));
+                at += 16;
+            }
+            return folded_multiply(word(len - 16) ^ state, word(len - 8) ^ seed.rotate_left(31));
+        }
+    };
+    folded_multiply(a ^ start, b ^ seed.rotate_left(31))
 }
 
-impl Hasher for NameHasher {
+/// For keys that are already hashes: passes them through.
+#[derive(Clone, Copy, Default)]
+pub(crate) struct HashedHasher(u64);
+
+impl Hasher for HashedHasher {
     #[inline]
     fn write(&mut self, bytes: &[u8]) {
-        let mut chunks = bytes.chunks_exact(8);
-        for chunk in &mut chunks {
-            let mut word = [0u8; 8];
-            word.copy_from_slice(chunk);
-            self.state = folded_multiply(self.state ^ u64::from_le_bytes(word), self.seed);
-        }
-        let rest = chunks.remainder();
-        if !rest.is_empty() {
-            let mut word = [0u8; 8];
-            word[..rest.len()].copy_from_slice(rest);
-            self.state = folded_multiply(
-                self.state ^ u64::from_le_bytes(word) ^ ((rest.len() as u64) << 59),
-                self.seed,
-            );
+        for &b in bytes {
+            self.0 = folded_multiply(self.0 ^ u64::from(b), MIX);
         }
     }
 
     #[inline]
-    fn write_u8(&mut self, value: u8) {
-        self.state = folded_multiply(self.state ^ u64::from(value), self.seed ^ MIX);
+    fn write_u64(&mut self, value: u64) {
+        self.0 = value;
     }
 
     #[inline]
     fn finish(&self) -> u64 {
-        folded_multiply(self.state, self.seed ^ MIX)
+        self.0
     }
 }
 
-#[derive(Clone, Copy)]
-pub(crate) struct BuildNameHasher {
-    seed: u64,
-}
+#[derive(Clone, Copy, Default, Debug)]
+pub(crate) struct BuildHashedHasher;
 
-impl Default for BuildNameHasher {
-    fn default() -> Self {
-        // An odd multiplier keeps every bit of the state alive.
-        BuildNameHasher {
-            seed: RandomState::new().hash_one(0x5eed_u64) | 1,
-        }
-    }
-}
-
-impl BuildHasher for BuildNameHasher {
-    type Hasher = NameHasher;
+impl BuildHasher for BuildHashedHasher {
+    type Hasher = HashedHasher;
 
     #[inline]
-    fn build_hasher(&self) -> NameHasher {
-        NameHasher {
-            state: self.seed.rotate_left(32),
-            seed: self.seed,
-        }
+    fn build_hasher(&self) -> HashedHasher {
+        HashedHasher(0)
+    }
+}
+
+/// `a == b`, comparing names up to 16 bytes as two overlapping words instead of calling
+/// `memcmp` (a third of the cost of resolving a name otherwise).
+#[inline]
+fn same_name(a: &str, b: &str) -> bool {
+    let (a, b) = (a.as_bytes(), b.as_bytes());
+    let len = a.len();
+    if len != b.len() {
+        return false;
+    }
+    let word = |bytes: &[u8], at: usize| {
+        let mut w = [0u8; 8];
+        w.copy_from_slice(&bytes[at..at + 8]);
+        u64::from_le_bytes(w)
+    };
+    let half = |bytes: &[u8], at: usize| {
+        let mut w = [0u8; 4];
+        w.copy_from_slice(&bytes[at..at + 4]);
+        u32::from_le_bytes(w)
+    };
+    match len {
+        0..=3 => a.iter().zip(b).all(|(x, y)| x == y),
+        4..=7 => half(a, 0) == half(b, 0) && half(a, len - 4) == half(b, len - 4),
+        8..=16 => word(a, 0) == word(b, 0) && word(a, len - 8) == word(b, len - 8),
+        _ => a == b,
     }
 }
 
 /// Node index by id and by name, and the names in order.
-#[derive(Debug, Default)]
+#[derive(Debug)]
 pub(crate) struct NameTable {
     by_id: HashMap<FrameId, u32, BuildIdHasher>,
-    by_name: HashMap<&'static str, u32, BuildNameHasher>,
+    // Keyed by `name_hash`; the name is kept to confirm a match.
+    by_hash: HashMap<u64, (u32, &'static str), BuildHashedHasher>,
+    // Names whose hash another name already took (the hash is 64 bits and keyed, so this
+    // stays empty unless someone works at it).
+    collided: HashMap<&'static str, u32>,
+    seed: u64,
     sorted: BTreeSet<&'static str>,
+}
+
+impl Default for NameTable {
+    fn default() -> Self {
+        NameTable {
+            by_id: HashMap::default(),
+            by_hash: HashMap::default(),
+            collided: HashMap::new(),
+            // An odd multiplier keeps every bit of the state alive.
+            seed: RandomState::new().hash_one(0x5eed_u64) | 1,
+            sorted: BTreeSet::new(),
+        }
+    }
 }
 
 impl std::fmt::Debug for BuildIdHasher {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str("BuildIdHasher")
-    }
-}
-
-impl std::fmt::Debug for BuildNameHasher {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("BuildNameHasher")
     }
 }
 
@@ -155,14 +203,32 @@ impl NameTable {
     pub(crate) fn get(&self, frame: FrameName<'_>) -> Option<u32> {
         match frame {
             FrameName::Id(id) => self.by_id.get(&id).copied(),
-            FrameName::Name(name) => self.by_name.get(name).copied(),
+            FrameName::Name(name) => {
+                if let Some(&(node, stored)) = self.by_hash.get(&name_hash(self.seed, name))
+                    && same_name(stored, name)
+                {
+                    return Some(node);
+                }
+                if self.collided.is_empty() {
+                    None
+                } else {
+                    self.collided.get(name).copied()
+                }
+            }
         }
     }
 
     /// Records that `node` holds `frame` (named `name`, its interned text).
     pub(crate) fn insert(&mut self, frame: FrameId, name: &'static str, node: u32) {
         self.by_id.insert(frame, node);
-        self.by_name.insert(name, node);
+        match self.by_hash.entry(name_hash(self.seed, name)) {
+            std::collections::hash_map::Entry::Vacant(slot) => {
+                slot.insert((node, name));
+            }
+            std::collections::hash_map::Entry::Occupied(_) => {
+                self.collided.insert(name, node);
+            }
+        }
         self.sorted.insert(name);
     }
 
@@ -279,6 +345,43 @@ mod tests {
         assert_eq!(distance("kitten", "sitting", 3), Some(3));
         assert_eq!(distance("kitten", "sitting", 2), None);
         assert_eq!(distance("abcdef", "fedcba", 8), Some(6));
+    }
+
+    #[test]
+    fn names_compare_equal_exactly() {
+        for n in 0..40 {
+            let a = "ab".repeat(n);
+            assert!(same_name(&a, &a.clone()));
+            for i in 0..a.len() {
+                let mut b = a.clone().into_bytes();
+                b[i] = b'z';
+                assert!(!same_name(&a, std::str::from_utf8(&b).unwrap()), "{a} {i}");
+            }
+            assert!(!same_name(&a, &(a.clone() + "x")));
+        }
+    }
+
+    #[test]
+    fn names_of_every_length_hash_apart_and_collisions_still_resolve() {
+        let names: Vec<String> = (0..40).map(|n| "x".repeat(n) + "y").collect();
+        let mut seen = std::collections::HashSet::new();
+        for name in &names {
+            assert!(seen.insert(name_hash(12345, name)), "{name}");
+        }
+        // Force a collision: both names must still be found, and a third must not.
+        let mut table = NameTable::default();
+        let (a, b) = (
+            FrameId::new("collide_a").unwrap(),
+            FrameId::new("collide_b").unwrap(),
+        );
+        table.insert(a, "collide_a", 0);
+        table
+            .by_hash
+            .insert(name_hash(table.seed, "collide_b"), (0, "collide_a"));
+        table.insert(b, "collide_b", 1);
+        assert_eq!(table.get(FrameName::Name("collide_a")), Some(0));
+        assert_eq!(table.get(FrameName::Name("collide_b")), Some(1));
+        assert_eq!(table.get(FrameName::Name("collide_c")), None);
     }
 
     #[test]
