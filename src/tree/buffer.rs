@@ -209,7 +209,7 @@ impl EdgeBuffer {
         // stamps[earlier] <= t < stamps[earlier + 1]: first at the guess and its
         // neighbours (jittered stamps land one off), then by binary search.
         let last = samples.len() - 1;
-        let guess = ((t_ns.abs_diff(oldest) as f64 * self.samples_per_ns) as usize).min(last - 1);
+        let guess = ((nanos_between(oldest, t_ns) * self.samples_per_ns) as usize).min(last - 1);
         let brackets = |i: usize| samples[i].stamp_ns <= t_ns && t_ns < samples[i + 1].stamp_ns;
         let earlier = if brackets(guess) {
             guess
@@ -225,13 +225,23 @@ impl EdgeBuffer {
             return Ok(Bracket::Exact(earlier));
         }
         let gap_ns = b.stamp_ns.abs_diff(a.stamp_ns);
-        let since_ns = t_ns.abs_diff(a.stamp_ns) as f64;
+        let since_ns = nanos_between(a.stamp_ns, t_ns);
         let factor = if gap_ns == self.common_gap_ns {
             since_ns * self.inverse_common_gap
         } else {
             since_ns / gap_ns as f64
         };
         Ok(Bracket::Between(earlier, earlier + 1, factor))
+    }
+}
+
+/// `later - earlier` as f64 for `earlier <= later`: the signed difference when it fits
+/// (one conversion instruction), the unsigned one near the ends of i64.
+#[inline(always)]
+fn nanos_between(earlier: i64, later: i64) -> f64 {
+    match later.checked_sub(earlier) {
+        Some(ns) => ns as f64,
+        None => later.abs_diff(earlier) as f64,
     }
 }
 

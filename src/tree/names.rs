@@ -27,42 +27,6 @@ fn folded_multiply(a: u64, b: u64) -> u64 {
 
 const MIX: u64 = 0x9e37_79b9_7f4a_7c15;
 
-/// Hashes the dense `u32` behind a [`FrameId`] with one multiply: ids are small and
-/// distinct, and the map only needs their bits spread.
-#[derive(Clone, Copy, Default)]
-pub(crate) struct IdHasher(u64);
-
-impl Hasher for IdHasher {
-    #[inline]
-    fn write(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = folded_multiply(self.0 ^ u64::from(b), MIX);
-        }
-    }
-
-    #[inline]
-    fn write_u32(&mut self, value: u32) {
-        self.0 = folded_multiply(u64::from(value) ^ self.0, MIX);
-    }
-
-    #[inline]
-    fn finish(&self) -> u64 {
-        self.0
-    }
-}
-
-#[derive(Clone, Copy, Default)]
-pub(crate) struct BuildIdHasher;
-
-impl BuildHasher for BuildIdHasher {
-    type Hasher = IdHasher;
-
-    #[inline]
-    fn build_hasher(&self) -> IdHasher {
-        IdHasher(0)
-    }
-}
-
 /// A name's 64-bit hash, keyed per table with a random seed so names chosen from outside
 /// cannot be crafted to collide in every process. Names up to 16 bytes (nearly all frame
 /// names) take one multiply: SipHash costs more than the rest of a two-edge lookup.
@@ -165,10 +129,78 @@ fn same_name(a: &str, b: &str) -> bool {
     }
 }
 
+/// `FrameId` -> node by open addressing with linear probing over a power-of-two table at
+/// most half full: a multiply, a shift and usually one load, against hashbrown's group
+/// probe (this sits on every lookup by id).
+#[derive(Debug, Default)]
+struct IdTable {
+    // (id, node); `EMPTY_ID` marks a free slot (an interner would need 2^32 names, far
+    // beyond memory, to hand out that id).
+    slots: Vec<(u32, u32)>,
+    len: usize,
+}
+
+const EMPTY_ID: u32 = u32::MAX;
+
+impl IdTable {
+    #[inline]
+    fn home(id: u32, mask: usize) -> usize {
+        ((u64::from(id).wrapping_mul(MIX)) >> 32) as usize & mask
+    }
+
+    #[inline(always)]
+    fn get(&self, id: u32) -> Option<u32> {
+        let mask = self.slots.len().checked_sub(1)?;
+        let mut at = Self::home(id, mask);
+        loop {
+            let (key, node) = self.slots[at];
+            if key == id {
+                return Some(node);
+            }
+            if key == EMPTY_ID {
+                return None;
+            }
+            at = (at + 1) & mask;
+        }
+    }
+
+    fn insert(&mut self, id: u32, node: u32) {
+        if (self.len + 1) * 2 > self.slots.len() {
+            let grown = vec![(EMPTY_ID, 0); (self.slots.len() * 2).max(16)];
+            let old = std::mem::replace(&mut self.slots, grown);
+            self.len = 0;
+            for (key, node) in old {
+                if key != EMPTY_ID {
+                    self.place(key, node);
+                }
+            }
+        }
+        self.place(id, node);
+    }
+
+    fn place(&mut self, id: u32, node: u32) {
+        let mask = self.slots.len() - 1;
+        let mut at = Self::home(id, mask);
+        loop {
+            let (key, _) = self.slots[at];
+            if key == id {
+                self.slots[at].1 = node;
+                return;
+            }
+            if key == EMPTY_ID {
+                self.slots[at] = (id, node);
+                self.len += 1;
+                return;
+            }
+            at = (at + 1) & mask;
+        }
+    }
+}
+
 /// Node index by id and by name, and the names in order.
 #[derive(Debug)]
 pub(crate) struct NameTable {
-    by_id: HashMap<FrameId, u32, BuildIdHasher>,
+    by_id: IdTable,
     // Keyed by `name_hash`; the name is kept to confirm a match.
     by_hash: HashMap<u64, (u32, &'static str), BuildHashedHasher>,
     // Names whose hash another name already took (the hash is 64 bits and keyed, so this
@@ -181,7 +213,7 @@ pub(crate) struct NameTable {
 impl Default for NameTable {
     fn default() -> Self {
         NameTable {
-            by_id: HashMap::default(),
+            by_id: IdTable::default(),
             by_hash: HashMap::default(),
             collided: HashMap::new(),
             // An odd multiplier keeps every bit of the state alive.
@@ -191,18 +223,12 @@ impl Default for NameTable {
     }
 }
 
-impl std::fmt::Debug for BuildIdHasher {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("BuildIdHasher")
-    }
-}
-
 impl NameTable {
     /// The node holding `frame`, if this tree knows it.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn get(&self, frame: FrameName<'_>) -> Option<u32> {
         match frame {
-            FrameName::Id(id) => self.by_id.get(&id).copied(),
+            FrameName::Id(id) => self.by_id.get(id.index() as u32),
             FrameName::Name(name) => {
                 if let Some(&(node, stored)) = self.by_hash.get(&name_hash(self.seed, name))
                     && same_name(stored, name)
@@ -220,7 +246,7 @@ impl NameTable {
 
     /// Records that `node` holds `frame` (named `name`, its interned text).
     pub(crate) fn insert(&mut self, frame: FrameId, name: &'static str, node: u32) {
-        self.by_id.insert(frame, node);
+        self.by_id.insert(frame.index() as u32, node);
         match self.by_hash.entry(name_hash(self.seed, name)) {
             std::collections::hash_map::Entry::Vacant(slot) => {
                 slot.insert((node, name));
@@ -345,6 +371,20 @@ mod tests {
         assert_eq!(distance("kitten", "sitting", 3), Some(3));
         assert_eq!(distance("kitten", "sitting", 2), None);
         assert_eq!(distance("abcdef", "fedcba", 8), Some(6));
+    }
+
+    #[test]
+    fn the_id_table_finds_what_it_holds_through_growth() {
+        let mut table = IdTable::default();
+        assert_eq!(table.get(3), None);
+        for id in (0..5_000u32).map(|k| k * 7919 % 100_003) {
+            table.insert(id, id / 2);
+        }
+        for id in (0..5_000u32).map(|k| k * 7919 % 100_003) {
+            assert_eq!(table.get(id), Some(id / 2));
+        }
+        assert_eq!(table.get(100_004), None);
+        assert!(table.slots.len() >= 2 * table.len);
     }
 
     #[test]
