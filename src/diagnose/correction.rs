@@ -4,7 +4,7 @@
 //! `apply` answers "if this is the true value, what did a program that made the mistake
 //! use?". For a self-inverse mistake (an inversion, a transpose, a flip) the two agree.
 
-use nalgebra::{Rotation3, UnitQuaternion};
+use nalgebra::UnitQuaternion;
 use serde::Serialize;
 
 use super::mistake::{Axis, EdgeSide, Mistake};
@@ -98,13 +98,11 @@ fn quaternion_of(q: UnitQuaternion<f64>) -> [f64; 4] {
     [q.i, q.j, q.k, q.w]
 }
 
-/// `body_from_optical` (REP 103) as a quaternion `[x, y, z, w]`.
-pub(crate) fn body_from_optical_xyzw() -> [f64; 4] {
-    let rows = convention::body_from_optical();
-    let matrix = nalgebra::Matrix3::from_fn(|r, c| rows[r][c]);
-    quaternion_of(UnitQuaternion::from_rotation_matrix(
-        &Rotation3::from_matrix_unchecked(matrix),
-    ))
+/// `body_from_optical` (REP 103) as a quaternion `[x, y, z, w]`: the rotation
+/// `rpy(-pi/2, 0, -pi/2)` that camera drivers publish (checked against
+/// [`convention::body_from_optical`] in the tests).
+pub(crate) const fn body_from_optical_xyzw() -> [f64; 4] {
+    [-0.5, 0.5, -0.5, 0.5]
 }
 
 fn conjugate(q: [f64; 4]) -> [f64; 4] {
@@ -316,7 +314,18 @@ mod tests {
 
     #[test]
     fn the_optical_quaternion_is_rep_103() {
+        let rows = convention::body_from_optical();
         let q = rotation_only(body_from_optical_xyzw());
+        for (c, axis) in [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+            .iter()
+            .enumerate()
+        {
+            let image = q.rotate(*axis);
+            assert!(
+                (0..3).all(|r| (image[r] - rows[r][c]).abs() < 1e-15),
+                "column {c}"
+            );
+        }
         let forward = q.rotate([0.0, 0.0, 1.0]);
         let right = q.rotate([1.0, 0.0, 0.0]);
         assert!((forward[0] - 1.0).abs() < 1e-12 && (right[1] + 1.0).abs() < 1e-12);

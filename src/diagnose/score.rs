@@ -17,13 +17,15 @@ use super::mistake::Mistake;
 use super::provenance::Provenance;
 use super::result::{Companion, Hypothesis, Parameters, StoredChain};
 use crate::frame::FrameId;
-use crate::tree::{FrameTree, Pose};
+use crate::tree::{FrameTree, HopDirection, Pose};
 
 /// A point per hop: the stored point before the hop, and the expected and observed
 /// points in the frame after it.
 #[derive(Debug, Clone, Copy)]
 struct AtHop {
     before: [f64; 3],
+    /// The stored point after the hop.
+    after: [f64; 3],
     expected: [f64; 3],
     observed: [f64; 3],
 }
@@ -90,6 +92,18 @@ pub(crate) struct Scorer<'a> {
     try_correct_reading: bool,
 }
 
+/// `pose^-1 * x`, without building the inverse: `R^T (x - t)`.
+#[inline]
+fn inverse_apply(pose: &Pose, x: [f64; 3]) -> [f64; 3] {
+    let t = pose.translation_m;
+    let [qx, qy, qz, qw] = pose.rotation_xyzw;
+    let conjugate = Pose {
+        rotation_xyzw: [-qx, -qy, -qz, qw],
+        translation_m: [0.0; 3],
+    };
+    conjugate.rotate([x[0] - t[0], x[1] - t[1], x[2] - t[2]])
+}
+
 fn squared_distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     let (x, y, z) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
     x * x + y * y + z * z
@@ -122,6 +136,7 @@ impl<'a> Scorer<'a> {
         let mut at_hop = vec![
             AtHop {
                 before: [0.0; 3],
+                after: [0.0; 3],
                 expected: [0.0; 3],
                 observed: [0.0; 3],
             };
@@ -133,8 +148,10 @@ impl<'a> Scorer<'a> {
             let (source, expected, observed) = (point.source_m, point.expected_m, point.observed_m);
             let mut x = source;
             for (k, hop) in hops.iter().enumerate() {
-                at_hop[k * points.len() + i].before = x;
+                let slot = &mut at_hop[k * points.len() + i];
+                slot.before = x;
                 x = hop.apply_point(x);
+                slot.after = x;
             }
             let observed_m = observed.unwrap_or(x);
             try_correct_reading |=
@@ -168,13 +185,19 @@ impl<'a> Scorer<'a> {
     /// and the observed points, and how far the points moved.
     #[inline]
     fn sums(&self, k: usize, hop: &Pose) -> (f64, f64, f64) {
+        self.sums_by(k, |x| hop.apply_point(x))
+    }
+
+    /// [`Scorer::sums`] for a hop given as a function (the stale search applies a
+    /// sample's inverse without building it).
+    #[inline]
+    fn sums_by(&self, k: usize, hop: impl Fn([f64; 3]) -> [f64; 3]) -> (f64, f64, f64) {
         let (mut to_expected, mut to_observed, mut moved) = (0.0, 0.0, 0.0);
-        let stored = &self.hops[k];
         for slot in &self.at_hop[k * self.points..(k + 1) * self.points] {
-            let y = hop.apply_point(slot.before);
+            let y = hop(slot.before);
             to_expected += squared_distance(y, slot.expected);
             to_observed += squared_distance(y, slot.observed);
-            moved += squared_distance(y, stored.apply_point(slot.before));
+            moved += squared_distance(y, slot.after);
         }
         (to_expected, to_observed, moved)
     }
@@ -288,9 +311,13 @@ impl<'a> Scorer<'a> {
             Some(Clamp::PastNewest(ns) | Clamp::BeforeOldest(ns)) => ns,
             None => query_ns,
         };
+        let down = edge.direction == HopDirection::Down;
         self.chain.for_each_sample(self.tree, k, |stamp_ns, pose| {
-            let hop = edge.hop(pose);
-            let (to_expected, to_observed, moved) = self.sums(k, &hop);
+            let (to_expected, to_observed, moved) = if down {
+                self.sums_by(k, |x| inverse_apply(pose, x))
+            } else {
+                self.sums_by(k, |x| pose.apply_point(x))
+            };
             if moved <= NO_OP_SQUARED_M {
                 return;
             }
