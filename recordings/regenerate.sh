@@ -13,3 +13,4 @@ run none correct.rrd
 run optical optical_as_body.rrd
 run inverted inverted_mount.rrd
 run stale stale_odometry.rrd
+cargo run --quiet --release --example reach_diagnosis -- "$out/reach_diagnosis.rrd"

@@ -311,7 +311,16 @@ impl<'a> Scorer<'a> {
             Some(Clamp::PastNewest(ns) | Clamp::BeforeOldest(ns)) => ns,
             None => query_ns,
         };
+        // The best sample per reading, compared by the squared sums (the constant part
+        // of each reading is the same for every sample, so no root per sample).
         let down = edge.direction == HopDirection::Down;
+        let mut best_has_mistake: Option<(f64, i64, Pose)> = None;
+        let mut best_correct: Option<(f64, i64, Pose)> = None;
+        let keep = |slot: &mut Option<(f64, i64, Pose)>, sum: f64, stamp_ns: i64, pose: &Pose| {
+            if slot.is_none_or(|(b, _, _)| sum < b) {
+                *slot = Some((sum, stamp_ns, *pose));
+            }
+        };
         self.chain.for_each_sample(self.tree, k, |stamp_ns, pose| {
             let (to_expected, to_observed, moved) = if down {
                 self.sums_by(k, |x| inverse_apply(pose, x))
@@ -321,25 +330,31 @@ impl<'a> Scorer<'a> {
             if moved <= NO_OP_SQUARED_M {
                 return;
             }
-            // Stored chain has the mistake: the edge should have been read at this stamp.
-            let residual_m = self.rms(to_expected + self.stored_vs_observed);
+            keep(&mut best_has_mistake, to_expected, stamp_ns, pose);
+            if self.try_correct_reading {
+                keep(&mut best_correct, to_observed, stamp_ns, pose);
+            }
+        });
+        // Stored chain has the mistake: the edge should have been read at that stamp.
+        if let Some((sum, stamp_ns, pose)) = best_has_mistake {
             let stale = Stale {
                 used_ns: evaluated_ns,
                 right_ns: stamp_ns,
                 extrapolated: false,
             };
-            consider(StoredChain::HasMistake, residual_m, *pose, stale);
-            if self.try_correct_reading {
-                // Stored chain is right: the program read this (older) sample.
-                let residual_m = self.rms(to_observed + self.stored_vs_expected);
-                let stale = Stale {
-                    used_ns: stamp_ns,
-                    right_ns: evaluated_ns,
-                    extrapolated: false,
-                };
-                consider(StoredChain::Correct, residual_m, *pose, stale);
-            }
-        });
+            let residual_m = self.rms(sum + self.stored_vs_observed);
+            consider(StoredChain::HasMistake, residual_m, pose, stale);
+        }
+        // Stored chain is right: the program read that (older) sample.
+        if let Some((sum, stamp_ns, pose)) = best_correct {
+            let stale = Stale {
+                used_ns: stamp_ns,
+                right_ns: evaluated_ns,
+                extrapolated: false,
+            };
+            let residual_m = self.rms(sum + self.stored_vs_expected);
+            consider(StoredChain::Correct, residual_m, pose, stale);
+        }
         best
     }
 
