@@ -43,7 +43,7 @@ pub const RATE: &str = "rate_hz";
 pub const DELAY: &str = "delay_s";
 
 /// Rows buffered per edge before they are sent as one column chunk.
-const FLUSH_ROWS: usize = 8_192;
+const FLUSH_ROWS: usize = 32_768;
 /// Width of the rate and delay buckets, nanoseconds of log time.
 const BUCKET_NS: i64 = 1_000_000_000;
 
