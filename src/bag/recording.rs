@@ -20,7 +20,7 @@ use thiserror::Error;
 
 use super::audit::SampleObserver;
 use super::cdr::TransformSample;
-use super::{BagError, BagOptions, BagReport, audit_bag_observed};
+use super::{BagError, BagFinding, BagOptions, BagReport, audit_bag_observed};
 use crate::check::Severity;
 
 /// The bag's log time (when the recorder received each message). Not `log_time`: the
@@ -260,7 +260,7 @@ impl SampleObserver for BagRecorder {
 /// The blueprint: the findings log large at the top left, the tree in 3D below it, rate
 /// and delay per edge on the right; the time panel on the bag's log time with the most
 /// severe finding's time range selected.
-fn blueprint(report: &BagReport) -> Blueprint {
+fn blueprint(worst: Option<&BagFinding>) -> Blueprint {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
     let tree = Spatial3DView::new("the tree over time")
@@ -274,16 +274,16 @@ fn blueprint(report: &BagReport) -> Blueprint {
     Blueprint::new(
         Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.4_f32, 1.0]),
     )
-    .with_time_panel(time_panel(report))
+    .with_time_panel(time_panel(worst))
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
 
-fn time_panel(report: &BagReport) -> TimePanel {
+fn time_panel(worst: Option<&BagFinding>) -> TimePanel {
     let panel = TimePanel::new()
         .with_timeline(TIMELINE_LOG_TIME)
         .with_play_state(rerun::blueprint::components::PlayState::Paused);
-    let Some(worst) = report.findings.first() else {
+    let Some(worst) = worst else {
         return panel;
     };
     // Half a second either side, so a single-sample finding is a visible range.
@@ -351,6 +351,17 @@ pub fn record_bag(path: &Path, out: &Path, options: &BagOptions) -> Result<BagRe
     let rec = rerun::RecordingStreamBuilder::new("frame_audit_bag")
         .save(out)
         .map_err(|e| rerun_error(e.to_string()))?;
+    // Sent first too, so a viewer opening a large file shows the layout while it loads;
+    // the one sent last adds the worst finding's time range.
+    blueprint(None)
+        .send(
+            &rec,
+            rerun::blueprint::BlueprintActivation {
+                make_active: true,
+                make_default: true,
+            },
+        )
+        .map_err(|e| rerun_error(e.to_string()))?;
     let mut recorder = BagRecorder {
         rec: rec.clone(),
         edges: Vec::new(),
@@ -386,7 +397,7 @@ pub fn record_bag(path: &Path, out: &Path, options: &BagOptions) -> Result<BagRe
     }
     log_findings(&rec, &report).map_err(rerun_error)?;
     // Sent last: the time selection needs the findings.
-    blueprint(&report)
+    blueprint(report.findings.first())
         .send(
             &rec,
             rerun::blueprint::BlueprintActivation {
