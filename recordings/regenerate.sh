@@ -7,15 +7,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-recordings}
 mkdir -p "$out"
-# The executable cargo reports, not target/release/examples/robot_loop: a target folder
-# shared between checkouts may hold another checkout's copy there.
-exe=$(cargo build --quiet --release --example robot_loop --message-format=json |
-  python3 -c 'import json, sys
-for line in sys.stdin:
-    m = json.loads(line)
-    if m.get("reason") == "compiler-artifact" and m.get("executable") and m["target"]["name"] == "robot_loop":
-        print(m["executable"])')
-run() { "$exe" --mistake "$1" --out "$out/$2"; }
+cargo build --quiet --release --example robot_loop
+run() { cargo run --quiet --release --example robot_loop -- --mistake "$1" --out "$out/$2"; }
 run mm demo.rrd
 run none correct.rrd
 run optical optical_as_body.rrd
