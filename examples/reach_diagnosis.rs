@@ -100,7 +100,11 @@ fn main() -> anyhow::Result<()> {
         miss_m * 100.0
     );
 
-    let query = Query::new("map", "camera_optical_frame", Stamp::from_secs_f64(REACH_S)?)?;
+    let query = Query::new(
+        "map",
+        "camera_optical_frame",
+        Stamp::from_secs_f64(REACH_S)?,
+    )?;
     let point = KnownPoint::new(cup_in_optical, cup_in_map).observed(reached);
     let diagnosis = diagnose::diagnose(
         &tree,

@@ -6,6 +6,7 @@ use crate::output::{Outcome, Output};
 
 mod bag;
 mod check;
+mod diagnose;
 mod lookup;
 mod trace;
 mod tree;
@@ -26,6 +27,10 @@ pub enum Command {
     /// Audit ROS 2 bags (MCAP, sqlite3 .db3, rosbag2 directories) for every frame problem:
     /// exit 0 when nothing reaches warning, 1 otherwise, 2 on a file that cannot be read.
     Bag(bag::Args),
+    /// Names the edge and the mistake that best explain known points landing in the wrong
+    /// place, ranked with the alternatives. Exit 0 when the chain is correct, 1 on a
+    /// diagnosis (explained or not), 2 on bad input.
+    Diagnose(diagnose::Args),
 }
 
 impl Command {
@@ -36,6 +41,7 @@ impl Command {
             Command::Trace(args) => args.run(out),
             Command::Tree(args) => args.run(out),
             Command::Bag(args) => args.run(out),
+            Command::Diagnose(args) => args.run(out),
         }
     }
 }
