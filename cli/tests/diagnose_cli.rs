@@ -327,3 +327,42 @@ fn rrd_writes_a_recording() {
     assert_eq!(code, 1, "{stdout}{stderr}");
     assert!(std::fs::metadata(&rrd).unwrap().len() > 0);
 }
+
+#[test]
+fn urdf_input_is_diagnosed() {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/urdf");
+    let arm = urdf.join("arm.urdf");
+    let joints = urdf.join("arm_joints.yaml");
+    let input = [
+        arm.to_str().unwrap(),
+        "--joints",
+        joints.to_str().unwrap(),
+        "--target",
+        "world",
+        "--source",
+        "tool0",
+        "--point",
+        "0.1,0,0",
+    ];
+    // Where the stored chain puts the point (the trace command), as the expected one:
+    // the chain is correct.
+    let out = Command::new(env!("CARGO_BIN_EXE_frame-audit"))
+        .args(["trace", "--json"])
+        .args(input)
+        .output()
+        .unwrap();
+    let landed = json(&String::from_utf8_lossy(&out.stdout))["landed_m"].clone();
+    let landed: Vec<f64> = serde_json::from_value(landed).unwrap();
+    let landed = [landed[0], landed[1], landed[2]];
+    let mut args: Vec<&str> = vec!["--json"];
+    args.extend(input);
+    let expect = csv(landed);
+    let (code, stdout, stderr) = run(&[args.as_slice(), &["--expect", &expect]].concat());
+    assert_eq!(code, 0, "{stdout}{stderr}");
+    assert_eq!(json(&stdout)["hypotheses"], serde_json::json!([]));
+    // 30 cm off: a diagnosis, explained or not.
+    let off = csv([landed[0] + 0.3, landed[1], landed[2]]);
+    let (code, stdout, stderr) = run(&[args.as_slice(), &["--expect", &off]].concat());
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    assert!(!json(&stdout)["hypotheses"].as_array().unwrap().is_empty());
+}
