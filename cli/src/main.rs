@@ -3,8 +3,8 @@
 //! `frame-audit demo` runs the robot loop of `frame_audit::demo` (also run by
 //! `examples/robot_loop.rs`) with one injected frame mistake, a recorder attached to its
 //! tree, and writes a Rerun recording that shows at which hop the mistake appears.
-//! `check`, `lookup`, `trace` and `tree` audit the user's own robot from a tree file or a
-//! URDF (one file per command under `commands/`).
+//! `check`, `lookup`, `trace`, `tree`, `bag` and `diagnose` audit the user's own robot
+//! from a tree file, a URDF or a bag (one file per command under `commands/`).
 
 use std::process::ExitCode;
 
