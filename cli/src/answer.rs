@@ -4,6 +4,19 @@ use frame_audit::Transform;
 use frame_audit::tree::{HopDirection, HopSamples, LookupTrace, Side, TreeError};
 use serde::Serialize;
 
+/// Reports a lookup the tree could not answer: the error object on stdout with `--json`,
+/// else one line on stderr that starts with `what` ("lookup failed").
+pub fn print_tree_error(out: &crate::output::Output, what: &str, error: &TreeError) {
+    if out.json {
+        println!("{}", error_json(error_kind(error), &error.to_string()));
+    } else {
+        eprintln!(
+            "{}: {error}",
+            out.severity(frame_audit::Severity::Error, what)
+        );
+    }
+}
+
 /// The kind of a tree error, as the JSON output names it.
 pub fn error_kind(error: &TreeError) -> &'static str {
     match error {

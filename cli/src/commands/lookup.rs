@@ -198,17 +198,7 @@ impl Args {
                 Ok(Status::Clean)
             }
             Err(e) => {
-                if out.json {
-                    println!(
-                        "{}",
-                        answer::error_json(answer::error_kind(&e), &e.to_string())
-                    );
-                } else {
-                    eprintln!(
-                        "{}: {e}",
-                        out.severity(frame_audit::Severity::Error, "lookup failed")
-                    );
-                }
+                answer::print_tree_error(out, "lookup failed", &e);
                 Ok(Status::Findings)
             }
         }

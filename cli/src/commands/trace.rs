@@ -43,17 +43,7 @@ impl Args {
             {
                 Ok(trace) => trace,
                 Err(e) => {
-                    if out.json {
-                        println!(
-                            "{}",
-                            answer::error_json(answer::error_kind(&e), &e.to_string())
-                        );
-                    } else {
-                        eprintln!(
-                            "{}: {e}",
-                            out.severity(frame_audit::Severity::Error, "trace failed")
-                        );
-                    }
+                    answer::print_tree_error(out, "trace failed", &e);
                     return Ok(Status::Findings);
                 }
             };
