@@ -16,7 +16,7 @@ pub struct RoundTrip {
     /// Distance between the point and the point mapped to world and back, metres.
     pub residual_m: f64,
     /// Findings of every single-transform check (expected: none).
-    pub findings: Vec<frame_audit::Finding>,
+    pub findings: Vec<frame_audit::check::Finding>,
 }
 
 /// Fragment 1: determinant and round-trip residual of a +90 degree yaw with translation.
@@ -49,7 +49,7 @@ pub struct OpticalToBody {
     /// `det` of `body_from_optical`.
     pub determinant: f64,
     /// Findings of the single-transform checks, the optical convention among them.
-    pub findings: Vec<frame_audit::Finding>,
+    pub findings: Vec<frame_audit::check::Finding>,
 }
 
 /// Fragment 2: the optical frame's forward axis in the REP 103 body frame.

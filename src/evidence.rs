@@ -10,7 +10,8 @@
 //! ```
 //! use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
 //! use frame_audit::tree::{FrameTree, LookupTime};
-//! use frame_audit::{Stamp, Tolerances, Transform};
+//! use frame_audit::check::Tolerances;
+//! use frame_audit::{Stamp, Transform};
 //!
 //! let tree = FrameTree::new();
 //! for (t_s, x) in [(1.0, 0.0), (2.0, 1.0)] {

@@ -430,7 +430,7 @@ impl Stamp {
     /// # Examples
     ///
     /// ```
-    /// use frame_audit::{Stamp, frame::StampError};
+    /// use frame_audit::{Stamp, StampError};
     /// assert_eq!(Stamp::from_secs_f64(1.5)?, Stamp::from_nanos(1_500_000_000));
     /// assert!(matches!(Stamp::from_secs_f64(f64::NAN), Err(StampError::NotFinite { .. })));
     /// assert!(matches!(Stamp::from_secs_f64(1e12), Err(StampError::OutOfRange { .. })));

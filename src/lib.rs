@@ -12,6 +12,13 @@
 //! - Angles are radians; quaternion order is in the name (`quat_xyzw`, `quat_wxyz`).
 //! - Roll-pitch-yaw is ROS's: fixed axes X, Y, Z, `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 //!
+//! The root holds the vocabulary every module speaks in: frame names ([`FrameId`]), length
+//! units ([`LengthUnit`]), stamps ([`Stamp`]) and the stamped, typed transform `a_from_b`
+//! ([`Transform`], built with [`TransformBuilder`]). A `Transform` keeps the raw 3x3 linear
+//! part and the translation exactly as given, so a reflection or a scale stays detectable by
+//! the checks: a unit quaternion or an isometry could never have determinant -1. Everything
+//! else has one path, in its module: [`check`], [`tree`], [`spec`], [`diagnose`], ...
+//!
 //! When a check says a point lands in the wrong place, [`diagnose`] names the edge and
 //! the mistake (inverted, a unit mix-up, optical read as body, a stale sample, ...) from
 //! one known point; its module docs are the guide.
@@ -37,12 +44,12 @@ pub mod convention;
 pub mod demo;
 pub mod diagnose;
 pub mod evidence;
-pub mod frame;
+mod frame;
 pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
 pub mod spec;
-pub mod transform;
+mod transform;
 pub mod tree;
 
 // Every Rust block of the README runs as a doctest, so the README cannot rot.
@@ -50,6 +57,10 @@ pub mod tree;
 #[doc = include_str!("../README.md")]
 mod readme_doctests {}
 
-pub use check::{CheckKind, Finding, Severity, Tolerances};
-pub use frame::{FrameError, FrameId, FrameRef, LengthUnit, Stamp};
+// One public path per item: the vocabulary every module speaks in (frames, units, stamps,
+// transforms) lives at the root, from private modules; everything else lives at its
+// module's path only (`check::Finding`, `tree::FrameTree`).
+pub use frame::{
+    FrameError, FrameId, FrameName, FrameRef, LengthUnit, Stamp, StampError, UnknownUnit,
+};
 pub use transform::{Authority, Direction, EdgeLabel, Transform, TransformBuilder, TransformError};

@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use frame_audit::Severity;
 use frame_audit::bag::{BagError, BagFinding, BagOptions, BagReport, audit_bag, audit_bags};
+use frame_audit::check::Severity;
 
 /// Log time of the first message of every test bag (make_bags.py's START).
 const START_NS: i64 = 1_700_000_000_000_000_000;

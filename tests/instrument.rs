@@ -11,9 +11,10 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
+use frame_audit::check::{self, Tolerances};
 use frame_audit::record::{self, EventLevel, Recorder, RecorderOptions};
 use frame_audit::tree::{EdgeSample, EdgeSpec, FrameTree, LookupTime, TreeConfig};
-use frame_audit::{LengthUnit, Stamp, Tolerances, Transform, check};
+use frame_audit::{LengthUnit, Stamp, Transform};
 use rerun::external::re_log_encoding::DecoderApp;
 use rerun::log::{Chunk, LogMsg};
 

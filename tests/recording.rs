@@ -365,7 +365,7 @@ fn wrapped_transforms_are_recorded_the_same_way() {
         assert!(
             findings
                 .iter()
-                .any(|f| f.check == frame_audit::CheckKind::Nominal && f.hop == Some(1))
+                .any(|f| f.check == frame_audit::check::CheckKind::Nominal && f.hop == Some(1))
         );
         let composed = recorder.compose(&good[0], &good[1]).unwrap();
         assert_eq!(composed.into_frame().as_str(), "base_link");

@@ -10,13 +10,13 @@ use std::sync::mpsc;
 use std::thread;
 use std::time::Duration;
 
+use frame_audit::Direction;
 use frame_audit::check::{self, Tolerances};
-use frame_audit::frame::{FrameError, StampError};
-use frame_audit::transform::Direction;
 use frame_audit::tree::{
     EdgeSpec, FrameTree, LookupTime, MAX_TRANSLATION_M, TEXT_TREE_DRAWN_LEVELS, TreeConfig,
     TreeError,
 };
+use frame_audit::{FrameError, StampError};
 use frame_audit::{FrameId, LengthUnit, Stamp, Transform, TransformError};
 use proptest::prelude::*;
 

@@ -12,7 +12,7 @@ pub fn print_tree_error(out: &crate::output::Output, what: &str, error: &TreeErr
     } else {
         eprintln!(
             "{}: {error}",
-            out.severity(frame_audit::Severity::Error, what)
+            out.severity(frame_audit::check::Severity::Error, what)
         );
     }
 }

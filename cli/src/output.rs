@@ -5,7 +5,7 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use frame_audit::Severity;
+use frame_audit::check::Severity;
 
 /// The flags every command takes.
 #[derive(Debug, Clone, clap::Args)]

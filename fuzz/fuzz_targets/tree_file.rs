@@ -23,7 +23,7 @@ fuzz_target!(|data: &[u8]| {
             continue;
         };
         let (tree, _refused) = spec::to_tree_lenient(&file, "fuzz");
-        let _ = spec::declared_convention_findings(&file, &frame_audit::Tolerances::default());
+        let _ = spec::declared_convention_findings(&file, &frame_audit::check::Tolerances::default());
         for edge in &file.edges {
             for sample in &edge.samples {
                 let _ = edge.transform(sample);

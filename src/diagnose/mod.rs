@@ -89,7 +89,6 @@ pub mod recording;
 mod result;
 mod score;
 
-pub use correction::Candidate;
 pub use error::DiagnoseError;
 pub use mistake::{Axis, EdgeSide, Mistake};
 pub use provenance::{

@@ -63,7 +63,7 @@ fn fixed_rotation(a: Convention, b: Convention) -> Option<Matrix3<f64>> {
 /// use frame_audit::spec::{self, FileFormat};
 /// let text = "schema_version: 1\nframes:\n  - {name: cam, convention: flu}\n  - {name: cam_rgb, convention: optical}\nedges:\n  - {parent: cam, child: cam_rgb, static: true, quat_xyzw: [0, 0, 0, 1], translation: [0, 0, 0]}\n";
 /// let file = spec::read_str("cam.yaml", text, FileFormat::Yaml)?;
-/// let findings = spec::declared_convention_findings(&file, &frame_audit::Tolerances::default());
+/// let findings = spec::declared_convention_findings(&file, &frame_audit::check::Tolerances::default());
 /// assert_eq!(findings.len(), 1);
 /// assert!(findings[0].message.contains("flu_from_optical"));
 /// # Ok::<(), Box<dyn std::error::Error>>(())

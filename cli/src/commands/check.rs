@@ -3,9 +3,9 @@
 
 use std::collections::HashMap;
 
-use frame_audit::check::{self, CheckKind, Finding, Tolerances};
+use frame_audit::Transform;
+use frame_audit::check::{self, CheckKind, Finding, Severity, Tolerances};
 use frame_audit::spec::{self, EdgeEntry, FileFinding, TreeFile};
-use frame_audit::{Severity, Transform};
 use serde::Serialize;
 use serde_json::json;
 

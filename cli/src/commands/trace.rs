@@ -112,7 +112,7 @@ impl Args {
             println!("  landed in {}: {}", self.target, point_text(landed));
             if let (Some(expected), Some(residual)) = (self.expect, residual_m) {
                 let verdict = if missed {
-                    out.severity(frame_audit::Severity::Error, "MISS")
+                    out.severity(frame_audit::check::Severity::Error, "MISS")
                 } else {
                     "ok".to_owned()
                 };
