@@ -140,6 +140,17 @@ impl FrameId {
         Ok(FrameId(id))
     }
 
+    /// The id of `name` if something interned it already; never interns. `name` is a
+    /// checked name (leading `/`s stripped).
+    pub(crate) fn find(name: &str) -> Option<FrameId> {
+        interner()
+            .read()
+            .unwrap_or_else(|e| e.into_inner())
+            .ids
+            .get(name)
+            .map(|&id| FrameId(id))
+    }
+
     /// The frame's name, without leading `/`s.
     pub fn as_str(self) -> &'static str {
         interner().read().unwrap_or_else(|e| e.into_inner()).names[self.0 as usize]
@@ -185,6 +196,19 @@ pub enum FrameName<'a> {
     Id(FrameId),
     /// A name that passed the name policy, leading `/`s already stripped.
     Name(&'a str),
+}
+
+impl FrameRef for FrameName<'_> {
+    fn to_frame_id(&self) -> Result<FrameId, FrameError> {
+        match self {
+            FrameName::Id(id) => Ok(*id),
+            FrameName::Name(name) => FrameId::new(name),
+        }
+    }
+
+    fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
+        Ok(*self)
+    }
 }
 
 /// Anything that names a frame: a [`FrameId`] or a string.

@@ -14,8 +14,8 @@ use frame_audit::check::{self, Tolerances};
 use frame_audit::frame::{FrameError, StampError};
 use frame_audit::transform::Direction;
 use frame_audit::tree::{
-    EdgeSpec, FrameTree, LookupTime, MAX_TRANSLATION_M, TEXT_TREE_DRAWN_LEVELS, TreeConfig,
-    TreeError,
+    EdgeSample, EdgeSpec, FrameTree, LookupTime, MAX_TRANSLATION_M, TEXT_TREE_DRAWN_LEVELS,
+    TreeConfig, TreeError,
 };
 use frame_audit::{FrameId, LengthUnit, Stamp, Transform, TransformError};
 use proptest::prelude::*;
@@ -504,6 +504,66 @@ fn defect_09_a_waiter_gets_its_suggestions_once_at_the_end() {
         panic!("{last:?}");
     };
     assert_eq!(suggestions, ["camera_link"]);
+}
+
+// Defect 9, the rest: a waiter on a frame that does not exist is woken only by structural
+// changes (unit test in src/tree/waiters.rs counts its retries under 1000 sample inserts).
+// Every way a frame can appear must still wake it: a first sample, an edge handle (before
+// any data), a reparent.
+/// A named way to make `map -> gripper` appear.
+type Appearance = (&'static str, fn(&FrameTree));
+
+#[test]
+fn defect_09_every_way_a_frame_appears_wakes_a_waiter_for_it() {
+    let appear: [Appearance; 3] = [
+        ("set_transform", |tree| {
+            tree.set_transform(&dynamic_edge("map", "gripper", 5))
+                .unwrap();
+        }),
+        ("edge_handle + insert", |tree| {
+            let handle = tree
+                .edge_handle("map", "gripper", EdgeSpec::default())
+                .unwrap();
+            tree.insert(
+                &handle,
+                &EdgeSample {
+                    stamp: Stamp::from_nanos(5),
+                    rotation_xyzw: [0.0, 0.0, 0.0, 1.0],
+                    translation: [0.0; 3],
+                },
+            )
+            .unwrap();
+        }),
+        ("reparent", |tree| {
+            tree.reparent(&dynamic_edge("map", "gripper", 5)).unwrap();
+        }),
+    ];
+    for (how, make_it_appear) in appear {
+        let tree = Arc::new(FrameTree::new());
+        tree.set_transform(&dynamic_edge("map", "odom", 5)).unwrap();
+        let waiter = {
+            let tree = Arc::clone(&tree);
+            thread::spawn(move || {
+                tree.lookup_wait(
+                    "gripper",
+                    "map",
+                    LookupTime::Latest,
+                    Duration::from_secs(30),
+                )
+            })
+        };
+        // Let the waiter fail once and go to sleep, then keep a publisher of samples busy.
+        thread::sleep(Duration::from_millis(30));
+        for k in 6..200 {
+            tree.set_transform(&dynamic_edge("map", "odom", k)).unwrap();
+        }
+        make_it_appear(&tree);
+        let started = std::time::Instant::now();
+        let answer = waiter.join().unwrap();
+        assert!(answer.is_ok(), "{how}: {answer:?}");
+        // Woken by the change, not by the 30 s timeout.
+        assert!(started.elapsed() < Duration::from_secs(15), "{how}");
+    }
 }
 
 /// A user's time type whose conversion inserts into the tree it is used with.

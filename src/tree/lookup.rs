@@ -1,8 +1,7 @@
 //! Lookups: the walk through the lowest common ancestor, latest common time, traced
 //! lookups, time travel through a fixed frame, and waiting for data.
 
-use std::sync::atomic::Ordering;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use serde::{Deserialize, Serialize};
 
@@ -721,8 +720,10 @@ impl FrameTree {
     /// [`FrameTree::lookup`], waiting up to `timeout` for data another thread is about to
     /// insert (as tf2_ros's `lookupTransform` with a timeout). Errors that more data cannot
     /// fix (extrapolation into the past, say) return at once. Each retry is an ordinary
-    /// lookup (suggestions are ranked once, at the end), so a waiter costs a publisher
-    /// little.
+    /// lookup (suggestions are ranked once, at the end). A lookup waiting on a frame or a
+    /// path that does not exist yet is woken only by structural changes (a new edge, a
+    /// reparent), so it costs a publisher of samples into existing edges one atomic load
+    /// per insert.
     ///
     /// # Errors
     ///
@@ -740,33 +741,9 @@ impl FrameTree {
         }
         let at = at.into();
         let (target, source) = (target.frame_name()?, source.frame_name()?);
-        let started = Instant::now();
-        self.waiters.fetch_add(1, Ordering::SeqCst);
-        let result = loop {
-            let seen = *self.generation.lock().unwrap_or_else(|e| e.into_inner());
-            let error = match self.lookup_names(target, source, at) {
-                Ok(found) => break Ok(found),
-                Err(e) => e,
-            };
-            let elapsed = started.elapsed();
-            if !error.may_resolve_with_more_data() {
-                break Err(error);
-            }
-            if elapsed >= timeout {
-                break Err(TreeError::Timeout {
-                    waited_ns: i64::try_from(elapsed.as_nanos()).unwrap_or(i64::MAX),
-                    last: Box::new(error),
-                });
-            }
-            let guard = self.generation.lock().unwrap_or_else(|e| e.into_inner());
-            if *guard == seen {
-                let _ = self
-                    .changed
-                    .wait_timeout(guard, timeout - elapsed)
-                    .unwrap_or_else(|e| e.into_inner());
-            }
-        };
-        self.waiters.fetch_sub(1, Ordering::SeqCst);
+        let result = self
+            .waiters
+            .wait(timeout, || self.lookup_names(target, source, at));
         result.map_err(|e| self.suggest(e))
     }
 

@@ -39,9 +39,10 @@ mod names;
 pub mod observer;
 pub mod pose;
 mod summary;
+mod waiters;
 
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
-use std::sync::{Condvar, Mutex, OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::sync::{OnceLock, RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 use serde::Serialize;
 
@@ -50,6 +51,7 @@ use crate::frame::{FrameId, FrameName, FrameRef, LengthUnit, Stamp};
 use crate::transform::{Authority, Transform};
 use buffer::{EdgeBuffer, Refusal};
 use names::NameTable;
+use waiters::{Change, Waiters};
 
 pub use error::{Side, TreeError};
 pub use lookup::{Hop, HopDirection, HopSamples, LookupTrace};
@@ -251,6 +253,9 @@ impl Node {
 pub(crate) struct Inner {
     pub(crate) nodes: Vec<Node>,
     pub(crate) names: NameTable,
+    /// Changes whenever a frame or an edge appears or moves, so writers can tell waiting
+    /// lookups whether an insert was structural.
+    pub(crate) structure_version: u64,
 }
 
 impl Inner {
@@ -261,6 +266,7 @@ impl Inner {
     }
 
     fn add_node(&mut self, frame: FrameId, level: i64) -> u32 {
+        self.structure_version = self.structure_version.wrapping_add(1);
         let n = self.nodes.len() as u32;
         let name = frame.as_str();
         self.nodes.push(Node {
@@ -286,6 +292,7 @@ impl Inner {
     /// Hangs `child` (whose edge already names `parent`) under `parent`, raising the
     /// child's subtree only when its levels would not stay above the parent's.
     fn attach(&mut self, parent: u32, child: u32) {
+        self.structure_version = self.structure_version.wrapping_add(1);
         let siblings = &mut self.nodes[parent as usize].children;
         let slot = siblings.len() as u32;
         siblings.push(child);
@@ -334,6 +341,7 @@ impl Inner {
     /// Takes `child` out of its parent's children in O(1) (the order of children carries
     /// no meaning: outputs sort by name). The child's levels stay valid.
     fn detach(&mut self, child: u32) {
+        self.structure_version = self.structure_version.wrapping_add(1);
         let parent = self.nodes[child as usize].parent();
         if parent == NONE {
             return;
@@ -379,9 +387,7 @@ pub struct FrameTree {
     // Why `config` cannot hold data, if it cannot: every insert returns it.
     config_error: Option<TreeError>,
     inner: RwLock<Inner>,
-    waiters: AtomicUsize,
-    generation: Mutex<u64>,
-    changed: Condvar,
+    waiters: Waiters,
     observer: observer::ObserverSlot,
 }
 
@@ -476,9 +482,7 @@ impl FrameTree {
             config_error: config.validate().err(),
             config,
             inner: RwLock::new(Inner::default()),
-            waiters: AtomicUsize::new(0),
-            generation: Mutex::new(0),
-            changed: Condvar::new(),
+            waiters: Waiters::default(),
             observer: observer::ObserverSlot::default(),
         }
     }
@@ -522,11 +526,15 @@ impl FrameTree {
         self.inner.write().unwrap_or_else(|e| e.into_inner())
     }
 
-    fn notify_waiters(&self) {
-        if self.waiters.load(Ordering::SeqCst) > 0 {
-            *self.generation.lock().unwrap_or_else(|e| e.into_inner()) += 1;
-            self.changed.notify_all();
-        }
+    /// Wakes the waiting lookups that `change` can help; `structure_before` is the tree's
+    /// structure version when the writer took the lock.
+    fn notify_waiters(&self, structure_before: u64, structure_after: u64) {
+        let change = if structure_after == structure_before {
+            Change::Samples
+        } else {
+            Change::Structure
+        };
+        self.waiters.notify(change);
     }
 
     fn refuse_if_misconfigured(&self) -> Result<(), TreeError> {
@@ -605,15 +613,18 @@ impl FrameTree {
             is_static,
             authority: t.authority(),
         };
-        let result = {
+        let (result, before, after) = {
             // One lock for both finding the edge and inserting into it.
             let mut inner = self.write();
-            self.resolve_edge_locked(&mut inner, parent, child, &declared)
+            let before = inner.structure_version;
+            let result = self
+                .resolve_edge_locked(&mut inner, parent, child, &declared)
                 .and_then(|handle| {
                     self.store_locked(&mut inner, &handle, sample.stamp, pose, t.authority())
-                })
+                });
+            (result, before, inner.structure_version)
         };
-        self.notify_waiters();
+        self.notify_waiters(before, after);
         result
     }
 
@@ -649,8 +660,15 @@ impl FrameTree {
             is_static: spec.is_static,
             authority: spec.authority.as_ref(),
         };
-        let mut inner = self.write();
-        self.resolve_edge_locked(&mut inner, parent, child, &declared)
+        let (handle, before, after) = {
+            let mut inner = self.write();
+            let before = inner.structure_version;
+            let handle = self.resolve_edge_locked(&mut inner, parent, child, &declared);
+            (handle, before, inner.structure_version)
+        };
+        // A new edge is a structural change even before it holds data.
+        self.notify_waiters(before, after);
+        handle
     }
 
     /// Finds the edge `parent -> child` as declared, or creates it; refuses a self-parent,
@@ -740,7 +758,8 @@ impl FrameTree {
             let mut inner = self.write();
             self.insert_locked(&mut inner, handle, sample, None)
         };
-        self.notify_waiters();
+        // A handle names an edge that exists: never a structural change.
+        self.waiters.notify(Change::Samples);
         result
     }
 
@@ -760,7 +779,7 @@ impl FrameTree {
                 }
             }
         }
-        self.notify_waiters();
+        self.waiters.notify(Change::Samples);
         report
     }
 
@@ -932,7 +951,9 @@ impl FrameTree {
             inner.attach(p, c);
             Ok(())
         };
-        self.notify_waiters();
+        if result.is_ok() {
+            self.waiters.notify(Change::Structure);
+        }
         result
     }
 }

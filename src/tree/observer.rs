@@ -47,7 +47,7 @@ use std::time::{Duration, Instant};
 use super::{
     BatchReport, EdgeHandle, EdgeSample, FrameTree, Inner, LookupTime, LookupTrace, TreeError,
 };
-use crate::frame::{FrameId, FrameRef, LengthUnit, Stamp};
+use crate::frame::{FrameId, FrameName, FrameRef, LengthUnit, Stamp};
 use crate::observe::{self, Quiet};
 use crate::transform::{Authority, Transform};
 
@@ -350,27 +350,35 @@ fn default_observer() -> Option<Arc<dyn TreeObserver>> {
         .or_else(|| GLOBAL.read().unwrap_or_else(|e| e.into_inner()).clone())
 }
 
-/// The frame a call named, or a placeholder for a name that did not resolve (an empty
-/// one), so the failed call is still reported.
-fn frame_or_placeholder(frame: &Result<FrameId, crate::frame::FrameError>) -> Option<FrameId> {
-    frame
-        .clone()
-        .ok()
-        .or_else(|| FrameId::new("<empty frame name>").ok())
+/// The frame a call named, for the record. A name no tree has interned is recorded as
+/// [`UNKNOWN_FRAME`] instead of being interned: a service that records the lookups of
+/// names it was sent must not grow with them (the error keeps the name). A name that did
+/// not pass the name policy (an empty one) is recorded as [`EMPTY_FRAME`].
+fn recorded_frame(frame: &Result<FrameName<'_>, crate::frame::FrameError>) -> Option<FrameId> {
+    let placeholder = match frame {
+        Ok(FrameName::Id(id)) => return Some(*id),
+        Ok(FrameName::Name(name)) => match FrameId::find(name) {
+            Some(id) => return Some(id),
+            None => UNKNOWN_FRAME,
+        },
+        Err(_) => EMPTY_FRAME,
+    };
+    FrameId::new(placeholder).ok()
 }
+
+/// What the record holds for a frame name nothing has interned.
+pub(crate) const UNKNOWN_FRAME: &str = "<unknown frame>";
+/// What the record holds for a name the name policy refused.
+pub(crate) const EMPTY_FRAME: &str = "<empty frame name>";
 
 type Query = (FrameId, FrameId, LookupTime);
 
 fn query_of(
-    target: &Result<FrameId, crate::frame::FrameError>,
-    source: &Result<FrameId, crate::frame::FrameError>,
+    target: &Result<FrameName<'_>, crate::frame::FrameError>,
+    source: &Result<FrameName<'_>, crate::frame::FrameError>,
     at: LookupTime,
 ) -> Option<Query> {
-    Some((
-        frame_or_placeholder(target)?,
-        frame_or_placeholder(source)?,
-        at,
-    ))
+    Some((recorded_frame(target)?, recorded_frame(source)?, at))
 }
 
 impl FrameTree {
@@ -659,8 +667,8 @@ impl Observed {
     /// itself always comes from the plain method, so observing never changes it.
     fn trace(
         tree: &FrameTree,
-        target: FrameId,
-        source: FrameId,
+        target: impl FrameRef,
+        source: impl FrameRef,
         at: LookupTime,
     ) -> Result<LookupTrace, TreeError> {
         let _quiet = Quiet::enter();
@@ -724,7 +732,7 @@ impl Observed {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
-        let (target, source, at) = (target.to_frame_id(), source.to_frame_id(), at.into());
+        let (target, source, at) = (target.frame_name(), source.frame_name(), at.into());
         let query = query_of(&target, &source, at);
         let answer = {
             let _quiet = Quiet::enter();
@@ -764,7 +772,7 @@ impl Observed {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<LookupTrace, TreeError> {
-        let (target, source, at) = (target.to_frame_id(), source.to_frame_id(), at.into());
+        let (target, source, at) = (target.frame_name(), source.frame_name(), at.into());
         let query = query_of(&target, &source, at);
         let answer = {
             let _quiet = Quiet::enter();
@@ -783,15 +791,12 @@ impl Observed {
         (source, source_time): (impl FrameRef, LookupTime),
         fixed: impl FrameRef,
     ) -> Result<Transform, TreeError> {
-        let (target, source, fixed) = (
-            target.to_frame_id(),
-            source.to_frame_id(),
-            fixed.to_frame_id(),
-        );
+        let (target, source, fixed) =
+            (target.frame_name(), source.frame_name(), fixed.frame_name());
         let ids = (
-            frame_or_placeholder(&target),
-            frame_or_placeholder(&source),
-            frame_or_placeholder(&fixed),
+            recorded_frame(&target),
+            recorded_frame(&source),
+            recorded_frame(&fixed),
         );
         let answer = {
             let _quiet = Quiet::enter();
@@ -842,17 +847,18 @@ impl Observed {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> bool {
-        let (target, source, at) = (target.to_frame_id(), source.to_frame_id(), at.into());
+        let (target, source, at) = (target.frame_name(), source.frame_name(), at.into());
         let query = query_of(&target, &source, at);
         let answer = {
             let _quiet = Quiet::enter();
-            match (target, source) {
-                (Ok(t), Ok(s)) => tree.can_transform(t, s, at),
+            match (&target, &source) {
+                (Ok(t), Ok(s)) => tree.can_transform(*t, *s, at),
                 _ => false,
             }
         };
-        if let (Some(_), Some((t, s, at))) = (&self.observer, query) {
-            // The trace says why: the hops when it can, the error when it cannot.
+        if let (Some(_), Some(_), Ok(t), Ok(s)) = (&self.observer, query, target, source) {
+            // The trace says why: the hops when it can, the error (with the names asked
+            // for) when it cannot.
             let trace = Observed::trace(tree, t, s, at);
             self.report_lookup(tree, LookupForm::CanTransform, query, trace.as_ref(), None);
         }
@@ -867,7 +873,7 @@ impl Observed {
         at: impl Into<LookupTime>,
         timeout: Duration,
     ) -> Result<Transform, TreeError> {
-        let (target, source, at) = (target.to_frame_id(), source.to_frame_id(), at.into());
+        let (target, source, at) = (target.frame_name(), source.frame_name(), at.into());
         let query = query_of(&target, &source, at);
         let started = Instant::now();
         let answer = {
