@@ -38,6 +38,8 @@ pub mod demo;
 pub mod diagnose;
 pub mod evidence;
 pub mod frame;
+#[cfg(feature = "rerun")]
+pub mod inspect;
 pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;

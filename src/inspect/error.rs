@@ -1,0 +1,86 @@
+//! Why a recording could not be read back.
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+/// Why [`super::read_recording`] or [`super::read_evidence`] could not give an answer.
+///
+/// A recording that is merely cut short is not an error: [`super::Recording::truncation`]
+/// says so and the rows read before the cut are kept. [`InspectError::Truncated`] is only
+/// for a file cut before any frame-audit row.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum InspectError {
+    /// The file could not be opened or read.
+    #[error("{}: cannot read the file: {reason}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The bytes are not a Rerun recording at all (empty, random bytes, another format).
+    #[error("{}: not a Rerun recording (.rrd): {reason}", path.display())]
+    NotRrd {
+        /// The file.
+        path: PathBuf,
+        /// What was wrong with the first bytes.
+        reason: String,
+    },
+    /// A readable Rerun recording that another program made: none of frame-audit's
+    /// entities (`lookups`, `lookup/hops`, `findings/table`, `tree/*` with edge metadata,
+    /// `calls`, `frame_audit/evidence/*`, `diagnosis/*`).
+    #[error(
+        "{}: a Rerun recording (application {application}), but not one frame-audit made: \
+         none of its {entities} entities is frame-audit's{example}",
+        path.display(),
+        application = application_id.as_deref().unwrap_or("unknown"),
+        example = example_entity.as_deref().map(|e| format!(" (for example {e})")).unwrap_or_default()
+    )]
+    NotFrameAudit {
+        /// The file.
+        path: PathBuf,
+        /// The application id the recording declares, if any.
+        application_id: Option<String>,
+        /// How many entities it holds.
+        entities: usize,
+        /// One of them, to show what it is.
+        example_entity: Option<String>,
+    },
+    /// A Rerun recording cut short before any frame-audit row could be read.
+    #[error(
+        "{}: truncated after {read_bytes} of {total_bytes} bytes ({reason}), before any \
+         frame-audit row",
+        path.display()
+    )]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// Bytes of whole messages read.
+        read_bytes: u64,
+        /// The file's length.
+        total_bytes: u64,
+        /// Where the stream stops.
+        reason: String,
+    },
+    /// A frame-audit recording from a run that wrote no evidence rows (older versions).
+    #[error(
+        "{}: a frame-audit recording without the evidence record (made by a version that \
+         did not write it, or cut before it): replay and compare need it",
+        path.display()
+    )]
+    NoEvidence {
+        /// The file.
+        path: PathBuf,
+    },
+    /// The evidence rows are there but do not make an evidence record.
+    #[error("{}: the evidence record in the recording is unreadable: {source}", path.display())]
+    Evidence {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        #[source]
+        source: crate::evidence::EvidenceError,
+    },
+}
