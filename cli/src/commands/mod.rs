@@ -7,6 +7,8 @@ use crate::output::{Outcome, Output};
 mod bag;
 mod check;
 mod diagnose;
+#[cfg(feature = "rerun")]
+mod inspect;
 mod lookup;
 mod trace;
 mod tree;
@@ -31,6 +33,11 @@ pub enum Command {
     /// place, ranked with the alternatives. Exit 0 when the chain is correct, 1 on a
     /// diagnosis (explained or not), 2 on bad input.
     Diagnose(diagnose::Args),
+    /// What a recording (.rrd) holds: frames, edges, lookups, findings grouped by check and
+    /// edge, the first faulty hop of each failing lookup. Exit 0 when clean, 1 on a
+    /// warning or an error, 2 on a file that is not a frame-audit recording or is truncated.
+    #[cfg(feature = "rerun")]
+    Inspect(inspect::Args),
 }
 
 impl Command {
@@ -42,6 +49,8 @@ impl Command {
             Command::Tree(args) => args.run(out),
             Command::Bag(args) => args.run(out),
             Command::Diagnose(args) => args.run(out),
+            #[cfg(feature = "rerun")]
+            Command::Inspect(args) => args.run(out),
         }
     }
 }

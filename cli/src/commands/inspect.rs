@@ -1,0 +1,225 @@
+//! `frame-audit inspect REC.rrd`: what a recording holds, for a person in a terminal or a
+//! program (`--json`), from `frame_audit::inspect`.
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use frame_audit::Severity;
+use frame_audit::inspect::{self, FailingLookup, InspectError, Report};
+use serde::Serialize;
+
+use crate::answer::{error_json, to_json};
+use crate::output::{Outcome, Output, Status};
+
+#[derive(Debug, clap::Args)]
+#[command(after_help = "\
+Prints the frames and edges the recording holds, the number of lookups, the findings \
+grouped by check and edge (a count and the first and last time, never one line per \
+repeat) and, for the failing lookups, the first hop where the residual appears.
+
+Exit status: 0 when the recording holds no warning or error, 1 when it does, 2 when the \
+file cannot be used: not a Rerun recording, a recording another program made, unreadable, \
+or truncated. A truncated file still gets the summary of what could be read (stdout, \
+with `truncation` set in the JSON) and a warning on stderr, but exits 2: the report is \
+incomplete, so it must not pass as clean.")]
+pub struct Args {
+    /// The recording (.rrd) to read.
+    recording: PathBuf,
+}
+
+/// The `--json` document: the library's report, with the file.
+#[derive(Serialize)]
+struct Answer<'a> {
+    ok: bool,
+    file: String,
+    #[serde(flatten)]
+    report: &'a Report,
+}
+
+fn error_kind(error: &InspectError) -> &'static str {
+    match error {
+        InspectError::NotRrd { .. } => "not_rrd",
+        InspectError::NotFrameAudit { .. } => "not_frame_audit",
+        InspectError::Truncated { .. } => "truncated",
+        _ => "unreadable",
+    }
+}
+
+impl Args {
+    pub fn run(self, out: &Output) -> Outcome {
+        let recording = match inspect::read_recording(&self.recording) {
+            Ok(recording) => recording,
+            Err(error) => {
+                if out.json {
+                    println!("{}", error_json(error_kind(&error), &error.to_string()));
+                }
+                eprintln!("error: {error}");
+                return Ok(Status::Unreadable);
+            }
+        };
+        let report = recording.report();
+        let file = self.recording.display().to_string();
+        if out.json {
+            let answer = Answer {
+                ok: true,
+                file: file.clone(),
+                report: &report,
+            };
+            println!("{}", to_json(&answer));
+        } else {
+            print_text(out, &file, &report);
+        }
+        if let Some(truncation) = &report.truncation {
+            eprintln!(
+                "warning: {file} is truncated: {} ({} of {} bytes read); the summary covers \
+                 only what was read",
+                truncation.reason, truncation.read_bytes, truncation.total_bytes
+            );
+            return Ok(Status::Unreadable);
+        }
+        if report.skipped_messages > 0 {
+            eprintln!(
+                "warning: {file}: {} messages could not be decoded and were skipped",
+                report.skipped_messages
+            );
+        }
+        Ok(if report.has_problems() {
+            Status::Findings
+        } else {
+            Status::Clean
+        })
+    }
+}
+
+fn seconds(ns: i64) -> String {
+    format!("{:.6} s", ns as f64 * 1e-9)
+}
+
+fn severity(name: &str) -> Severity {
+    match name {
+        "error" => Severity::Error,
+        "warn" => Severity::Warn,
+        _ => Severity::Info,
+    }
+}
+
+fn print_text(out: &Output, file: &str, report: &Report) {
+    println!("{} ({} bytes)", out.bold(file), report.total_bytes);
+    if let Some(t) = &report.truncation {
+        println!(
+            "TRUNCATED: {} ({} of {} bytes read); what follows is what was read",
+            t.reason, t.read_bytes, t.total_bytes
+        );
+    }
+    println!("frames ({}): {}", report.frames.len(), report.frames.join(", "));
+    println!("edges ({}):", report.edges.len());
+    for e in &report.edges {
+        let stamps = match (e.first_stamp_ns, e.last_stamp_ns) {
+            (Some(a), Some(b)) if a != b => format!("stamps {} .. {}", seconds(a), seconds(b)),
+            (Some(a), _) => format!("stamp {}", seconds(a)),
+            _ => String::new(),
+        };
+        println!(
+            "  {} -> {}  [{}] {} {}  inserts {}, used in {} hops  {stamps}",
+            e.parent,
+            e.child,
+            e.unit.as_deref().unwrap_or("?"),
+            e.kind.as_deref().unwrap_or("?"),
+            e.authority
+                .as_deref()
+                .map(|a| format!("from {a}"))
+                .unwrap_or_default(),
+            e.inserts,
+            e.hop_uses
+        );
+    }
+    println!("lookups: {} (tree calls: {})", report.lookups, report.calls);
+    println!(
+        "findings: {} rows in {} groups (by check and edge)",
+        report.finding_rows,
+        report.findings.len()
+    );
+    if !report.findings.is_empty() {
+        println!(
+            "  {:<8} {:<22} {:<40} {:>6} {:>7}  first (lookup, stamp)  last (lookup, stamp)",
+            "severity", "check", "edge", "count", "lookups"
+        );
+    }
+    for g in &report.findings {
+        println!(
+            "  {} {:<22} {:<40} {:>6} {:>7}  #{} at {}  #{} at {}",
+            out.severity(severity(&g.severity), &format!("{:<8}", g.severity)),
+            g.check,
+            g.order,
+            g.count,
+            g.lookups,
+            g.first.lookup,
+            seconds(g.first.stamp_ns),
+            g.last.lookup,
+            seconds(g.last.stamp_ns)
+        );
+        println!("           first: {}", g.message);
+    }
+    print_failing(out, report);
+    if report.evidence_rows > 0 {
+        println!("evidence rows: {}", report.evidence_rows);
+    }
+}
+
+/// Failing lookups that fail the same way are one line: the query, the faulty hop, the
+/// checks, and the first and last lookup.
+fn print_failing(out: &Output, report: &Report) {
+    println!("failing lookups: {}", report.failing_lookups.len());
+    let mut groups: BTreeMap<String, Vec<&FailingLookup>> = BTreeMap::new();
+    for failing in &report.failing_lookups {
+        let hop = match &failing.faulty_hop {
+            Some(h) => format!(
+                "first faulty hop {}: {} -> {} ({})",
+                h.hop, h.parent, h.child, h.order
+            ),
+            None => "no faulty hop found".to_owned(),
+        };
+        let key = format!(
+            "{} <- {}: {hop}; {}",
+            failing.target,
+            failing.source,
+            if failing.checks.is_empty() {
+                failing.error.clone().unwrap_or_default()
+            } else {
+                failing.checks.join(", ")
+            }
+        );
+        groups.entry(key).or_default().push(failing);
+    }
+    let mut groups: Vec<(String, Vec<&FailingLookup>)> = groups.into_iter().collect();
+    groups.sort_by_key(|(_, lookups)| lookups.first().map(|l| l.lookup));
+    for (line, lookups) in groups {
+        let (Some(first), Some(last)) = (lookups.first(), lookups.last()) else {
+            continue;
+        };
+        let worst = lookups
+            .iter()
+            .map(|l| severity(&l.worst))
+            .max()
+            .unwrap_or(Severity::Error);
+        println!(
+            "  {} {} lookups (#{} at {} .. #{} at {}) {line}",
+            out.severity(worst, &format!("{worst}")),
+            lookups.len(),
+            first.lookup,
+            seconds(first.query_ns),
+            last.lookup,
+            seconds(last.query_ns)
+        );
+        if let Some(h) = &first.faulty_hop {
+            let residual = |r: Option<f64>| r.map_or("-".to_owned(), |r| format!("{r:.6} m"));
+            println!(
+                "      at lookup #{}: residual {} before the hop, {} after ({:?})",
+                first.lookup,
+                residual(h.residual_before_m),
+                residual(h.residual_m),
+                h.basis
+            );
+        }
+    }
+}
