@@ -63,6 +63,15 @@ pub const PROGRAM_OBSERVED: &str = "program/observed";
 /// findings in the same log view.
 pub const PROGRAM_EVENTS: &str = "findings/program";
 
+/// The evidence record's header, once, static, first ([`crate::evidence::rows`]).
+pub const EVIDENCE_RUN: &str = crate::evidence::rows::ENTITY_RUN;
+/// Each exact edge sample a lookup used, once, as evidence JSON.
+pub const EVIDENCE_SAMPLES: &str = crate::evidence::rows::ENTITY_SAMPLES;
+/// Each distinct failure label, once, as evidence JSON.
+pub const EVIDENCE_LABELS: &str = crate::evidence::rows::ENTITY_LABELS;
+/// One evidence JSON row per audited lookup, naming its samples and labels by id.
+pub const EVIDENCE_LOOKUPS: &str = crate::evidence::rows::ENTITY_LOOKUPS;
+
 /// `tree/<child>`: a child frame is always logged on the same entity.
 pub fn tree_entity(child: FrameId) -> EntityPath {
     EntityPath::from(vec![TREE.into(), child.as_str().into()])

@@ -38,7 +38,9 @@
 //! flow. The environment variable [`ENV_RRD`] turns recording on without touching code
 //! (see [`global`]).
 
+mod category;
 mod error;
+mod evidence_rows;
 mod global;
 mod layout;
 mod model;

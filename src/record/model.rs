@@ -7,9 +7,35 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::check::{self, Finding, Severity, Tolerances};
+use crate::evidence::FailureCategory;
 use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::transform::{Authority, Transform};
-use crate::tree::{FrameTree, HopDirection, HopSamples, LookupTime, LookupTrace};
+use crate::tree::observer::TimeTravel;
+use crate::tree::{FrameTree, HopDirection, HopSamples, LookupTime, LookupTrace, Pose};
+
+/// What the evidence needs of a tree hop: the exact samples and values, in f64.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TreeHop {
+    pub(crate) samples: HopSamples,
+    /// The edge's exact value at the evaluation time.
+    pub(crate) parent_from_child: Pose,
+    /// The nominal tree's value of the same edge and its unit, when it holds the edge.
+    pub(crate) reference: Option<(Pose, LengthUnit)>,
+}
+
+/// What the evidence needs of a tree query beyond the chain: the time asked for, time
+/// travel, and the exact answer.
+#[derive(Debug, Clone)]
+pub(crate) struct TreeQuery {
+    pub(crate) at: LookupTime,
+    pub(crate) time_travel: Option<TimeTravel>,
+    /// The time the chain was evaluated at (none when the lookup failed).
+    pub(crate) evaluated_at: Option<Stamp>,
+    /// Whether the stamps were checked (at [`ChainRecord::query`]).
+    pub(crate) checks_stamps: bool,
+    /// `target_from_source`, exact.
+    pub(crate) answer: Option<Pose>,
+}
 
 /// One hop of an audited chain, in the order the hops are applied (source side first).
 #[derive(Debug, Clone)]
@@ -43,6 +69,8 @@ pub(crate) struct HopRecord {
     pub(crate) orthonormality: f64,
     pub(crate) translation_length_m: f64,
     pub(crate) age_s: Option<f64>,
+    /// The exact edge, for a hop of a tree lookup.
+    pub(crate) tree: Option<TreeHop>,
 }
 
 /// An audited lookup, chain, composition or check.
@@ -66,9 +94,31 @@ pub(crate) struct ChainRecord {
     pub(crate) first_step: i64,
     /// The call's place among all recorded calls (assigned when queued).
     pub(crate) call_seq: i64,
+    /// The probe point pushed through, in the source frame.
+    pub(crate) probe_m: [f64; 3],
+    /// For a tree lookup: what the evidence needs of its query.
+    pub(crate) tree_query: Option<Box<TreeQuery>>,
+    /// The caller's category for this record's failures (assigned when queued).
+    pub(crate) category: Option<FailureCategory>,
 }
 
 impl ChainRecord {
+    /// Notes what a tree lookup asked for: the time, and time travel's other half. A
+    /// failed lookup's record gets its query this way too.
+    pub(crate) fn asked(&mut self, at: LookupTime, time_travel: Option<TimeTravel>) {
+        let query = self.tree_query.get_or_insert_with(|| {
+            Box::new(TreeQuery {
+                at,
+                time_travel: None,
+                evaluated_at: None,
+                checks_stamps: false,
+                answer: None,
+            })
+        });
+        query.at = at;
+        query.time_travel = time_travel;
+    }
+
     pub(crate) fn worst(&self) -> Option<Severity> {
         let worst_finding = self.findings.iter().map(|f| f.severity).max();
         if self.error.is_some() && self.error_is_finding {
@@ -229,6 +279,7 @@ struct HopInput<'a> {
     edge_stamp: Stamp,
     factor: Option<f64>,
     parent_from_child: Transform,
+    tree: Option<TreeHop>,
 }
 
 /// Pushes the probe through `hops` (application order) and through `reference` (same
@@ -289,6 +340,7 @@ fn hop_records(
                 orthonormality: (r.transpose() * r - Matrix3::identity()).norm(),
                 translation_length_m: t.translation_m().norm(),
                 age_s: (!t.is_static()).then(|| query.nanos_since(t.stamp()) as f64 * 1e-9),
+                tree: hop.tree,
             }
         })
         .collect()
@@ -298,11 +350,13 @@ fn hop_records(
 /// (same parent and child) at the lookup's time when it has one, else the hop itself. An
 /// edge with no nominal value is assumed right, so the residual jumps only where an edge
 /// departs from its nominal value.
+/// Each reference hop comes with the nominal edge's exact value and unit (for the
+/// evidence), when the nominal tree holds the edge.
 fn reference_hops(
     trace: &LookupTrace,
     applied: &[Transform],
     nominal: Option<&FrameTree>,
-) -> Option<Vec<Transform>> {
+) -> Option<Vec<(Transform, Option<(Pose, LengthUnit)>)>> {
     let nominal = nominal?;
     Some(
         trace
@@ -311,10 +365,11 @@ fn reference_hops(
             .zip(applied)
             .map(|(hop, own)| {
                 let same_edge = nominal.parent_of(hop.child).ok().flatten() == Some(hop.parent);
+                // Traced, so the evidence holds the nominal edge's own stored value.
                 let nominal_edge = same_edge
                     .then(|| {
                         nominal
-                            .lookup(
+                            .lookup_traced(
                                 hop.into_frame(),
                                 hop.from_frame(),
                                 LookupTime::At(trace.stamp),
@@ -323,8 +378,14 @@ fn reference_hops(
                     })
                     .flatten();
                 match nominal_edge {
-                    Some(n) => n.with_stamp(own.stamp()).with_static(own.is_static()),
-                    None => own.clone(),
+                    Some(n) => {
+                        let exact = n.hops.first().map(|h| (h.parent_from_child, h.unit));
+                        (
+                            n.transform.with_stamp(own.stamp()).with_static(own.is_static()),
+                            exact,
+                        )
+                    }
+                    None => (own.clone(), None),
                 }
             })
             .collect(),
@@ -363,11 +424,19 @@ pub(crate) fn lookup_record(
         &options.tolerances,
     );
     let applied: Vec<Transform> = trace.hops.iter().map(|h| h.transform()).collect();
+    let reference_exact = reference_hops(trace, &applied, nominal);
+    let exact_of = |k: usize| {
+        reference_exact
+            .as_ref()
+            .and_then(|r| r.get(k))
+            .and_then(|(_, exact)| *exact)
+    };
     let inputs: Vec<HopInput<'_>> = trace
         .hops
         .iter()
         .zip(&applied)
-        .map(|(hop, transform)| {
+        .enumerate()
+        .map(|(k, (hop, transform))| {
             let (edge_stamp, factor) = match hop.samples {
                 HopSamples::Static { stamp } | HopSamples::Exact { stamp } => (stamp, None),
                 HopSamples::Between { factor, .. } => (hop.stamp, Some(factor)),
@@ -384,10 +453,16 @@ pub(crate) fn lookup_record(
                 edge_stamp,
                 factor,
                 parent_from_child,
+                tree: Some(TreeHop {
+                    samples: hop.samples,
+                    parent_from_child: hop.parent_from_child,
+                    reference: exact_of(k),
+                }),
             }
         })
         .collect();
-    let reference = reference_hops(trace, &applied, nominal);
+    let reference: Option<Vec<Transform>> =
+        reference_exact.map(|r| r.into_iter().map(|(t, _)| t).collect());
     let hops = hop_records(&inputs, reference.as_deref(), probe_m, data_time);
     let composition_order: Vec<Transform> = applied.into_iter().rev().collect();
     let reference_composition_order: Option<Vec<Transform>> =
@@ -415,6 +490,19 @@ pub(crate) fn lookup_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        probe_m,
+        // The caller says when it asked; `Latest` until it does.
+        tree_query: Some(Box::new(TreeQuery {
+            at: LookupTime::Latest,
+            time_travel: None,
+            evaluated_at: Some(trace.stamp),
+            checks_stamps: check_stamps,
+            answer: trace.transform.quat_xyzw().ok().map(|rotation_xyzw| Pose {
+                rotation_xyzw,
+                translation_m: trace.transform.translation_m().into(),
+            }),
+        })),
+        category: None,
     }
 }
 
@@ -459,6 +547,7 @@ pub(crate) fn chain_record(
             edge_stamp: t.stamp(),
             factor: None,
             parent_from_child: t.clone(),
+            tree: None,
         })
         .collect();
     let reference_applied: Option<Vec<Transform>> =
@@ -481,6 +570,9 @@ pub(crate) fn chain_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        probe_m,
+        tree_query: None,
+        category: None,
     }
 }
 
@@ -505,6 +597,9 @@ pub(crate) fn failure_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        probe_m: [0.0; 3],
+        tree_query: None,
+        category: None,
     }
 }
 
@@ -545,6 +640,9 @@ pub(crate) fn check_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        probe_m: [0.0; 3],
+        tree_query: None,
+        category: None,
     })
 }
 

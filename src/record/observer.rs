@@ -93,6 +93,7 @@ impl TreeObserver for Recorder {
             ),
         };
         record.kind = lookup.form.name();
+        record.asked(lookup.at, lookup.time_travel);
         // `can_transform` answering false is control flow, not a problem.
         record.error_is_finding = lookup.form != LookupForm::CanTransform;
         record.waited_ns = lookup

@@ -1,5 +1,6 @@
 //! [`RecorderOptions`]: how a recorder audits and writes.
 
+use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -39,6 +40,11 @@ pub struct RecorderOptions {
     pub view_eye: Option<ViewEye>,
     /// The Rerun application id.
     pub application_id: String,
+    /// Also write the evidence record as one standalone JSON file here, at each flush and
+    /// when the last clone goes (every recording holds it as rows either way).
+    pub evidence_json: Option<PathBuf>,
+    /// The random seed the run used, if any, for the evidence record.
+    pub seed: Option<u64>,
 }
 
 impl Default for RecorderOptions {
@@ -55,6 +61,8 @@ impl Default for RecorderOptions {
             world_frame: None,
             view_eye: None,
             application_id: "frame_audit".to_owned(),
+            evidence_json: None,
+            seed: None,
         }
     }
 }

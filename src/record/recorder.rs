@@ -1,7 +1,7 @@
 //! [`Recorder`]: the facade, its constructors, its queue to the writer thread, and flush.
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicI64, Ordering};
+use std::sync::atomic::{AtomicI64, AtomicU8, Ordering};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError, SyncSender, TrySendError};
 use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::JoinHandle;
@@ -27,6 +27,8 @@ pub(super) struct Inner {
     // The newest stamp any recorded call or program event carried: the program's "now",
     // against which a latest-time lookup's stamps are checked.
     pub(super) newest_stamp_ns: AtomicI64,
+    // The caller's failure category for what is recorded next (`category.rs`).
+    pub(super) category: AtomicU8,
     writer: Option<JoinHandle<()>>,
     // Signalled when the writer has sent everything and flushed (in a mutex only so the
     // recorder is `Sync`; drop has it to itself).
@@ -240,6 +242,7 @@ impl Recorder {
                 world_frame: options.world_frame,
                 application_id: options.application_id.clone(),
                 view_eye: options.view_eye,
+                evidence: super::evidence_rows::EvidenceOptions::of(&options),
             },
         );
         let (done, writer_done) = mpsc::sync_channel(1);
@@ -261,6 +264,7 @@ impl Recorder {
                     steps: AtomicI64::new(0),
                     calls: AtomicI64::new(0),
                     newest_stamp_ns: AtomicI64::new(i64::MIN),
+                    category: AtomicU8::new(0),
                     writer: Some(handle),
                     writer_done: Mutex::new(writer_done),
                 })),
@@ -378,6 +382,7 @@ impl Recorder {
         // The hops of one lookup occupy consecutive steps.
         let steps = chain.hops.len().max(1) as i64;
         chain.first_step = inner.steps.fetch_add(steps, Ordering::Relaxed) + 1;
+        chain.category = super::category::decode(inner.category.load(Ordering::Relaxed));
         Recorder::push(inner, Record::Chain(Box::new(chain)));
     }
 

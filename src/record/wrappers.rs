@@ -114,6 +114,7 @@ impl Recorder {
             }
         };
         record.kind = kind;
+        record.asked(at, None);
         Recorder::push_chain_returning(inner, record)
     }
 

@@ -86,6 +86,7 @@ pub(crate) struct WriterOptions {
     pub(crate) world_frame: Option<FrameId>,
     pub(crate) application_id: String,
     pub(crate) view_eye: Option<layout::ViewEye>,
+    pub(crate) evidence: super::evidence_rows::EvidenceOptions,
 }
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
@@ -124,11 +125,13 @@ pub(crate) struct Writer {
     capped: bool,
     dropped_rows_sent: u64,
     last_time: TimePoint,
+    evidence: super::evidence_rows::EvidenceRows,
 }
 
 impl Writer {
     pub(crate) fn new(rec: RecordingStream, shared: Arc<Shared>, options: WriterOptions) -> Writer {
         Writer {
+            evidence: super::evidence_rows::EvidenceRows::new(&options.evidence),
             rec,
             shared,
             options,
@@ -155,6 +158,7 @@ impl Writer {
         ) {
             eprintln!("frame-audit: the recording has no layout ({reason}); the data is complete");
         }
+        self.evidence.send_header(&self.rec);
         let _ = self.rec.log_static(
             layout::EDGE_CHECKS,
             &rerun::SeriesLines::new().with_names(EDGE_CHECK_SERIES),
@@ -168,6 +172,7 @@ impl Writer {
                 Ok(Message::Flush(reply)) => {
                     self.send_batch();
                     let _ = reply.send(self.flush_rerun(Duration::from_secs(30)));
+                    self.evidence.write_json();
                 }
                 Err(RecvTimeoutError::Timeout) => {}
                 Err(RecvTimeoutError::Disconnected) => break,
@@ -185,6 +190,7 @@ impl Writer {
         }
         self.send_batch();
         let _ = self.flush_rerun(Duration::from_secs(30));
+        self.evidence.write_json();
     }
 
     fn flush_rerun(&self, timeout: Duration) -> Result<(), String> {
@@ -627,6 +633,7 @@ impl Writer {
         l.worst.push(worst_name(chain.worst()));
         l.error.push(chain.error.clone().unwrap_or_default());
         b.rows += 1;
+        self.evidence.add_chain(chain, lookup_time);
     }
 
     fn send_batch(&mut self) {
@@ -642,7 +649,10 @@ impl Writer {
         }
         let batch = std::mem::take(&mut self.batch);
         let kind = self.stamp_kind.unwrap_or(StampKind::Elapsed);
-        if let Err(error) = batch.send(&self.rec, kind) {
+        if let Err(error) = batch
+            .send(&self.rec, kind)
+            .and_then(|()| self.evidence.send(&self.rec, kind))
+        {
             self.shared.report_failure(error);
         }
         self.check_size_cap();
