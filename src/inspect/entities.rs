@@ -16,7 +16,7 @@ pub(crate) const LOOKUPS: &str = "lookups";
 pub(crate) const FINDING_TABLE: &str = "findings/table";
 /// One row per observed call.
 pub(crate) const CALLS: &str = "calls";
-/// The evidence rows' common prefix.
-pub(crate) const EVIDENCE_PREFIX: &str = "frame_audit/evidence";
+/// The evidence rows' common prefix ([`crate::evidence::rows`] names each entity).
+pub(crate) const EVIDENCE_PREFIX: &str = "frame_audit/evidence/";
 /// A diagnosis recording's entities (`frame-audit diagnose --rrd`, `diagnose::record`).
 pub(crate) const DIAGNOSIS_PREFIX: &str = "diagnosis/";

@@ -41,6 +41,7 @@ mod columns;
 mod contents;
 mod entities;
 mod error;
+mod evidence;
 mod stream;
 mod summary;
 
@@ -48,6 +49,7 @@ use std::path::Path;
 
 pub use contents::{EdgeRow, EvidenceRow, FindingRow, HopRow, LookupRow, Recording, Truncation};
 pub use error::InspectError;
+pub use evidence::read_evidence;
 pub use summary::{
     FailingLookup, FaultBasis, FaultyHop, FindingGroup, RESIDUAL_TOLERANCE_M, Report, TimeRef,
     faulty_hop, group_findings,
@@ -120,7 +122,13 @@ pub fn read_recording_bytes(path: &Path, bytes: &[u8]) -> Result<Recording, Insp
             path: path.to_owned(),
             application_id: decoded.application_id.clone(),
             entities: builder.entities.len(),
-            example_entity: builder.entities.iter().next().cloned(),
+            // Rerun's own `__properties` says least about what the recording is.
+            example_entity: builder
+                .entities
+                .iter()
+                .find(|e| !e.starts_with("__"))
+                .or(builder.entities.iter().next())
+                .cloned(),
         });
     }
     Ok(builder.finish(total_bytes, truncation, &decoded))

@@ -50,6 +50,7 @@ pub struct FindingGroup {
 /// How the faulty hop was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
+#[non_exhaustive]
 pub enum FaultBasis {
     /// The first hop whose residual against the reference exceeds the tolerance.
     Residual,

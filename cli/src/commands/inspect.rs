@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use frame_audit::Severity;
-use frame_audit::inspect::{self, FailingLookup, InspectError, Report};
+use frame_audit::inspect::{self, FailingLookup, FaultBasis, InspectError, Report};
 use serde::Serialize;
 
 use crate::answer::{error_json, to_json};
@@ -111,7 +111,11 @@ fn print_text(out: &Output, file: &str, report: &Report) {
             t.reason, t.read_bytes, t.total_bytes
         );
     }
-    println!("frames ({}): {}", report.frames.len(), report.frames.join(", "));
+    println!(
+        "frames ({}): {}",
+        report.frames.len(),
+        report.frames.join(", ")
+    );
     println!("edges ({}):", report.edges.len());
     for e in &report.edges {
         let stamps = match (e.first_stamp_ns, e.last_stamp_ns) {
@@ -213,12 +217,16 @@ fn print_failing(out: &Output, report: &Report) {
         );
         if let Some(h) = &first.faulty_hop {
             let residual = |r: Option<f64>| r.map_or("-".to_owned(), |r| format!("{r:.6} m"));
+            let basis = match h.basis {
+                FaultBasis::Residual => "the first hop whose residual exceeds the tolerance",
+                FaultBasis::Finding => "no reference: the first hop a finding names",
+                _ => "",
+            };
             println!(
-                "      at lookup #{}: residual {} before the hop, {} after ({:?})",
+                "      at lookup #{}: residual {} before the hop, {} after ({basis})",
                 first.lookup,
                 residual(h.residual_before_m),
                 residual(h.residual_m),
-                h.basis
             );
         }
     }

@@ -6,6 +6,7 @@ use crate::output::{Outcome, Output};
 
 mod bag;
 mod check;
+mod compare;
 mod diagnose;
 #[cfg(feature = "rerun")]
 mod inspect;
@@ -38,6 +39,10 @@ pub enum Command {
     /// warning or an error, 2 on a file that is not a frame-audit recording or is truncated.
     #[cfg(feature = "rerun")]
     Inspect(inspect::Args),
+    /// Whether two runs (evidence JSON or recordings) were made on the same inputs and
+    /// configuration, and how their outputs and findings differ. Exit 0 when equal, 1
+    /// when they differ, 2 on bad input.
+    Compare(compare::Args),
 }
 
 impl Command {
@@ -51,6 +56,7 @@ impl Command {
             Command::Diagnose(args) => args.run(out),
             #[cfg(feature = "rerun")]
             Command::Inspect(args) => args.run(out),
+            Command::Compare(args) => args.run(out),
         }
     }
 }

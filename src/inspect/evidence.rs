@@ -1,0 +1,75 @@
+//! The evidence record a recording carries, rebuilt from its rows.
+
+use std::path::Path;
+
+use super::{InspectError, Recording, read_recording};
+use crate::evidence::{EvidenceRecord, assemble};
+
+impl Recording {
+    /// The evidence record rebuilt from the recording's evidence rows
+    /// ([`crate::evidence::assemble`]). From a file cut short it holds the lookups read
+    /// before the cut; [`EvidenceRecord::gaps`] names what could not be resolved.
+    ///
+    /// # Errors
+    ///
+    /// [`InspectError::NoEvidence`] for a recording without evidence rows (made before
+    /// frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
+    /// record (no header, a header of an unknown schema). `path` names the file in them.
+    pub fn evidence_record(&self, path: &Path) -> Result<EvidenceRecord, InspectError> {
+        if self.evidence.is_empty() {
+            return Err(InspectError::NoEvidence {
+                path: path.to_owned(),
+            });
+        }
+        assemble(
+            self.evidence
+                .iter()
+                .map(|row| (row.entity.as_str(), row.json.as_str())),
+        )
+        .map_err(|source| InspectError::Evidence {
+            path: path.to_owned(),
+            source,
+        })
+    }
+}
+
+/// The evidence record in the recording at `path`: what `frame-audit replay` and
+/// `compare` work from.
+///
+/// # Errors
+///
+/// The errors of [`read_recording`] and of [`Recording::evidence_record`]. A file cut
+/// short is not an error: the record holds what was read (use [`read_recording`] to learn
+/// about the cut).
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::inspect;
+/// use frame_audit::record::{Recorder, RecorderOptions};
+/// use frame_audit::tree::FrameTree;
+/// use frame_audit::{Stamp, Transform};
+///
+/// let path = std::env::temp_dir().join(format!("inspect-evidence-{}.rrd", std::process::id()));
+/// {
+///     let recorder = Recorder::to_file(&path, RecorderOptions::default())?;
+///     let tree = FrameTree::new();
+///     recorder.set_static_transform(
+///         &tree,
+///         &Transform::builder("base_link", "camera_link")
+///             .translation_m([0.1, 0.0, 0.3])
+///             .static_edge()
+///             .build()?,
+///     )?;
+///     recorder.lookup(&tree, "base_link", "camera_link", Stamp::ZERO)?;
+/// }
+/// let record = inspect::read_evidence(&path)?;
+/// assert_eq!(record.lookups.len(), 1);
+/// assert_eq!(record.lookups[0].edges[0].child, "camera_link");
+/// # std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn read_evidence(path: impl AsRef<Path>) -> Result<EvidenceRecord, InspectError> {
+    let path = path.as_ref();
+    read_recording(path)?.evidence_record(path)
+}
