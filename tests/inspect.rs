@@ -341,3 +341,73 @@ fn recordings_from_older_runs_read_back() {
     }
     assert!(read >= 5, "{read} recordings in {}", dir.display());
 }
+
+#[test]
+fn the_evidence_in_a_recording_is_the_standalone_json() {
+    let path = temp_path("evidence.rrd");
+    let json = temp_path("evidence.json");
+    {
+        let recorder = Recorder::to_file(
+            &path,
+            RecorderOptions {
+                evidence_json: Some(json.clone()),
+                seed: Some(7),
+                ..RecorderOptions::default()
+            },
+        )
+        .unwrap();
+        let tree = FrameTree::new();
+        recorder.set_static_transform(&tree, &mount(120.0)).unwrap();
+        for k in 0..=3 {
+            recorder.set_transform(&tree, &odom(k)).unwrap();
+        }
+        for k in 1..=3 {
+            recorder
+                .lookup(
+                    &tree,
+                    "odom",
+                    "camera_link",
+                    Stamp::from_nanos(k * 100 * MS),
+                )
+                .unwrap();
+        }
+    }
+    let from_rrd = inspect::read_evidence(&path).unwrap();
+    let from_json = frame_audit::evidence::EvidenceRecord::read_file(&json).unwrap();
+    assert_eq!(from_rrd.lookups.len(), 3);
+    assert_eq!(from_rrd.seed, Some(7));
+    assert!(from_rrd.gaps.is_empty(), "{:?}", from_rrd.gaps);
+    assert!(from_rrd.compare(&from_json).is_equal());
+    assert_eq!(from_rrd, from_json);
+
+    // Cut short, the record holds the lookups read before the cut, never more.
+    let bytes = std::fs::read(&path).unwrap();
+    let cut = temp_path("evidence-cut.rrd");
+    for i in 1..10 {
+        std::fs::write(&cut, &bytes[..bytes.len() * i / 10]).unwrap();
+        match inspect::read_evidence(&cut) {
+            Ok(partial) => {
+                assert!(partial.lookups.len() <= 3);
+                assert_eq!(
+                    partial.lookups[..],
+                    from_rrd.lookups[..partial.lookups.len()]
+                );
+            }
+            Err(
+                InspectError::Truncated { .. }
+                | InspectError::NoEvidence { .. }
+                | InspectError::Evidence { .. },
+            ) => {}
+            Err(other) => panic!("at {i}/10: {other}"),
+        }
+    }
+    // A recording from before the evidence rows says so.
+    let older = Path::new(env!("CARGO_MANIFEST_DIR")).join("recordings/demo.rrd");
+    if inspect::read_recording(&older).unwrap().evidence.is_empty() {
+        let error = inspect::read_evidence(&older).unwrap_err();
+        assert!(matches!(error, InspectError::NoEvidence { .. }), "{error}");
+    }
+    for p in [&path, &json, &cut] {
+        let _ = std::fs::remove_file(p);
+    }
+}
