@@ -220,29 +220,71 @@ pub(crate) fn decode(bytes: &[u8], framed: &Framed) -> Decoded {
                 continue;
             }
         }
-        match message.to_application((&mut injector, framed.version)) {
-            Ok(LogMsg::ArrowMsg(store_id, arrow)) => {
+        // arrow-ipc 58 panics on some corrupt IPC messages (a buffer that points past the
+        // message: `Buffer::slice_with_length` asserts) instead of returning an error. A
+        // damaged file must not take the program down, so such a message is skipped and
+        // counted like any other undecodable one.
+        let converted = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            message
+                .to_application((&mut injector, framed.version))
+                .map(|log_msg| match log_msg {
+                    LogMsg::ArrowMsg(store_id, arrow) => {
+                        let chunk = Chunk::from_arrow_msg(&arrow).map_err(|e| e.to_string());
+                        Converted::Arrow(store_id, chunk)
+                    }
+                    other => Converted::Other(other),
+                })
+        }));
+        let converted = match converted {
+            Ok(converted) => converted,
+            Err(panic) => {
+                decoded.skip(format!(
+                    "Rerun's decoder panicked on a damaged message: {}",
+                    panic_message(panic.as_ref())
+                ));
+                continue;
+            }
+        };
+        match converted {
+            Ok(Converted::Arrow(store_id, chunk)) => {
                 if store_id.is_blueprint() {
                     continue;
                 }
                 decoded
                     .application_id
                     .get_or_insert_with(|| store_id.application_id().to_string());
-                match Chunk::from_arrow_msg(&arrow) {
+                match chunk {
                     Ok(chunk) => decoded.chunks.push(chunk),
-                    Err(error) => decoded.skip(error.to_string()),
+                    Err(error) => decoded.skip(error),
                 }
             }
-            Ok(LogMsg::SetStoreInfo(info)) => {
+            Ok(Converted::Other(LogMsg::SetStoreInfo(info))) => {
                 if !info.info.store_id.is_blueprint() {
                     decoded
                         .application_id
                         .get_or_insert_with(|| info.info.application_id().to_string());
                 }
             }
-            Ok(LogMsg::BlueprintActivationCommand(_)) => {}
+            Ok(Converted::Other(_)) => {}
             Err(error) => decoded.skip(error.to_string()),
         }
     }
     decoded
+}
+
+/// A message past Rerun's decoder: a chunk (or why not) with its store, or anything else.
+enum Converted {
+    Arrow(
+        rerun::external::re_log_types::StoreId,
+        Result<Chunk, String>,
+    ),
+    Other(LogMsg),
+}
+
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| (*s).to_owned())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "no message".to_owned())
 }

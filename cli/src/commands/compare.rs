@@ -51,7 +51,7 @@ fn is_recording(path: &Path) -> bool {
 
 #[cfg(feature = "rerun")]
 fn read_recording_side(path: &Path) -> anyhow::Result<Side> {
-    let recording = frame_audit::inspect::read_recording(path)?;
+    let recording = super::inspect::read_recording_quietly(path)?;
     let record = recording.evidence_record(path)?;
     let incomplete = recording.truncation.as_ref().map(|t| {
         format!(

@@ -19,9 +19,10 @@ repeat) and, for the failing lookups, the first hop where the residual appears.
 
 Exit status: 0 when the recording holds no warning or error, 1 when it does, 2 when the \
 file cannot be used: not a Rerun recording, a recording another program made, unreadable, \
-or truncated. A truncated file still gets the summary of what could be read (stdout, \
-with `truncation` set in the JSON) and a warning on stderr, but exits 2: the report is \
-incomplete, so it must not pass as clean.")]
+truncated or damaged. A truncated file (or one with damaged messages) still gets the \
+summary of what could be read (stdout, with `truncation` or `skipped_messages` set in the \
+JSON) and a warning on stderr, but exits 2: the report is incomplete, so it must not pass \
+as clean.")]
 pub struct Args {
     /// The recording (.rrd) to read.
     recording: PathBuf,
@@ -45,9 +46,20 @@ fn error_kind(error: &InspectError) -> &'static str {
     }
 }
 
+/// Reads a recording with the panic message silenced: the library turns a panic of
+/// Rerun's Arrow decoder on a damaged message into a skipped message (and says so), and
+/// the default hook's "thread panicked" line would read as a crash of this command.
+pub fn read_recording_quietly(path: &std::path::Path) -> Result<inspect::Recording, InspectError> {
+    let hook = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let recording = inspect::read_recording(path);
+    std::panic::set_hook(hook);
+    recording
+}
+
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
-        let recording = match inspect::read_recording(&self.recording) {
+        let recording = match read_recording_quietly(&self.recording) {
             Ok(recording) => recording,
             Err(error) => {
                 if out.json {
@@ -79,9 +91,15 @@ impl Args {
         }
         if report.skipped_messages > 0 {
             eprintln!(
-                "warning: {file}: {} messages could not be decoded and were skipped",
-                report.skipped_messages
+                "warning: {file}: {} damaged messages could not be decoded and were skipped \
+                 (the first: {}); the summary covers the rest",
+                report.skipped_messages,
+                recording
+                    .first_skip_reason
+                    .as_deref()
+                    .unwrap_or("no reason given")
             );
+            return Ok(Status::Unreadable);
         }
         Ok(if report.has_problems() {
             Status::Findings
