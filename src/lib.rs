@@ -41,6 +41,8 @@ pub mod frame;
 pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
+#[cfg(feature = "rerun")]
+pub mod replay;
 pub mod spec;
 pub mod transform;
 pub mod tree;

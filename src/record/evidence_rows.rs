@@ -6,7 +6,6 @@
 
 use std::path::PathBuf;
 
-
 use rerun::components::Text;
 use rerun::{RecordingStream, TimeColumn};
 
@@ -85,7 +84,9 @@ impl Pending {
             json,
         } = std::mem::take(self);
         let stamp = match kind {
-            StampKind::WallClock => TimeColumn::new_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp),
+            StampKind::WallClock => {
+                TimeColumn::new_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp)
+            }
             StampKind::Elapsed => TimeColumn::new_duration_nanos(TIMELINE_STAMP, stamp),
         };
         let times = [
@@ -339,4 +340,3 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             .collect(),
     }
 }
-

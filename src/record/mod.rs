@@ -48,6 +48,7 @@ mod observer;
 mod options;
 mod program;
 mod recorder;
+pub(crate) mod replayed;
 mod rows;
 mod stats;
 mod wrappers;

@@ -381,7 +381,9 @@ fn reference_hops(
                     Some(n) => {
                         let exact = n.hops.first().map(|h| (h.parent_from_child, h.unit));
                         (
-                            n.transform.with_stamp(own.stamp()).with_static(own.is_static()),
+                            n.transform
+                                .with_stamp(own.stamp())
+                                .with_static(own.is_static()),
                             exact,
                         )
                     }

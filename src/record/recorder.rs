@@ -377,12 +377,21 @@ impl Recorder {
         }
     }
 
-    pub(super) fn push_chain(inner: &Inner, mut chain: model::ChainRecord) {
+    pub(super) fn push_chain(inner: &Inner, chain: model::ChainRecord) {
+        let category = super::category::decode(inner.category.load(Ordering::Relaxed));
+        Recorder::push_chain_with_category(inner, chain, category);
+    }
+
+    pub(super) fn push_chain_with_category(
+        inner: &Inner,
+        mut chain: model::ChainRecord,
+        category: Option<crate::evidence::FailureCategory>,
+    ) {
         chain.lookup_seq = inner.lookups.fetch_add(1, Ordering::Relaxed) + 1;
         // The hops of one lookup occupy consecutive steps.
         let steps = chain.hops.len().max(1) as i64;
         chain.first_step = inner.steps.fetch_add(steps, Ordering::Relaxed) + 1;
-        chain.category = super::category::decode(inner.category.load(Ordering::Relaxed));
+        chain.category = category;
         Recorder::push(inner, Record::Chain(Box::new(chain)));
     }
 

@@ -171,8 +171,10 @@ impl Writer {
                 Ok(Message::Record(record)) => self.accept(record),
                 Ok(Message::Flush(reply)) => {
                     self.send_batch();
-                    let _ = reply.send(self.flush_rerun(Duration::from_secs(30)));
+                    let flushed = self.flush_rerun(Duration::from_secs(30));
+                    // Before the answer, so the caller finds the file once flush returns.
                     self.evidence.write_json();
+                    let _ = reply.send(flushed);
                 }
                 Err(RecvTimeoutError::Timeout) => {}
                 Err(RecvTimeoutError::Disconnected) => break,

@@ -1,0 +1,63 @@
+//! What [`crate::replay`] needs of the recorder: the same record a live lookup makes, built
+//! from a rebuilt tree's trace at the recorded check time, its evidence, and a way to queue
+//! it.
+
+use super::model;
+pub(crate) use super::model::ChainRecord;
+use super::{Recorder, RecorderOptions, evidence_rows};
+use crate::evidence::{EvidenceRecord, FailureCategory, LookupEvidence};
+use crate::frame::{FrameId, Stamp};
+use crate::tree::observer::TimeTravel;
+use crate::tree::{LookupTime, LookupTrace};
+
+/// A traced lookup to record as a live one would be.
+pub(crate) struct ReplayedLookup<'a> {
+    pub(crate) trace: &'a LookupTrace,
+    pub(crate) kind: &'static str,
+    pub(crate) target: FrameId,
+    pub(crate) source: FrameId,
+    pub(crate) at: LookupTime,
+    pub(crate) time_travel: Option<TimeTravel>,
+    /// The time the stamps were checked at; `None` when they were not.
+    pub(crate) checked_at: Option<Stamp>,
+    pub(crate) category: Option<FailureCategory>,
+}
+
+/// The record and its evidence (numbered `seq`), audited with `options`.
+pub(crate) fn replayed_record(
+    lookup: ReplayedLookup<'_>,
+    options: &RecorderOptions,
+    seq: i64,
+) -> (ChainRecord, LookupEvidence) {
+    let mut record = model::lookup_record(
+        lookup.trace,
+        lookup.target,
+        lookup.source,
+        lookup.checked_at.unwrap_or(lookup.trace.stamp),
+        options,
+        lookup.checked_at.is_some(),
+    );
+    record.kind = lookup.kind;
+    record.asked(lookup.at, lookup.time_travel);
+    record.category = lookup.category;
+    record.lookup_seq = seq;
+    let evidence = evidence_rows::lookup_evidence(&record);
+    (record, evidence)
+}
+
+/// The header a recorder with `options` writes: its record with no lookups.
+pub(crate) fn header_of(options: &RecorderOptions) -> EvidenceRecord {
+    evidence_rows::EvidenceOptions::of(options).header
+}
+
+impl Recorder {
+    /// Queues a replayed lookup's record (nothing when recording is off).
+    pub(crate) fn push_replayed(&self, mut record: ChainRecord) {
+        if let Some(inner) = &self.inner {
+            let category = record.category;
+            // The recorder numbers it; the category is the recorded one, not the current.
+            record.lookup_seq = 0;
+            Recorder::push_chain_with_category(inner, record, category);
+        }
+    }
+}

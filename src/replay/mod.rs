@@ -1,0 +1,304 @@
+//! Replay: the exact case of an evidence record, re-run on this machine.
+//!
+//! For each recorded tree lookup, [`replay`] rebuilds a [`FrameTree`] holding exactly the
+//! samples it used (each at its stamp, with the edge's unit, static flag and authority, its
+//! f64 values stored bit for bit), and the nominal tree's value of each edge when the
+//! residual was measured against one; asks the same question (the same call, time, time
+//! travel); and audits the answer as the recorder does, with the stamps checked at the
+//! recorded time, so the findings come out as they did, or as other [`Tolerances`] make
+//! them. Each replayed lookup is recorded through the given [`Recorder`] (a new `.rrd`
+//! with its own evidence), and the replay's evidence comes back to
+//! [`EvidenceRecord::compare`] with the original.
+//!
+//! Chains, compositions and checks of the caller's own transforms, and lookups that
+//! failed (no edges to rebuild), are not replayed: [`Replayed::skipped`] lists them.
+//!
+//! ```
+//! use frame_audit::evidence::EvidenceRecord;
+//! use frame_audit::record::{Recorder, RecorderOptions};
+//! use frame_audit::replay;
+//! use frame_audit::tree::{FrameTree, LookupTime};
+//! use frame_audit::{LengthUnit, Transform};
+//!
+//! // A run with a camera mount typed in millimetres but declared as metres.
+//! let dir = std::env::temp_dir();
+//! let options = RecorderOptions {
+//!     evidence_json: Some(dir.join("frame-audit-replay-doc.json")),
+//!     ..RecorderOptions::default()
+//! };
+//! let recorder = Recorder::to_file(dir.join("frame-audit-replay-doc.rrd"), options)?;
+//! let tree = FrameTree::new();
+//! tree.set_static_transform(
+//!     &Transform::builder("base_link", "camera").translation([120.0, 0.0, 310.0], LengthUnit::Meter).build()?,
+//! )?;
+//! tree.attach(&recorder);
+//! tree.lookup("base_link", "camera", LookupTime::Latest)?;
+//! recorder.flush()?; // writes the evidence JSON (so does the last clone's drop)
+//!
+//! let recorded = EvidenceRecord::read_file(dir.join("frame-audit-replay-doc.json"))?;
+//! let again = Recorder::disabled_with(replay::recorder_options(&recorded, None));
+//! let replayed = replay::replay(&recorded, &again)?;
+//! assert!(replayed.comparison.is_equal());
+//! assert_eq!(replayed.record.lookups[0].failures[0].check, "unit_plausibility");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod rebuild;
+mod tolerances;
+
+use std::sync::{Arc, Mutex};
+
+use thiserror::Error;
+
+use crate::check::Tolerances;
+use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
+use crate::frame::{FrameId, Stamp};
+use crate::record::replayed::{self, ReplayedLookup};
+use crate::record::{RecordError, Recorder, RecorderOptions};
+use crate::tree::observer::{LookupEvent, TimeTravel, TreeObserver};
+use crate::tree::{FrameTree, LookupTime, LookupTrace, TreeError};
+
+pub use tolerances::{read_tolerances, tolerances_from_str};
+
+/// Why a replay could not run.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ReplayError {
+    /// The tolerances file could not be read.
+    #[error("{file}: {reason}")]
+    ToleranceFile {
+        /// The file.
+        file: String,
+        /// The operating system's reason.
+        reason: String,
+    },
+    /// The tolerances file is not a YAML/JSON map.
+    #[error("{file}: not a tolerances file: {reason}")]
+    ToleranceSyntax {
+        /// The file.
+        file: String,
+        /// What the parser expected.
+        reason: String,
+    },
+    /// The tolerances file names a field `Tolerances` does not have.
+    #[error("{file}: unknown tolerance `{field}`; the tolerances are: {known}")]
+    UnknownTolerance {
+        /// The file.
+        file: String,
+        /// The field it names.
+        field: String,
+        /// The fields there are.
+        known: String,
+    },
+    /// A tolerance has a value of the wrong type.
+    #[error("{file}: tolerance `{field}`: {reason}")]
+    ToleranceValue {
+        /// The file.
+        file: String,
+        /// The field.
+        field: String,
+        /// What was expected.
+        reason: String,
+    },
+    /// The new recording could not be flushed.
+    #[error("the replay's recording failed: {0}")]
+    Recording(#[from] RecordError),
+}
+
+/// A recorded lookup that was not replayed, and why.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Skipped {
+    /// Its index in the original record's lookups.
+    pub index: usize,
+    /// Its seq in the original recording.
+    pub seq: i64,
+    /// Its call (`chain`, `check`, ...).
+    pub kind: String,
+    /// Why it was not replayed.
+    pub reason: String,
+}
+
+/// What a replay produced.
+#[derive(Debug, Clone)]
+pub struct Replayed {
+    /// The replay's own evidence: the header of the recorder it ran with, and one lookup
+    /// per replayed lookup.
+    pub record: EvidenceRecord,
+    /// The recorded lookups it did not replay.
+    pub skipped: Vec<Skipped>,
+    /// The original (without the skipped lookups) compared with the replay: equal when the
+    /// case reproduced bit for bit with the same tolerances.
+    pub comparison: Comparison,
+}
+
+/// Options for a recorder that replays `record`: its tolerances (or `tolerances`), its
+/// probe point, its seed, and a nominal tree when its residuals had one.
+pub fn recorder_options(
+    record: &EvidenceRecord,
+    tolerances: Option<&Tolerances>,
+) -> RecorderOptions {
+    let configuration = &record.configuration;
+    RecorderOptions {
+        tolerances: tolerances
+            .cloned()
+            .unwrap_or_else(|| configuration.tolerances.clone()),
+        probe_m: configuration.probe_m,
+        // Each lookup gets its own nominal tree; this one only says there is a reference.
+        nominal: configuration
+            .reference
+            .as_ref()
+            .map(|_| Arc::new(FrameTree::new())),
+        seed: record.seed,
+        ..RecorderOptions::default()
+    }
+}
+
+/// The calls a tree answers, by the name recordings give them.
+fn tree_kind(kind: &str) -> Option<&'static str> {
+    [
+        "lookup",
+        "lookup_pose",
+        "lookup_traced",
+        "lookup_at_times",
+        "lookup_wait",
+        "can_transform",
+    ]
+    .into_iter()
+    .find(|k| *k == kind)
+}
+
+/// Catches the trace of a time-travel lookup, which only an observer sees.
+#[derive(Default)]
+struct CatchTrace(Mutex<Option<LookupTrace>>);
+
+impl TreeObserver for CatchTrace {
+    fn looked_up(&self, _tree: &FrameTree, lookup: &LookupEvent<'_>) {
+        if let Ok(trace) = lookup.outcome {
+            *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(trace.clone());
+        }
+    }
+}
+
+/// Why a lookup cannot be replayed, as text for [`Skipped::reason`].
+fn frame(name: &str) -> Result<FrameId, String> {
+    FrameId::new(name).map_err(|e| e.to_string())
+}
+
+fn traced(tree: &FrameTree, lookup: &LookupEvidence) -> Result<LookupTrace, String> {
+    let query = &lookup.query;
+    let at: LookupTime = query.time.into();
+    let Some(travel) = &query.time_travel else {
+        return tree
+            .lookup_traced(query.target.as_str(), query.source.as_str(), at)
+            .map_err(|e| e.to_string());
+    };
+    let catch = Arc::new(CatchTrace::default());
+    tree.attach_shared(Arc::clone(&catch) as Arc<dyn TreeObserver>);
+    let answer = tree.lookup_at_times(
+        query.target.as_str(),
+        at,
+        query.source.as_str(),
+        LookupTime::from(travel.source_time),
+        travel.fixed.as_str(),
+    );
+    tree.detach();
+    answer.map_err(|e| e.to_string())?;
+    let caught = catch.0.lock().unwrap_or_else(|e| e.into_inner()).take();
+    caught.ok_or_else(|| "the time-travel lookup left no trace".to_owned())
+}
+
+fn why_not(e: TreeError) -> String {
+    format!("its edges cannot be rebuilt: {e}")
+}
+
+/// One lookup, replayed: its record for the recorder and its evidence.
+fn replay_one(
+    lookup: &LookupEvidence,
+    kind: &'static str,
+    options: &RecorderOptions,
+    seq: i64,
+) -> Result<(replayed::ChainRecord, LookupEvidence), String> {
+    if lookup.edges.is_empty() {
+        return Err(match &lookup.error {
+            Some(error) => format!("it failed ({error}): no edges to rebuild"),
+            None => "it used no edges".to_owned(),
+        });
+    }
+    let tree = rebuild::tree_of(lookup).map_err(why_not)?;
+    let mut options = options.clone();
+    if let Some(output) = &lookup.output {
+        options.probe_m = output.probe_in_source_m;
+    }
+    if options.nominal.is_some() {
+        options.nominal = Some(Arc::new(rebuild::nominal_of(lookup).map_err(why_not)?));
+    }
+    let trace = traced(&tree, lookup)?;
+    let query = &lookup.query;
+    let (record, evidence) = replayed::replayed_record(
+        ReplayedLookup {
+            trace: &trace,
+            kind,
+            target: frame(&query.target)?,
+            source: frame(&query.source)?,
+            at: query.time.into(),
+            time_travel: match &query.time_travel {
+                Some(t) => Some(TimeTravel {
+                    source_time: t.source_time.into(),
+                    fixed: frame(&t.fixed)?,
+                }),
+                None => None,
+            },
+            checked_at: query.checked_at_ns.map(Stamp::from_nanos),
+            category: lookup.failures.iter().find_map(|f| f.category),
+        },
+        &options,
+        seq,
+    );
+    Ok((record, evidence))
+}
+
+/// Replays every tree lookup of `record` and records each through `recorder`, auditing
+/// with the recorder's options (see [`recorder_options`]: the recorded tolerances, or
+/// others).
+///
+/// # Errors
+/// [`ReplayError::Recording`] when the recorder cannot flush the new recording. A lookup
+/// that cannot be replayed is not an error: it is listed in [`Replayed::skipped`].
+pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, ReplayError> {
+    let options = recorder.options();
+    let mut replayed = replayed::header_of(options);
+    let mut original = record.clone();
+    original.lookups.clear();
+    original.gaps.clear();
+    let mut skipped = Vec::new();
+    for (index, lookup) in record.lookups.iter().enumerate() {
+        let skip = |reason: String| Skipped {
+            index,
+            seq: lookup.seq,
+            kind: lookup.query.kind.clone(),
+            reason,
+        };
+        let Some(kind) = tree_kind(&lookup.query.kind) else {
+            skipped.push(skip(
+                "not a tree lookup: only tree lookups are replayed".to_owned(),
+            ));
+            continue;
+        };
+        let seq = replayed.lookups.len() as i64 + 1;
+        match replay_one(lookup, kind, options, seq) {
+            Ok((chain, evidence)) => {
+                recorder.push_replayed(chain);
+                replayed.lookups.push(evidence);
+                original.lookups.push(lookup.clone());
+            }
+            Err(reason) => skipped.push(skip(reason)),
+        }
+    }
+    recorder.flush()?;
+    let comparison = original.compare(&replayed);
+    Ok(Replayed {
+        record: replayed,
+        skipped,
+        comparison,
+    })
+}

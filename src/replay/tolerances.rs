@@ -1,0 +1,109 @@
+//! A tolerances file for a replay: YAML or JSON naming some [`Tolerances`] fields; the
+//! fields it does not name keep the recorded values.
+
+use std::path::Path;
+
+use crate::check::Tolerances;
+
+use super::ReplayError;
+
+fn known_fields(base: &Tolerances) -> Vec<String> {
+    match serde_json::to_value(base) {
+        Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// `base` with the fields given in `text` (YAML or JSON, an object of [`Tolerances`]
+/// fields) replaced; `file` names the text in errors.
+///
+/// # Errors
+/// [`ReplayError::ToleranceSyntax`] for text that is not a YAML/JSON object,
+/// [`ReplayError::UnknownTolerance`] for a field [`Tolerances`] does not have, and
+/// [`ReplayError::ToleranceValue`] for a value of the wrong type.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::replay::{ReplayError, tolerances_from_str};
+/// use frame_audit::Tolerances;
+///
+/// let base = Tolerances::default();
+/// let raised = tolerances_from_str("raise.yaml", "robot_extent_m: 500.0\n", &base)?;
+/// assert_eq!(raised.robot_extent_m, 500.0);
+/// assert_eq!(raised.max_age_ns, base.max_age_ns);
+/// let typo = tolerances_from_str("typo.yaml", "robot_extend_m: 5\n", &base);
+/// assert!(matches!(typo, Err(ReplayError::UnknownTolerance { ref field, .. }) if field == "robot_extend_m"));
+/// # Ok::<(), ReplayError>(())
+/// ```
+pub fn tolerances_from_str(
+    file: &str,
+    text: &str,
+    base: &Tolerances,
+) -> Result<Tolerances, ReplayError> {
+    let syntax = |reason: String| ReplayError::ToleranceSyntax {
+        file: file.to_owned(),
+        reason,
+    };
+    // JSON is YAML, but JSON's own parser gives its own line and column.
+    let given: serde_json::Value = if text.trim_start().starts_with('{') {
+        serde_json::from_str(text).map_err(|e| syntax(e.to_string()))?
+    } else {
+        serde_saphyr::from_str(text).map_err(|e| syntax(e.to_string()))?
+    };
+    let given = match given {
+        serde_json::Value::Object(map) => map,
+        // An empty YAML document changes nothing.
+        serde_json::Value::Null => serde_json::Map::new(),
+        other => {
+            return Err(syntax(format!(
+                "expected a map of tolerance fields, found {other}"
+            )));
+        }
+    };
+    let known = known_fields(base);
+    let mut merged = match serde_json::to_value(base) {
+        Ok(serde_json::Value::Object(map)) => map,
+        _ => serde_json::Map::new(),
+    };
+    for (field, value) in given {
+        if !known.contains(&field) {
+            return Err(ReplayError::UnknownTolerance {
+                file: file.to_owned(),
+                field,
+                known: known.join(", "),
+            });
+        }
+        let parsed: Result<Tolerances, _> = {
+            let mut probe = merged.clone();
+            probe.insert(field.clone(), value.clone());
+            serde_json::from_value(serde_json::Value::Object(probe))
+        };
+        if let Err(e) = parsed {
+            return Err(ReplayError::ToleranceValue {
+                file: file.to_owned(),
+                field,
+                reason: e.to_string(),
+            });
+        }
+        merged.insert(field, value);
+    }
+    serde_json::from_value(serde_json::Value::Object(merged)).map_err(|e| syntax(e.to_string()))
+}
+
+/// [`tolerances_from_str`] on a file.
+///
+/// # Errors
+/// [`ReplayError::ToleranceFile`] when the file cannot be read, and the errors of
+/// [`tolerances_from_str`].
+pub fn read_tolerances(
+    path: impl AsRef<Path>,
+    base: &Tolerances,
+) -> Result<Tolerances, ReplayError> {
+    let path = path.as_ref();
+    let text = std::fs::read_to_string(path).map_err(|e| ReplayError::ToleranceFile {
+        file: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    tolerances_from_str(&path.display().to_string(), &text, base)
+}
