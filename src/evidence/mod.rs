@@ -54,6 +54,7 @@ use crate::check::Tolerances;
 pub use compare::{Comparison, Difference};
 pub use config::{Configuration, MetricDefinition, RecorderSettings};
 pub use label::{FailureCategory, FailureLabel};
+#[cfg(feature = "rerun")]
 pub(crate) use lookup::hop_source;
 pub use lookup::{
     EdgeEvidence, HopSource, LookupEvidence, OutputEvidence, PoseEvidence, Query, QueryTime,

@@ -350,13 +350,16 @@ fn hop_records(
 /// (same parent and child) at the lookup's time when it has one, else the hop itself. An
 /// edge with no nominal value is assumed right, so the residual jumps only where an edge
 /// departs from its nominal value.
+/// A reference hop, and the nominal edge's exact value and unit when the nominal holds it.
+type ReferenceHop = (Transform, Option<(Pose, LengthUnit)>);
+
 /// Each reference hop comes with the nominal edge's exact value and unit (for the
 /// evidence), when the nominal tree holds the edge.
 fn reference_hops(
     trace: &LookupTrace,
     applied: &[Transform],
     nominal: Option<&FrameTree>,
-) -> Option<Vec<(Transform, Option<(Pose, LengthUnit)>)>> {
+) -> Option<Vec<ReferenceHop>> {
     let nominal = nominal?;
     Some(
         trace

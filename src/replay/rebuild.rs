@@ -115,7 +115,7 @@ mod tests {
             LengthUnit::Inch,
             LengthUnit::Foot,
         ] {
-            for meters in [0.1, 0.123456789012345, 0.3, 1e-9, -2.71828, 12.5] {
+            for meters in [0.1, 0.123456789012345, 0.3, 1e-9, -2.5831, 12.5] {
                 assert_eq!(
                     unit.to_meters(given_for(unit, meters)),
                     meters,
