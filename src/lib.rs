@@ -43,6 +43,8 @@ pub mod inspect;
 pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
+#[cfg(feature = "rerun")]
+pub mod replay;
 pub mod spec;
 pub mod transform;
 pub mod tree;
