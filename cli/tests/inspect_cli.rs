@@ -91,7 +91,11 @@ fn json_holds_the_groups_and_every_failing_lookup() {
         let hop = &lookup["faulty_hop"];
         assert_eq!(hop["parent"], "base_link", "{lookup}");
         assert_eq!(hop["child"], "camera_link", "{lookup}");
-        assert_eq!(hop["basis"], "residual", "{lookup}");
+        // By residual, or as the recorder itself judged it (newer recordings say).
+        assert!(
+            hop["basis"] == "residual" || hop["basis"] == "recorded",
+            "{lookup}"
+        );
         assert!(hop["residual_m"].as_f64().unwrap() > 1.0, "{lookup}");
     }
     assert!(doc["evidence_rows"].as_u64().unwrap() > 30);

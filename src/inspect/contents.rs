@@ -29,7 +29,8 @@ pub struct EdgeRow {
     pub authority: Option<String>,
     /// `static` or `dynamic`, when recorded.
     pub kind: Option<String>,
-    /// Recorded inserts of the edge.
+    /// Accepted inserts of the edge (from the `calls` table; from the edge's own metadata
+    /// rows in recordings without one).
     pub inserts: usize,
     /// Hops of audited lookups that used it.
     pub hop_uses: usize,
@@ -62,6 +63,9 @@ pub struct LookupRow {
     pub worst: String,
     /// The lookup's error, if it failed.
     pub error: Option<String>,
+    /// The first faulty hop as the recorder judged it (its number in application order),
+    /// when the recording says (`lookups.faulty_hop`, written by newer versions).
+    pub recorded_faulty_hop: Option<i64>,
 }
 
 /// One hop of one lookup: a row of the `lookup/hops` table.
@@ -160,7 +164,9 @@ pub struct Recording {
     pub edges: Vec<EdgeRow>,
     /// The `lookups` table.
     pub lookups: Vec<LookupRow>,
-    /// The `lookup/hops` table.
+    /// The `lookup/hops` table, one row per hop of each lookup, sorted by lookup and hop.
+    /// A writer that leaves out a hop row that did not change since the chain's previous
+    /// lookup has it filled in from that row.
     pub hops: Vec<HopRow>,
     /// The `findings/table`.
     pub findings: Vec<FindingRow>,
@@ -197,6 +203,8 @@ pub(crate) struct Builder {
     hops: Vec<HopRow>,
     findings: Vec<FindingRow>,
     calls: usize,
+    /// Accepted inserts per edge (child, parent) from the `calls` table: count, stamps.
+    insert_calls: std::collections::BTreeMap<(String, String), Vec<i64>>,
     evidence: Vec<EvidenceRow>,
     pub(crate) frame_audit_chunks: usize,
     pub(crate) entities: std::collections::BTreeSet<String>,
@@ -217,7 +225,7 @@ impl Builder {
         } else if entity == layout::FINDING_TABLE {
             self.add_findings(&table);
         } else if entity == layout::CALLS {
-            self.calls += table.rows();
+            self.add_calls(&table);
         } else if entity.starts_with(EVIDENCE_PREFIX) {
             for row in 0..table.rows() {
                 if let Some(json) = table.text("json", row) {
@@ -280,6 +288,34 @@ impl Builder {
         }
     }
 
+    /// The `calls` table counts every insert, where an edge's metadata rows may be
+    /// written only when they change.
+    fn add_calls(&mut self, t: &Table<'_>) {
+        self.calls += t.rows();
+        for row in 0..t.rows() {
+            let call = t.text("call", row).unwrap_or_default();
+            let is_insert = matches!(
+                call.as_str(),
+                "set_transform" | "set_static_transform" | "insert" | "reparent"
+            );
+            if !is_insert || t.text("outcome", row).as_deref() != Some("ok") {
+                continue;
+            }
+            let (Some(parent), Some(child)) = (t.text("parent", row), t.text("child", row)) else {
+                continue;
+            };
+            if parent.is_empty() || child.is_empty() {
+                continue;
+            }
+            let stamp = t.i64("stamp_ns", row).unwrap_or(0);
+            self.edge(&parent, &child);
+            self.insert_calls
+                .entry((child, parent))
+                .or_default()
+                .push(stamp);
+        }
+    }
+
     fn add_lookups(&mut self, t: &Table<'_>) {
         for row in 0..t.rows() {
             self.lookups.push(LookupRow {
@@ -296,6 +332,7 @@ impl Builder {
                 findings: t.i64("findings", row).unwrap_or(0),
                 worst: t.text("worst", row).unwrap_or_else(|| "none".to_owned()),
                 error: t.text("error", row).filter(|e| !e.is_empty()),
+                recorded_faulty_hop: t.i64("faulty_hop", row).filter(|h| *h > 0),
             });
         }
     }
@@ -319,7 +356,6 @@ impl Builder {
             };
             if !hop.parent.is_empty() || !hop.child.is_empty() {
                 let edge = self.edge(&hop.parent, &hop.child);
-                edge.hop_uses += 1;
                 fill(&mut edge.unit, hop.unit.clone());
                 fill(&mut edge.authority, hop.authority.clone());
                 fill(&mut edge.kind, hop.kind.clone());
@@ -361,6 +397,21 @@ impl Builder {
         lookups.sort_by_key(|l| l.lookup);
         let mut hops = self.hops;
         hops.sort_by_key(|h| (h.lookup, h.hop));
+        let hops = fill_unchanged_hops(&lookups, hops);
+        let mut edges = self.edges;
+        for (key, stamps) in &self.insert_calls {
+            if let Some(edge) = edges.get_mut(key) {
+                edge.inserts = stamps.len();
+                for stamp in stamps {
+                    note_stamp(edge, Some(*stamp));
+                }
+            }
+        }
+        for hop in &hops {
+            if let Some(edge) = edges.get_mut(&(hop.child.clone(), hop.parent.clone())) {
+                edge.hop_uses += 1;
+            }
+        }
         let mut findings = self.findings;
         findings.sort_by_key(|f| f.lookup);
         Recording {
@@ -370,7 +421,7 @@ impl Builder {
             first_skip_reason: decoded.first_skip_reason.clone(),
             application_id: decoded.application_id.clone(),
             frames: self.frames.into_iter().collect(),
-            edges: self.edges.into_values().collect(),
+            edges: edges.into_values().collect(),
             lookups,
             hops,
             findings,
@@ -390,4 +441,118 @@ fn note_stamp(edge: &mut EdgeRow, stamp: Option<i64>) {
     let Some(stamp) = stamp else { return };
     edge.first_stamp_ns = Some(edge.first_stamp_ns.map_or(stamp, |s| s.min(stamp)));
     edge.last_stamp_ns = Some(edge.last_stamp_ns.map_or(stamp, |s| s.max(stamp)));
+}
+
+/// The most hops a chain is taken to have: a bound on what a damaged count can allocate.
+const MAX_HOPS: usize = 4096;
+
+/// One row per hop of each lookup, in lookup order. A writer may write a hop's row only
+/// when it first appears in its chain (same kind, target and source) and when it changes;
+/// the lookups in between get the chain's last row for that hop. Rows of lookups the
+/// table does not hold (a file cut between the two tables) are kept as they are.
+pub(crate) fn fill_unchanged_hops(lookups: &[LookupRow], rows: Vec<HopRow>) -> Vec<HopRow> {
+    use std::collections::{BTreeMap, HashMap};
+    let mut by_lookup: BTreeMap<i64, Vec<HopRow>> = BTreeMap::new();
+    for row in rows {
+        by_lookup.entry(row.lookup).or_default().push(row);
+    }
+    let mut chains: HashMap<(&str, &str, &str), Vec<Option<HopRow>>> = HashMap::new();
+    let mut out = Vec::new();
+    for lookup in lookups {
+        let key = (
+            lookup.kind.as_str(),
+            lookup.target.as_str(),
+            lookup.source.as_str(),
+        );
+        let state = chains.entry(key).or_default();
+        let n = usize::try_from(lookup.hops).unwrap_or(0).min(MAX_HOPS);
+        state.resize(n, None);
+        for row in by_lookup.remove(&lookup.lookup).unwrap_or_default() {
+            let slot = usize::try_from(row.hop - 1)
+                .ok()
+                .and_then(|k| state.get_mut(k));
+            match slot {
+                Some(slot) => *slot = Some(row),
+                // A hop the lookup row does not count: keep it rather than lose it.
+                None => out.push(row),
+            }
+        }
+        for row in state.iter().flatten() {
+            let mut row = row.clone();
+            row.lookup = lookup.lookup;
+            out.push(row);
+        }
+    }
+    out.extend(by_lookup.into_values().flatten());
+    out.sort_by_key(|h| (h.lookup, h.hop));
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lookup(n: i64, hops: i64) -> LookupRow {
+        LookupRow {
+            lookup: n,
+            kind: "lookup".into(),
+            target: "odom".into(),
+            source: "camera".into(),
+            query_ns: n,
+            hops,
+            final_residual_m: None,
+            findings: 0,
+            worst: "none".into(),
+            error: None,
+            recorded_faulty_hop: None,
+        }
+    }
+
+    fn hop(lookup: i64, hop: i64, residual_m: f64) -> HopRow {
+        HopRow {
+            lookup,
+            hop,
+            order: format!("h{hop}"),
+            parent: format!("p{hop}"),
+            child: format!("c{hop}"),
+            unit: None,
+            authority: None,
+            kind: None,
+            edge_stamp_ns: None,
+            residual_m: Some(residual_m),
+        }
+    }
+
+    #[test]
+    fn unchanged_hops_are_carried_to_the_next_lookups() {
+        let lookups = [lookup(1, 2), lookup(2, 2), lookup(3, 2), lookup(4, 0)];
+        // Lookup 1 writes both hops, lookup 3 only the one that changed; lookup 4 failed.
+        let rows = vec![hop(1, 1, 0.0), hop(1, 2, 0.5), hop(3, 2, 0.7)];
+        let filled = fill_unchanged_hops(&lookups, rows);
+        let got: Vec<(i64, i64, Option<f64>)> = filled
+            .iter()
+            .map(|h| (h.lookup, h.hop, h.residual_m))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (1, 1, Some(0.0)),
+                (1, 2, Some(0.5)),
+                (2, 1, Some(0.0)),
+                (2, 2, Some(0.5)),
+                (3, 1, Some(0.0)),
+                (3, 2, Some(0.7)),
+            ]
+        );
+    }
+
+    #[test]
+    fn every_row_per_lookup_is_kept_as_is_and_a_huge_count_allocates_nothing() {
+        let lookups = [lookup(1, 1), lookup(2, i64::MAX)];
+        let rows = vec![hop(1, 1, 0.1), hop(2, 1, 0.2), hop(9, 1, 0.3)];
+        let filled = fill_unchanged_hops(&lookups, rows);
+        let got: Vec<(i64, Option<f64>)> =
+            filled.iter().map(|h| (h.lookup, h.residual_m)).collect();
+        assert_eq!(got, [(1, Some(0.1)), (2, Some(0.2)), (9, Some(0.3))]);
+    }
 }

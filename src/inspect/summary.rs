@@ -52,6 +52,9 @@ pub struct FindingGroup {
 #[serde(rename_all = "snake_case")]
 #[non_exhaustive]
 pub enum FaultBasis {
+    /// The recorder's own verdict, written with the lookup (`lookups.faulty_hop`), made
+    /// with the run's tolerances.
+    Recorded,
     /// The first hop whose residual against the reference exceeds the tolerance.
     Residual,
     /// No residual (no reference): the first hop, from the source end, a warning or error
@@ -248,6 +251,12 @@ pub fn faulty_hop(
             checks: checks_at(hop.hop),
         })
     };
+    if let Some(index) = lookup
+        .recorded_faulty_hop
+        .and_then(|k| hops.iter().position(|h| h.hop == k))
+    {
+        return make(index, FaultBasis::Recorded);
+    }
     if let Some(index) = hops
         .iter()
         .position(|h| h.residual_m.is_some_and(|r| r > RESIDUAL_TOLERANCE_M))

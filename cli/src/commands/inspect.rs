@@ -236,6 +236,7 @@ fn print_failing(out: &Output, report: &Report) {
         if let Some(h) = &first.faulty_hop {
             let residual = |r: Option<f64>| r.map_or("-".to_owned(), |r| format!("{r:.6} m"));
             let basis = match h.basis {
+                FaultBasis::Recorded => "as the recorder judged it",
                 FaultBasis::Residual => "the first hop whose residual exceeds the tolerance",
                 FaultBasis::Finding => "no reference: the first hop a finding names",
                 _ => "",
