@@ -1,10 +1,18 @@
 //! Any bytes as a recording, and any bytes behind a valid rrd stream header (so random
 //! input gets past the magic to the message framing, Rerun's decoder and the tables): the
 //! reader must return a recording or a typed error, never panic, and never allocate more
-//! than the input allows. Built with `--features rerun` (Rerun is heavy: see fuzz/README).
+//! than the input allows. Built with `--features rerun`:
+//! `cargo +nightly fuzz run rrd_reader --features rerun -- -max_total_time=30`.
+//!
+//! The reader skips a message on which Rerun's Arrow decoder panics (arrow-ipc 58 asserts
+//! on some corrupt buffers) inside `catch_unwind`. libfuzzer-sys's panic hook aborts on
+//! every panic, caught or not, so the hook is replaced by one that only prints: a panic
+//! the reader catches is its documented behaviour, one it does not still unwinds into
+//! libfuzzer-sys, which aborts and reports the input.
 #![no_main]
 
 use std::path::Path;
+use std::sync::Once;
 
 use frame_audit::inspect::read_recording_bytes;
 use libfuzzer_sys::fuzz_target;
@@ -21,7 +29,10 @@ fn read(bytes: &[u8]) {
     }
 }
 
+static HOOK: Once = Once::new();
+
 fuzz_target!(|data: &[u8]| {
+    HOOK.call_once(|| std::panic::set_hook(Box::new(|info| eprintln!("{info}"))));
     read(data);
     let mut with_header = STREAM_HEADER.to_vec();
     with_header.extend_from_slice(data);
