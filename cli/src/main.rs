@@ -4,7 +4,8 @@
 //! `examples/robot_loop.rs`) with one injected frame mistake, a recorder attached to its
 //! tree, and writes a Rerun recording that shows at which hop the mistake appears.
 //! `check`, `lookup`, `trace`, `tree`, `bag` and `diagnose` audit the user's own robot
-//! from a tree file, a URDF or a bag (one file per command under `commands/`).
+//! from a tree file, a URDF or a bag; `inspect` and `compare` read recordings and
+//! evidence records back (one file per command under `commands/`).
 
 use std::process::ExitCode;
 

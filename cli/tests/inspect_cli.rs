@@ -226,3 +226,11 @@ fn the_committed_recordings_of_older_runs_are_inspected() {
         }
     }
 }
+
+#[test]
+fn recording_flags_are_refused_rather_than_ignored() {
+    let path = repo("recordings/correct.rrd");
+    let out = run(&["inspect", "--rrd", "/nonexistent/out.rrd", &path]);
+    assert_eq!(out.status, 2);
+    assert!(out.stderr.contains("writes no recording"), "{}", out.stderr);
+}

@@ -101,6 +101,12 @@ struct Answer<'a> {
 
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
+        if out.rrd.is_some() || out.spawn {
+            return Err(anyhow::anyhow!(
+                "--rrd and --spawn record what a command computes; this one writes no recording"
+            )
+            .into());
+        }
         let left = read_side(&self.left)?;
         let right = read_side(&self.right)?;
         let comparison = left.record.compare(&right.record);
