@@ -219,6 +219,12 @@ pub(crate) fn decode(bytes: &[u8], framed: &Framed) -> Decoded {
                 ));
                 continue;
             }
+            let lz4 = arrow.compression() == re_protos::common::v1alpha1::Compression::Lz4;
+            let size = usize::try_from(arrow.uncompressed_size).unwrap_or(usize::MAX);
+            if let Err(reason) = super::arrow_guard::check_ipc(&arrow.payload, lz4, size) {
+                decoded.skip(reason);
+                continue;
+            }
         }
         // arrow-ipc 58 panics on some corrupt IPC messages (a buffer that points past the
         // message: `Buffer::slice_with_length` asserts) instead of returning an error. A
