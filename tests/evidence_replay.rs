@@ -124,6 +124,13 @@ fn record_loop(rrd: &Path) -> EvidenceRecord {
             .is_err()
     );
     recorder.check(&mount(0.12, 0.31));
+    // A left-handed camera frame: no rotation, kept as given.
+    let reflected = Transform::builder("camera_link", "camera_mirror")
+        .matrix3_row_major([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+        .translation([0.0, 12.5, 0.0], LengthUnit::Millimeter)
+        .build()
+        .unwrap();
+    recorder.check(&reflected);
     recorder.flush().unwrap();
     EvidenceRecord::read_file(&json).unwrap()
 }
@@ -137,7 +144,11 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 }
 
 fn largest_difference(a: &LookupEvidence, b: &LookupEvidence) -> f64 {
-    let (a, b) = (a.output.as_ref().unwrap(), b.output.as_ref().unwrap());
+    // A chain that is no rigid motion (a reflection) has no pose to give.
+    let (Some(a), Some(b)) = (a.output.as_ref(), b.output.as_ref()) else {
+        assert_eq!(a.output, b.output);
+        return 0.0;
+    };
     let q = a
         .transform
         .quat_xyzw
@@ -172,10 +183,10 @@ fn the_evidence_holds_the_exact_case() {
         Some("nominal tree")
     );
     assert!(record.configuration.recorder.is_some());
-    // 12 at a time, 2 latest, 1 time travel, 1 failed, 1 own check.
+    // 12 at a time, 2 latest, 1 time travel, 1 failed, 2 own checks.
     assert_eq!(
         record.lookups.len(),
-        17,
+        18,
         "{:#?}",
         record.lookups.iter().map(|l| &l.query).collect::<Vec<_>>()
     );
@@ -236,6 +247,12 @@ fn the_evidence_holds_the_exact_case() {
         "{failed:?}"
     );
     assert_eq!(record.lookups[16].query.kind, "check");
+    let mirror = &record.lookups[17];
+    assert!(checks(mirror).contains(&"determinant"), "{mirror:?}");
+    let HopSource::Exact(sample) = mirror.edges[0].source else {
+        panic!("{mirror:?}");
+    };
+    assert_eq!(sample.linear_rows.unwrap()[2][2], -1.0);
 }
 
 #[test]
@@ -244,13 +261,11 @@ fn a_replay_reproduces_every_tree_lookup() {
     let out = scratch("replayed.rrd");
     let replayed = replay_with(&record, None, &out);
     let skipped: Vec<&str> = replayed.skipped.iter().map(|s| s.kind.as_str()).collect();
-    assert_eq!(skipped, ["lookup", "check"], "{:?}", replayed.skipped);
-    assert_eq!(replayed.record.lookups.len(), 15);
+    // Only the failed lookup: it has no edges to rebuild.
+    assert_eq!(skipped, ["lookup"], "{:?}", replayed.skipped);
+    assert_eq!(replayed.record.lookups.len(), 17);
     assert!(replayed.comparison.is_equal(), "{:#?}", replayed.comparison);
-    let originals = record
-        .lookups
-        .iter()
-        .filter(|l| l.error.is_none() && l.query.kind != "check");
+    let originals = record.lookups.iter().filter(|l| l.error.is_none());
     for (original, again) in originals.zip(&replayed.record.lookups) {
         assert!(largest_difference(original, again) <= 1e-12);
         assert_eq!(checks(original), checks(again));

@@ -19,6 +19,10 @@ pub struct OutputArgs {
     /// Open the Rerun viewer and stream what the command did to it.
     #[arg(long, global = true)]
     pub spawn: bool,
+    /// Also write the recording's evidence record (exact edges, queries, outputs,
+    /// tolerances, findings) as one JSON file here.
+    #[arg(long, global = true, value_name = "PATH")]
+    pub evidence: Option<PathBuf>,
 }
 
 /// How a command prints.
@@ -34,6 +38,8 @@ pub struct Output {
     pub rrd: Option<PathBuf>,
     /// `--spawn`.
     pub spawn: bool,
+    /// `--evidence`.
+    pub evidence: Option<PathBuf>,
 }
 
 impl Output {
@@ -45,6 +51,7 @@ impl Output {
             progress: terminal && std::io::stderr().is_terminal(),
             rrd: args.rrd.clone(),
             spawn: args.spawn,
+            evidence: args.evidence.clone(),
         }
     }
 

@@ -39,7 +39,10 @@ pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
     use frame_audit::record::RecorderOptions;
     // No nominal tree: the file is the only source of values, so a residual against it
     // would be zero at every hop.
-    let options = RecorderOptions::default();
+    let options = RecorderOptions {
+        evidence_json: out.evidence.clone(),
+        ..RecorderOptions::default()
+    };
     let recorder = match (&out.rrd, out.spawn) {
         (Some(_), true) => anyhow::bail!("give --rrd PATH or --spawn, not both"),
         (Some(path), false) => Recorder::to_file(path, options)?,
@@ -49,6 +52,8 @@ pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
             }
             Recorder::spawn_viewer(options).map_err(|e| anyhow::anyhow!("{e}; {VIEWER_HINT}"))?
         }
+        // `--evidence` alone: record into memory for the evidence file only.
+        (None, false) if out.evidence.is_some() => Recorder::in_memory(options)?.0,
         (None, false) => Recorder::disabled(),
     };
     if recorder.is_enabled() {
@@ -74,9 +79,10 @@ pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
 
 #[cfg(not(feature = "rerun"))]
 pub fn open(out: &Output, _loaded: &Loaded) -> anyhow::Result<Recorder> {
-    if out.rrd.is_some() || out.spawn {
+    if out.rrd.is_some() || out.spawn || out.evidence.is_some() {
         anyhow::bail!(
-            "this frame-audit was built without the rerun feature; --rrd and --spawn need it"
+            "this frame-audit was built without the rerun feature; --rrd, --spawn and \
+             --evidence need it"
         );
     }
     Ok(Recorder)

@@ -106,6 +106,10 @@ pub struct SampleEvidence {
     pub stamp_ns: i64,
     /// Its value, `parent_from_child`.
     pub pose: PoseEvidence,
+    /// For a transform of the caller's own, its linear part exactly as given, row by row
+    /// (it may be no rotation; `pose` then holds the identity rotation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_rows: Option<[[f64; 3]; 3]>,
 }
 
 /// Which samples a hop's value came from.
@@ -218,6 +222,7 @@ fn sample(stamp: Stamp, pose: Pose) -> SampleEvidence {
     SampleEvidence {
         stamp_ns: stamp.nanos(),
         pose: pose.into(),
+        linear_rows: None,
     }
 }
 

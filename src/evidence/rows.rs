@@ -83,6 +83,9 @@ pub struct SampleRow {
     pub stamp_ns: i64,
     /// Its value, `parent_from_child`.
     pub pose: PoseEvidence,
+    /// As [`SampleEvidence::linear_rows`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_rows: Option<[[f64; 3]; 3]>,
 }
 
 /// One distinct failure label: the row on [`ENTITY_LABELS`].
@@ -204,7 +207,8 @@ fn same_sample(a: &SampleEvidence, b: &SampleEvidence) -> bool {
         }
         all
     };
-    a.stamp_ns == b.stamp_ns && bits(a) == bits(b)
+    let rows = |s: &SampleEvidence| s.linear_rows.map(|r| r.map(|row| row.map(f64::to_bits)));
+    a.stamp_ns == b.stamp_ns && bits(a) == bits(b) && rows(a) == rows(b)
 }
 
 impl RowWriter {
@@ -251,6 +255,7 @@ impl RowWriter {
                 authority: edge.authority.clone(),
                 stamp_ns: sample.stamp_ns,
                 pose: sample.pose,
+                linear_rows: sample.linear_rows,
             })?,
         });
         if known.len() == SAMPLES_REMEMBERED_PER_EDGE {
@@ -376,6 +381,7 @@ fn unit_of_sample(row: &SampleRow) -> SampleEvidence {
     SampleEvidence {
         stamp_ns: row.stamp_ns,
         pose: row.pose,
+        linear_rows: row.linear_rows,
     }
 }
 

@@ -217,7 +217,7 @@ fn pose_of(pose: Pose) -> PoseEvidence {
 
 /// A hop's exact edge: the tree's samples for a tree hop; for the caller's own transform,
 /// its value as one exact sample at its stamp.
-fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> {
+fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> EdgeEvidence {
     let (source, parent_from_child, reference) = match &hop.tree {
         Some(tree) => (
             crate::evidence::hop_source(tree.samples, tree.parent_from_child),
@@ -229,12 +229,14 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> 
         ),
         None => {
             let pose = Pose {
-                rotation_xyzw: rotation_of_rows(&hop.parent_from_child_rows)?,
+                rotation_xyzw: rotation_of_rows(&hop.parent_from_child_rows)
+                    .unwrap_or([0.0, 0.0, 0.0, 1.0]),
                 translation_m: hop.parent_from_child_m,
             };
             let sample = SampleEvidence {
                 stamp_ns: hop.edge_stamp.nanos(),
                 pose: pose.into(),
+                linear_rows: Some(hop.parent_from_child_rows),
             };
             let source = if hop.is_static {
                 HopSource::Static(sample)
@@ -249,9 +251,11 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> 
         Some(_) => checked_at_ns
             .filter(|_| !hop.is_static)
             .map(|at| at.saturating_sub(hop_time_ns(hop))),
-        None => None,
+        None => checked_at_ns
+            .filter(|_| !hop.is_static)
+            .map(|at| at.saturating_sub(hop_time_ns(hop))),
     };
-    Some(EdgeEvidence {
+    EdgeEvidence {
         parent: hop.parent.as_str().to_owned(),
         child: hop.child.as_str().to_owned(),
         direction: hop.direction,
@@ -262,7 +266,7 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> 
         parent_from_child: pose_of(parent_from_child),
         age_ns,
         reference,
-    })
+    }
 }
 
 fn hop_time_ns(hop: &HopRecord) -> i64 {
@@ -287,9 +291,9 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
     let checked_at_ns = match tree_query {
         Some(q) if q.checks_stamps => Some(chain.query.nanos()),
         Some(_) => None,
-        None => None,
+        None => chain.own_query.map(|s| s.nanos()),
     };
-    let edges: Option<Vec<EdgeEvidence>> = chain
+    let edges: Vec<EdgeEvidence> = chain
         .hops
         .iter()
         .map(|hop| edge_of(hop, checked_at_ns))
@@ -304,8 +308,8 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             translation_m: last.partial_origin_m,
         })
     });
-    let output = match (&edges, answer) {
-        (Some(_), Some(answer)) => Some(OutputEvidence {
+    let output = match answer {
+        Some(answer) => Some(OutputEvidence {
             transform: answer.into(),
             probe_in_source_m: chain.probe_m,
             probe_in_target_m: chain.hops.last().map_or(chain.probe_m, |h| h.point_m),
@@ -330,7 +334,7 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
     LookupEvidence {
         seq: chain.lookup_seq,
         query,
-        edges: edges.unwrap_or_default(),
+        edges,
         output,
         error: chain.error.clone(),
         failures: chain

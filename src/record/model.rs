@@ -100,6 +100,8 @@ pub(crate) struct ChainRecord {
     pub(crate) tree_query: Option<Box<TreeQuery>>,
     /// The caller's category for this record's failures (assigned when queued).
     pub(crate) category: Option<FailureCategory>,
+    /// For a chain of the caller's own: the time its stamps were checked at, if given.
+    pub(crate) own_query: Option<Stamp>,
 }
 
 impl ChainRecord {
@@ -508,6 +510,7 @@ pub(crate) fn lookup_record(
             }),
         })),
         category: None,
+        own_query: None,
     }
 }
 
@@ -578,6 +581,7 @@ pub(crate) fn chain_record(
         probe_m,
         tree_query: None,
         category: None,
+        own_query: query,
     }
 }
 
@@ -605,6 +609,7 @@ pub(crate) fn failure_record(
         probe_m: [0.0; 3],
         tree_query: None,
         category: None,
+        own_query: None,
     }
 }
 
@@ -648,6 +653,7 @@ pub(crate) fn check_record(
         probe_m: [0.0; 3],
         tree_query: None,
         category: None,
+        own_query: None,
     })
 }
 

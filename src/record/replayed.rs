@@ -7,6 +7,7 @@ pub(crate) use super::model::ChainRecord;
 use super::{Recorder, RecorderOptions, evidence_rows};
 use crate::evidence::{EvidenceRecord, FailureCategory, LookupEvidence};
 use crate::frame::{FrameId, Stamp};
+use crate::transform::Transform;
 use crate::tree::observer::TimeTravel;
 use crate::tree::{LookupTime, LookupTrace};
 
@@ -40,6 +41,42 @@ pub(crate) fn replayed_record(
     record.kind = lookup.kind;
     record.asked(lookup.at, lookup.time_travel);
     record.category = lookup.category;
+    record.lookup_seq = seq;
+    let evidence = evidence_rows::lookup_evidence(&record);
+    (record, evidence)
+}
+
+/// A chain of the caller's own to record as the recorder's wrappers do: `chain` in
+/// composition order, its stamps checked at `query` when given.
+pub(crate) struct ReplayedChain<'a> {
+    pub(crate) kind: &'static str,
+    /// A transform with the record's frames (the composed chain, or an inverse's).
+    pub(crate) composed: &'a Transform,
+    pub(crate) chain: &'a [Transform],
+    pub(crate) query: Option<Stamp>,
+    pub(crate) probe_m: [f64; 3],
+    pub(crate) category: Option<FailureCategory>,
+}
+
+/// The record and evidence of a replayed chain of the caller's own.
+pub(crate) fn replayed_chain(
+    own: ReplayedChain<'_>,
+    options: &RecorderOptions,
+    seq: i64,
+) -> (ChainRecord, LookupEvidence) {
+    let mut record = model::chain_record(
+        model::OwnChain {
+            kind: own.kind,
+            composed: own.composed,
+            chain: own.chain,
+            reference: None,
+            query: own.query,
+            probe_m: own.probe_m,
+        },
+        Vec::new(),
+        &options.tolerances,
+    );
+    record.category = own.category;
     record.lookup_seq = seq;
     let evidence = evidence_rows::lookup_evidence(&record);
     (record, evidence)

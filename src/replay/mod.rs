@@ -10,8 +10,11 @@
 //! with its own evidence), and the replay's evidence comes back to
 //! [`EvidenceRecord::compare`] with the original.
 //!
-//! Chains, compositions and checks of the caller's own transforms, and lookups that
-//! failed (no edges to rebuild), are not replayed: [`Replayed::skipped`] lists them.
+//! Checks, chains, compositions and inverses of the caller's own transforms replay the
+//! same way, from their exact values (a linear part that is no rotation kept as given).
+//! Lookups that failed (no edges to rebuild), known-point checks and chains audited
+//! against a reference chain of the caller's own (which the evidence does not hold) are
+//! not replayed: [`Replayed::skipped`] lists them.
 //!
 //! ```
 //! use frame_audit::evidence::EvidenceRecord;
@@ -51,10 +54,12 @@ use std::sync::{Arc, Mutex};
 use thiserror::Error;
 
 use crate::check::Tolerances;
+use crate::evidence::HopSource;
 use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
 use crate::frame::{FrameId, Stamp};
-use crate::record::replayed::{self, ReplayedLookup};
+use crate::record::replayed::{self, ReplayedChain, ReplayedLookup};
 use crate::record::{RecordError, Recorder, RecorderOptions};
+use crate::transform::Transform;
 use crate::tree::observer::{LookupEvent, TimeTravel, TreeObserver};
 use crate::tree::{FrameTree, LookupTime, LookupTrace, TreeError};
 
@@ -165,6 +170,99 @@ fn tree_kind(kind: &str) -> Option<&'static str> {
     ]
     .into_iter()
     .find(|k| *k == kind)
+}
+
+/// The records of the caller's own chains that replay, by name.
+fn own_kind(kind: &str) -> Option<&'static str> {
+    ["check", "chain", "compose", "compose_chain", "inverse"]
+        .into_iter()
+        .find(|k| *k == kind)
+}
+
+/// The caller's own transforms of a recorded chain, in composition order, rebuilt from
+/// their exact values (a linear part that is no rotation stays as it was).
+fn own_chain(lookup: &LookupEvidence) -> Result<Vec<Transform>, String> {
+    lookup
+        .edges
+        .iter()
+        .rev()
+        .map(|edge| {
+            let (sample, is_static) = match edge.source {
+                HopSource::Static(s) => (s, true),
+                HopSource::Exact(s) => (s, false),
+                HopSource::Between { .. } => {
+                    return Err("an interpolated hop in a chain of the caller's own".to_owned());
+                }
+            };
+            // The recorder always writes the rows of the caller's own transforms; a record
+            // without them gives its rotation.
+            let rows = sample.linear_rows.unwrap_or_else(|| {
+                let [x, y, z, w] = sample.pose.quat_xyzw;
+                let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    w, x, y, z,
+                ));
+                let m = q.to_rotation_matrix();
+                std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+            });
+            let mut builder = Transform::builder(edge.parent.as_str(), edge.child.as_str())
+                .matrix3_row_major(rows)
+                .translation(
+                    sample
+                        .pose
+                        .translation_m
+                        .map(|m| rebuild::given_for(edge.unit, m)),
+                    edge.unit,
+                )
+                .stamp(Stamp::from_nanos(sample.stamp_ns));
+            if is_static {
+                builder = builder.static_edge();
+            }
+            if let Some(authority) = &edge.authority {
+                builder = builder.authority(authority.as_str());
+            }
+            builder
+                .build()
+                .map_err(|e| format!("its transforms cannot be rebuilt: {e}"))
+        })
+        .collect()
+}
+
+/// One chain of the caller's own, replayed.
+fn replay_own(
+    lookup: &LookupEvidence,
+    kind: &'static str,
+    options: &RecorderOptions,
+    seq: i64,
+) -> Result<(replayed::ChainRecord, LookupEvidence), String> {
+    if lookup.edges.is_empty() {
+        return Err(match &lookup.error {
+            Some(error) => format!("it failed ({error}): no transforms to rebuild"),
+            None => "it holds no transforms".to_owned(),
+        });
+    }
+    let output = lookup.output.as_ref();
+    if output.is_some_and(|o| !o.residual_per_hop_m.is_empty()) {
+        return Err("its reference chain is not in the evidence".to_owned());
+    }
+    let chain = own_chain(lookup)?;
+    let _quiet = crate::observe::Quiet::enter();
+    let composed = match kind {
+        "inverse" => chain.first().map(Transform::rigid_inverse),
+        _ => crate::check::compose_chain(&chain).ok(),
+    }
+    .ok_or_else(|| "its transforms do not compose".to_owned())?;
+    Ok(replayed::replayed_chain(
+        ReplayedChain {
+            kind,
+            composed: &composed,
+            chain: &chain,
+            query: lookup.query.checked_at_ns.map(Stamp::from_nanos),
+            probe_m: output.map_or(options.probe_m, |o| o.probe_in_source_m),
+            category: lookup.failures.iter().find_map(|f| f.category),
+        },
+        options,
+        seq,
+    ))
 }
 
 /// Catches the trace of a time-travel lookup, which only an observer sees.
@@ -278,14 +376,15 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
             kind: lookup.query.kind.clone(),
             reason,
         };
-        let Some(kind) = tree_kind(&lookup.query.kind) else {
-            skipped.push(skip(
-                "not a tree lookup: only tree lookups are replayed".to_owned(),
-            ));
-            continue;
-        };
         let seq = replayed.lookups.len() as i64 + 1;
-        match replay_one(lookup, kind, options, seq) {
+        let result = if let Some(kind) = tree_kind(&lookup.query.kind) {
+            replay_one(lookup, kind, options, seq)
+        } else if let Some(kind) = own_kind(&lookup.query.kind) {
+            replay_own(lookup, kind, options, seq)
+        } else {
+            Err(format!("`{}` records are not replayed", lookup.query.kind))
+        };
+        match result {
             Ok((chain, evidence)) => {
                 recorder.push_replayed(chain);
                 replayed.lookups.push(evidence);

@@ -10,7 +10,7 @@ use crate::tree::{EdgeSample, EdgeSpec, FrameTree, TreeError};
 /// The translation to give in `unit` so that the tree, converting it to metres, stores
 /// exactly `meters`: the plain conversion, or the nearest float that lands on it (division
 /// by 1000 does not always invert multiplication by 1000).
-fn given_for(unit: LengthUnit, meters: f64) -> f64 {
+pub(super) fn given_for(unit: LengthUnit, meters: f64) -> f64 {
     if unit == LengthUnit::Meter {
         return meters;
     }
@@ -95,6 +95,7 @@ pub(super) fn nominal_of(lookup: &LookupEvidence) -> Result<FrameTree, TreeError
             let sample = SampleEvidence {
                 stamp_ns: 0,
                 pose: reference.parent_from_child,
+                linear_rows: None,
             };
             Some((edge, sample))
         })

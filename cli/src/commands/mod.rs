@@ -11,6 +11,8 @@ mod diagnose;
 #[cfg(feature = "rerun")]
 mod inspect;
 mod lookup;
+#[cfg(feature = "rerun")]
+mod replay;
 mod trace;
 mod tree;
 
@@ -43,6 +45,11 @@ pub enum Command {
     /// configuration, and how their outputs and findings differ. Exit 0 when equal, 1
     /// when they differ, 2 on bad input.
     Compare(compare::Args),
+    /// Re-runs the exact case of an evidence record (.json) or recording (.rrd): the
+    /// recorded edges, the same lookups and checks (with other tolerances if given), into a
+    /// new recording. Exit 0 when it reproduces, 1 when it differs, 2 on bad input.
+    #[cfg(feature = "rerun")]
+    Replay(replay::Args),
 }
 
 impl Command {
@@ -57,6 +64,8 @@ impl Command {
             #[cfg(feature = "rerun")]
             Command::Inspect(args) => args.run(out),
             Command::Compare(args) => args.run(out),
+            #[cfg(feature = "rerun")]
+            Command::Replay(args) => args.run(out),
         }
     }
 }

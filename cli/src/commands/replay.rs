@@ -1,0 +1,190 @@
+//! `frame-audit replay REC`: the exact case of an evidence record (JSON, or a recording
+//! that carries the evidence rows) re-run on this machine, with the recorded tolerances or
+//! others, into a new recording (`--rrd OUT`); the replay is compared with the record.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context as _;
+use frame_audit::evidence::{Difference, EvidenceRecord};
+use frame_audit::record::Recorder;
+use frame_audit::replay::{self, Skipped};
+use serde::Serialize;
+
+use crate::answer::to_json;
+use crate::output::{Outcome, Output, Status};
+
+#[derive(Debug, clap::Args)]
+#[command(after_help = "\
+REC is an evidence record (.json, written with --evidence PATH or the recorder's \
+evidence_json option) or a recording (.rrd) that carries the evidence rows. Each recorded \
+tree lookup is rebuilt from its exact edges (f64 samples at their stamps, units, static \
+flags, authorities, the nominal edges its residual was measured against) and re-run with \
+its checks; chains of the caller's own transforms and failed lookups are listed as not \
+replayed. --rrd OUT writes the replay as a new recording; --evidence PATH its evidence.
+
+--tolerances FILE (YAML or JSON) replaces the tolerances it names, e.g. \
+`robot_extent_m: 1000.0`; the others keep the recorded values.
+
+Exit status: 0 when the replay reproduces the record (same outputs and findings), 1 when \
+it differs (other tolerances, another build), 2 on bad input.")]
+pub struct Args {
+    /// The evidence record (.json) or recording (.rrd) to replay.
+    record: PathBuf,
+    /// Tolerances to replay with instead of the recorded ones (YAML or JSON; only the
+    /// fields given change).
+    #[arg(long, value_name = "FILE")]
+    tolerances: Option<PathBuf>,
+}
+
+fn is_recording(path: &Path) -> bool {
+    if path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("rrd"))
+    {
+        return true;
+    }
+    let mut magic = [0_u8; 4];
+    std::fs::File::open(path)
+        .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
+        .is_ok_and(|()| &magic == b"RRF2")
+}
+
+fn read_record(path: &Path) -> anyhow::Result<EvidenceRecord> {
+    if is_recording(path) {
+        return frame_audit::inspect::read_evidence(path)
+            .with_context(|| format!("{}: no evidence to replay", path.display()));
+    }
+    EvidenceRecord::read_file(path)
+        .with_context(|| format!("{}: not an evidence record", path.display()))
+}
+
+#[derive(Serialize)]
+struct Answer<'a> {
+    ok: bool,
+    record: String,
+    replayed: usize,
+    skipped: Vec<SkippedAnswer<'a>>,
+    reproduced: bool,
+    recording: Option<String>,
+    differences: &'a [Difference],
+}
+
+#[derive(Serialize)]
+struct SkippedAnswer<'a> {
+    seq: i64,
+    kind: &'a str,
+    reason: &'a str,
+}
+
+impl Args {
+    pub fn run(self, out: &Output) -> Outcome {
+        let record = read_record(&self.record)?;
+        let tolerances = match &self.tolerances {
+            Some(path) => Some(replay::read_tolerances(
+                path,
+                &record.configuration.tolerances,
+            )?),
+            None => None,
+        };
+        let mut options = replay::recorder_options(&record, tolerances.as_ref());
+        options.evidence_json = out.evidence.clone();
+        let recorder = match &out.rrd {
+            Some(path) => Recorder::to_file(path, options)?,
+            None if out.evidence.is_some() => Recorder::in_memory(options)?.0,
+            None => Recorder::disabled_with(options),
+        };
+        let replayed = replay::replay(&record, &recorder)?;
+        drop(recorder);
+        let reproduced = replayed.comparison.is_equal();
+        if out.json {
+            println!(
+                "{}",
+                to_json(&Answer {
+                    ok: true,
+                    record: self.record.display().to_string(),
+                    replayed: replayed.record.lookups.len(),
+                    skipped: replayed
+                        .skipped
+                        .iter()
+                        .map(|s| SkippedAnswer {
+                            seq: s.seq,
+                            kind: &s.kind,
+                            reason: &s.reason,
+                        })
+                        .collect(),
+                    reproduced,
+                    recording: out.rrd.as_ref().map(|p| p.display().to_string()),
+                    differences: &replayed.comparison.differences,
+                })
+            );
+        } else {
+            print_text(out, &self.record, &replayed.record, &replayed.skipped);
+            print_differences(out, reproduced, &replayed.comparison.differences);
+            if let Some(path) = &out.rrd {
+                println!("recording: {}", path.display());
+            }
+        }
+        Ok(if reproduced {
+            Status::Clean
+        } else {
+            Status::Findings
+        })
+    }
+}
+
+fn print_text(out: &Output, path: &Path, replayed: &EvidenceRecord, skipped: &[Skipped]) {
+    let findings: usize = replayed.lookups.iter().map(|l| l.failures.len()).sum();
+    println!(
+        "{}: replayed {} lookups ({findings} findings)",
+        path.display(),
+        replayed.lookups.len()
+    );
+    if !skipped.is_empty() {
+        println!("not replayed: {}", skipped.len());
+        for s in skipped.iter().take(10) {
+            println!("  lookup #{} ({}): {}", s.seq, s.kind, s.reason);
+        }
+        if skipped.len() > 10 {
+            println!("  ... and {} more", skipped.len() - 10);
+        }
+    }
+    let _ = out;
+}
+
+fn print_differences(out: &Output, reproduced: bool, differences: &[Difference]) {
+    if reproduced {
+        println!(
+            "{}",
+            out.bold("reproduced: the same outputs and findings as recorded")
+        );
+        return;
+    }
+    println!("{}", out.bold("the replay differs from the record:"));
+    for difference in differences.iter().take(20) {
+        match difference {
+            Difference::Configuration => println!("  configuration: other tolerances"),
+            Difference::Findings {
+                lookup,
+                only_left,
+                only_right,
+            } => {
+                let names = |v: &[(String, String, String)]| {
+                    v.iter()
+                        .map(|(check, parent, child)| format!("{check} {parent} -> {child}"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                if !only_left.is_empty() {
+                    println!("  lookup #{lookup}: no longer found: {}", names(only_left));
+                }
+                if !only_right.is_empty() {
+                    println!("  lookup #{lookup}: newly found: {}", names(only_right));
+                }
+            }
+            other => println!("  {}", to_json(other)),
+        }
+    }
+    if differences.len() > 20 {
+        println!("  ... and {} more", differences.len() - 20);
+    }
+}
