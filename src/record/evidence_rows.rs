@@ -308,15 +308,12 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             translation_m: last.partial_origin_m,
         })
     });
-    let output = match answer {
-        Some(answer) => Some(OutputEvidence {
-            transform: answer.into(),
-            probe_in_source_m: chain.probe_m,
-            probe_in_target_m: chain.hops.last().map_or(chain.probe_m, |h| h.point_m),
-            residual_per_hop_m: chain.hops.iter().filter_map(|h| h.residual_m).collect(),
-        }),
-        _ => None,
-    };
+    let output = answer.map(|answer| OutputEvidence {
+        transform: answer.into(),
+        probe_in_source_m: chain.probe_m,
+        probe_in_target_m: chain.hops.last().map_or(chain.probe_m, |h| h.point_m),
+        residual_per_hop_m: chain.hops.iter().filter_map(|h| h.residual_m).collect(),
+    });
     let query = Query {
         kind: chain.kind.to_owned(),
         target: chain.target.as_str().to_owned(),
