@@ -192,10 +192,27 @@ pub struct OutputEvidence {
     pub transform: PoseEvidence,
     /// The probe point in the source frame, metres.
     pub probe_in_source_m: [f64; 3],
-    /// Where the chain put it in the target frame, metres.
+    /// Where the answer puts it in the target frame, metres.
     pub probe_in_target_m: [f64; 3],
     /// The residual per hop against the reference, metres (empty without a reference).
     pub residual_per_hop_m: Vec<f64>,
+}
+
+impl OutputEvidence {
+    /// The output of an answer `transform`: the probe point in the target frame is the
+    /// answer applied to it (so a record read back from rows gives the same number).
+    pub fn new(
+        transform: PoseEvidence,
+        probe_in_source_m: [f64; 3],
+        residual_per_hop_m: Vec<f64>,
+    ) -> OutputEvidence {
+        OutputEvidence {
+            transform,
+            probe_in_source_m,
+            probe_in_target_m: Pose::from(transform).apply_point(probe_in_source_m),
+            residual_per_hop_m,
+        }
+    }
 }
 
 /// One audited lookup: the query, the exact edges, the output and the failures.
@@ -304,12 +321,7 @@ impl LookupEvidence {
                 .iter()
                 .map(|h| edge_evidence(h, Some(checked_at_ns)))
                 .collect(),
-            output: Some(OutputEvidence {
-                transform: pose,
-                probe_in_source_m,
-                probe_in_target_m: trace.transform.apply_point(probe_in_source_m),
-                residual_per_hop_m: Vec::new(),
-            }),
+            output: Some(OutputEvidence::new(pose, probe_in_source_m, Vec::new())),
             error: None,
             failures: findings.iter().map(FailureLabel::from).collect(),
         }

@@ -10,6 +10,10 @@
 //! - [`ENTITY_LOOKUPS`]: one row per audited lookup ([`LookupRow`]): query, outputs,
 //!   per-hop ages and references, and the ids of its samples and labels.
 //!
+//! Poses in rows are exact f64 bits in base64 (75 characters for the seven numbers where
+//! decimals take about 150: at one row per lookup, these digits are most of the bytes);
+//! the standalone JSON writes decimals.
+//!
 //! [`RowWriter`] turns lookups into rows; [`assemble`] turns rows back into an
 //! [`EvidenceRecord`].
 
@@ -81,7 +85,8 @@ pub struct SampleRow {
     pub authority: Option<String>,
     /// Its stamp, ns.
     pub stamp_ns: i64,
-    /// Its value, `parent_from_child`.
+    /// Its value, `parent_from_child`, as exact bits (see the module docs).
+    #[serde(with = "super::bits::pose")]
     pub pose: PoseEvidence,
     /// As [`SampleEvidence::linear_rows`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -131,6 +136,21 @@ pub struct HopRow {
     pub reference: Option<ReferenceEvidence>,
 }
 
+/// What a lookup produced, as its row holds it: the probe point in the target frame is
+/// the answer applied to the probe, so it is not stored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct OutputRow {
+    /// `target_from_source`, as exact bits (see the module docs).
+    #[serde(with = "super::bits::pose")]
+    pub transform: PoseEvidence,
+    /// As [`OutputEvidence::probe_in_source_m`].
+    pub probe_in_source_m: [f64; 3],
+    /// As [`OutputEvidence::residual_per_hop_m`].
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub residual_per_hop_m: Vec<f64>,
+}
+
 /// One audited lookup: the row on [`ENTITY_LOOKUPS`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -141,8 +161,8 @@ pub struct LookupRow {
     pub query: Query,
     /// The hops, in the order applied.
     pub hops: Vec<HopRow>,
-    /// As [`LookupEvidence::output`].
-    pub output: Option<OutputEvidence>,
+    /// As [`LookupEvidence::output`], without what the answer gives.
+    pub output: Option<OutputRow>,
     /// As [`LookupEvidence::error`].
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub error: Option<String>,
@@ -331,7 +351,11 @@ impl RowWriter {
                 seq: lookup.seq,
                 query: lookup.query.clone(),
                 hops,
-                output: lookup.output.clone(),
+                output: lookup.output.as_ref().map(|o| OutputRow {
+                    transform: o.transform,
+                    probe_in_source_m: o.probe_in_source_m,
+                    residual_per_hop_m: o.residual_per_hop_m.clone(),
+                }),
                 error: lookup.error.clone(),
                 failures,
             })?,
@@ -571,7 +595,9 @@ fn resolve(
         seq: row.seq,
         query: row.query,
         edges,
-        output: row.output,
+        output: row
+            .output
+            .map(|o| OutputEvidence::new(o.transform, o.probe_in_source_m, o.residual_per_hop_m)),
         error: row.error,
         failures,
     })

@@ -9,9 +9,9 @@ use std::path::PathBuf;
 use rerun::components::Text;
 use rerun::{RecordingStream, TimeColumn};
 
-use super::layout::{self, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};
+use super::layout::{self, TIMELINE_LOOKUP};
 use super::model::{ChainRecord, HopRecord};
-use super::rows::{StampKind, TimePoint};
+use super::rows::TimePoint;
 use super::{RecorderOptions, Trigger};
 use crate::evidence::rows::{Row, RowWriter};
 use crate::evidence::{
@@ -56,45 +56,31 @@ impl EvidenceOptions {
     }
 }
 
-/// Rows of one entity waiting to be sent.
+/// Rows of one entity waiting to be sent. They go on the `lookup` timeline only: no view
+/// shows them, and two more time columns would cost a fifth of their bytes.
 #[derive(Default)]
 struct Pending {
-    stamp: Vec<i64>,
     lookup: Vec<i64>,
-    step: Vec<i64>,
     json: Vec<String>,
 }
 
 impl Pending {
-    fn push(&mut self, (stamp, lookup, step): TimePoint, json: String) {
-        self.stamp.push(stamp);
+    fn push(&mut self, (_, lookup, _): TimePoint, json: String) {
         self.lookup.push(lookup);
-        self.step.push(step);
         self.json.push(json);
     }
 
-    fn send(&mut self, rec: &RecordingStream, entity: &str, kind: StampKind) -> Result<(), String> {
+    fn send(&mut self, rec: &RecordingStream, entity: &str) -> Result<(), String> {
         if self.json.is_empty() {
             return Ok(());
         }
-        let Pending {
-            stamp,
-            lookup,
-            step,
+        let Pending { lookup, json } = std::mem::take(self);
+        send_json(
+            rec,
+            entity,
+            [TimeColumn::new_sequence(TIMELINE_LOOKUP, lookup)],
             json,
-        } = std::mem::take(self);
-        let stamp = match kind {
-            StampKind::WallClock => {
-                TimeColumn::new_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp)
-            }
-            StampKind::Elapsed => TimeColumn::new_duration_nanos(TIMELINE_STAMP, stamp),
-        };
-        let times = [
-            stamp,
-            TimeColumn::new_sequence(TIMELINE_LOOKUP, lookup),
-            TimeColumn::new_sequence(TIMELINE_STEP, step),
-        ];
-        send_json(rec, entity, times, json)
+        )
     }
 }
 
@@ -185,10 +171,10 @@ impl EvidenceRows {
     }
 
     /// Sends the buffered rows: samples and labels before the lookups that name them.
-    pub(crate) fn send(&mut self, rec: &RecordingStream, kind: StampKind) -> Result<(), String> {
-        self.samples.send(rec, layout::EVIDENCE_SAMPLES, kind)?;
-        self.labels.send(rec, layout::EVIDENCE_LABELS, kind)?;
-        self.lookups.send(rec, layout::EVIDENCE_LOOKUPS, kind)
+    pub(crate) fn send(&mut self, rec: &RecordingStream) -> Result<(), String> {
+        self.samples.send(rec, layout::EVIDENCE_SAMPLES)?;
+        self.labels.send(rec, layout::EVIDENCE_LABELS)?;
+        self.lookups.send(rec, layout::EVIDENCE_LOOKUPS)
     }
 
     /// Writes the standalone evidence JSON, when one was asked for.
@@ -308,11 +294,12 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             translation_m: last.partial_origin_m,
         })
     });
-    let output = answer.map(|answer| OutputEvidence {
-        transform: answer.into(),
-        probe_in_source_m: chain.probe_m,
-        probe_in_target_m: chain.hops.last().map_or(chain.probe_m, |h| h.point_m),
-        residual_per_hop_m: chain.hops.iter().filter_map(|h| h.residual_m).collect(),
+    let output = answer.map(|answer| {
+        OutputEvidence::new(
+            answer.into(),
+            chain.probe_m,
+            chain.hops.iter().filter_map(|h| h.residual_m).collect(),
+        )
     });
     let query = Query {
         kind: chain.kind.to_owned(),

@@ -653,7 +653,7 @@ impl Writer {
         let kind = self.stamp_kind.unwrap_or(StampKind::Elapsed);
         if let Err(error) = batch
             .send(&self.rec, kind)
-            .and_then(|()| self.evidence.send(&self.rec, kind))
+            .and_then(|()| self.evidence.send(&self.rec))
         {
             self.shared.report_failure(error);
         }
