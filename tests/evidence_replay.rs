@@ -404,3 +404,31 @@ fn the_recording_with_evidence_rows_passes_rerun_verify() {
     record_loop(&rrd);
     verify(&rrd);
 }
+
+#[test]
+fn records_written_earlier_read_and_reproduce() {
+    let data = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/evidence");
+    for (name, replayed_at_least) in [("check_mistakes.json", 10), ("lookup_robot.json", 1)] {
+        let record = EvidenceRecord::read_file(data.join(name)).unwrap();
+        let again = Recorder::disabled_with(replay::recorder_options(&record, None));
+        let replayed = replay::replay(&record, &again).unwrap();
+        assert!(
+            replayed.skipped.is_empty(),
+            "{name}: {:?}",
+            replayed.skipped
+        );
+        assert_eq!(replayed.record.lookups.len(), replayed_at_least, "{name}");
+        assert!(
+            replayed.comparison.is_equal(),
+            "{name}: {:#?}",
+            replayed.comparison
+        );
+    }
+    let lookup = EvidenceRecord::read_file(data.join("lookup_robot.json")).unwrap();
+    assert!(
+        lookup.lookups[0]
+            .edges
+            .iter()
+            .any(|e| matches!(e.source, HopSource::Between { .. }))
+    );
+}

@@ -41,7 +41,9 @@ pub struct RecorderOptions {
     /// The Rerun application id.
     pub application_id: String,
     /// Also write the evidence record as one standalone JSON file here, at each flush and
-    /// when the last clone goes (every recording holds it as rows either way).
+    /// when the last clone goes (every recording holds it as rows either way). The writer
+    /// keeps the evidence rows in memory for it (about 0.7 kB per 5-edge lookup), so for a
+    /// long run prefer the rows in the recording ([`crate::inspect::read_evidence`]).
     pub evidence_json: Option<PathBuf>,
     /// The random seed the run used, if any, for the evidence record.
     pub seed: Option<u64>,
