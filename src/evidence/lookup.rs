@@ -106,6 +106,10 @@ pub struct SampleEvidence {
     pub stamp_ns: i64,
     /// Its value, `parent_from_child`.
     pub pose: PoseEvidence,
+    /// For a transform of the caller's own, its linear part exactly as given, row by row
+    /// (it may be no rotation; `pose` then holds the identity rotation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_rows: Option<[[f64; 3]; 3]>,
 }
 
 /// Which samples a hop's value came from.
@@ -188,10 +192,27 @@ pub struct OutputEvidence {
     pub transform: PoseEvidence,
     /// The probe point in the source frame, metres.
     pub probe_in_source_m: [f64; 3],
-    /// Where the chain put it in the target frame, metres.
+    /// Where the answer puts it in the target frame, metres.
     pub probe_in_target_m: [f64; 3],
     /// The residual per hop against the reference, metres (empty without a reference).
     pub residual_per_hop_m: Vec<f64>,
+}
+
+impl OutputEvidence {
+    /// The output of an answer `transform`: the probe point in the target frame is the
+    /// answer applied to it (so a record read back from rows gives the same number).
+    pub fn new(
+        transform: PoseEvidence,
+        probe_in_source_m: [f64; 3],
+        residual_per_hop_m: Vec<f64>,
+    ) -> OutputEvidence {
+        OutputEvidence {
+            transform,
+            probe_in_source_m,
+            probe_in_target_m: Pose::from(transform).apply_point(probe_in_source_m),
+            residual_per_hop_m,
+        }
+    }
 }
 
 /// One audited lookup: the query, the exact edges, the output and the failures.
@@ -218,6 +239,7 @@ fn sample(stamp: Stamp, pose: Pose) -> SampleEvidence {
     SampleEvidence {
         stamp_ns: stamp.nanos(),
         pose: pose.into(),
+        linear_rows: None,
     }
 }
 
@@ -299,12 +321,7 @@ impl LookupEvidence {
                 .iter()
                 .map(|h| edge_evidence(h, Some(checked_at_ns)))
                 .collect(),
-            output: Some(OutputEvidence {
-                transform: pose,
-                probe_in_source_m,
-                probe_in_target_m: trace.transform.apply_point(probe_in_source_m),
-                residual_per_hop_m: Vec::new(),
-            }),
+            output: Some(OutputEvidence::new(pose, probe_in_source_m, Vec::new())),
             error: None,
             failures: findings.iter().map(FailureLabel::from).collect(),
         }

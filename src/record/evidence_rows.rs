@@ -9,9 +9,9 @@ use std::path::PathBuf;
 use rerun::components::Text;
 use rerun::{RecordingStream, TimeColumn};
 
-use super::layout::{self, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};
+use super::layout::{self, TIMELINE_LOOKUP};
 use super::model::{ChainRecord, HopRecord};
-use super::rows::{StampKind, TimePoint};
+use super::rows::TimePoint;
 use super::{RecorderOptions, Trigger};
 use crate::evidence::rows::{Row, RowWriter};
 use crate::evidence::{
@@ -56,45 +56,31 @@ impl EvidenceOptions {
     }
 }
 
-/// Rows of one entity waiting to be sent.
+/// Rows of one entity waiting to be sent. They go on the `lookup` timeline only: no view
+/// shows them, and two more time columns would cost a fifth of their bytes.
 #[derive(Default)]
 struct Pending {
-    stamp: Vec<i64>,
     lookup: Vec<i64>,
-    step: Vec<i64>,
     json: Vec<String>,
 }
 
 impl Pending {
-    fn push(&mut self, (stamp, lookup, step): TimePoint, json: String) {
-        self.stamp.push(stamp);
+    fn push(&mut self, (_, lookup, _): TimePoint, json: String) {
         self.lookup.push(lookup);
-        self.step.push(step);
         self.json.push(json);
     }
 
-    fn send(&mut self, rec: &RecordingStream, entity: &str, kind: StampKind) -> Result<(), String> {
+    fn send(&mut self, rec: &RecordingStream, entity: &str) -> Result<(), String> {
         if self.json.is_empty() {
             return Ok(());
         }
-        let Pending {
-            stamp,
-            lookup,
-            step,
+        let Pending { lookup, json } = std::mem::take(self);
+        send_json(
+            rec,
+            entity,
+            [TimeColumn::new_sequence(TIMELINE_LOOKUP, lookup)],
             json,
-        } = std::mem::take(self);
-        let stamp = match kind {
-            StampKind::WallClock => {
-                TimeColumn::new_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp)
-            }
-            StampKind::Elapsed => TimeColumn::new_duration_nanos(TIMELINE_STAMP, stamp),
-        };
-        let times = [
-            stamp,
-            TimeColumn::new_sequence(TIMELINE_LOOKUP, lookup),
-            TimeColumn::new_sequence(TIMELINE_STEP, step),
-        ];
-        send_json(rec, entity, times, json)
+        )
     }
 }
 
@@ -185,10 +171,10 @@ impl EvidenceRows {
     }
 
     /// Sends the buffered rows: samples and labels before the lookups that name them.
-    pub(crate) fn send(&mut self, rec: &RecordingStream, kind: StampKind) -> Result<(), String> {
-        self.samples.send(rec, layout::EVIDENCE_SAMPLES, kind)?;
-        self.labels.send(rec, layout::EVIDENCE_LABELS, kind)?;
-        self.lookups.send(rec, layout::EVIDENCE_LOOKUPS, kind)
+    pub(crate) fn send(&mut self, rec: &RecordingStream) -> Result<(), String> {
+        self.samples.send(rec, layout::EVIDENCE_SAMPLES)?;
+        self.labels.send(rec, layout::EVIDENCE_LABELS)?;
+        self.lookups.send(rec, layout::EVIDENCE_LOOKUPS)
     }
 
     /// Writes the standalone evidence JSON, when one was asked for.
@@ -217,7 +203,7 @@ fn pose_of(pose: Pose) -> PoseEvidence {
 
 /// A hop's exact edge: the tree's samples for a tree hop; for the caller's own transform,
 /// its value as one exact sample at its stamp.
-fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> {
+fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> EdgeEvidence {
     let (source, parent_from_child, reference) = match &hop.tree {
         Some(tree) => (
             crate::evidence::hop_source(tree.samples, tree.parent_from_child),
@@ -229,12 +215,14 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> 
         ),
         None => {
             let pose = Pose {
-                rotation_xyzw: rotation_of_rows(&hop.parent_from_child_rows)?,
+                rotation_xyzw: rotation_of_rows(&hop.parent_from_child_rows)
+                    .unwrap_or([0.0, 0.0, 0.0, 1.0]),
                 translation_m: hop.parent_from_child_m,
             };
             let sample = SampleEvidence {
                 stamp_ns: hop.edge_stamp.nanos(),
                 pose: pose.into(),
+                linear_rows: Some(hop.parent_from_child_rows),
             };
             let source = if hop.is_static {
                 HopSource::Static(sample)
@@ -249,9 +237,11 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> 
         Some(_) => checked_at_ns
             .filter(|_| !hop.is_static)
             .map(|at| at.saturating_sub(hop_time_ns(hop))),
-        None => None,
+        None => checked_at_ns
+            .filter(|_| !hop.is_static)
+            .map(|at| at.saturating_sub(hop_time_ns(hop))),
     };
-    Some(EdgeEvidence {
+    EdgeEvidence {
         parent: hop.parent.as_str().to_owned(),
         child: hop.child.as_str().to_owned(),
         direction: hop.direction,
@@ -262,7 +252,7 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> Option<EdgeEvidence> 
         parent_from_child: pose_of(parent_from_child),
         age_ns,
         reference,
-    })
+    }
 }
 
 fn hop_time_ns(hop: &HopRecord) -> i64 {
@@ -287,9 +277,9 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
     let checked_at_ns = match tree_query {
         Some(q) if q.checks_stamps => Some(chain.query.nanos()),
         Some(_) => None,
-        None => None,
+        None => chain.own_query.map(|s| s.nanos()),
     };
-    let edges: Option<Vec<EdgeEvidence>> = chain
+    let edges: Vec<EdgeEvidence> = chain
         .hops
         .iter()
         .map(|hop| edge_of(hop, checked_at_ns))
@@ -304,15 +294,13 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             translation_m: last.partial_origin_m,
         })
     });
-    let output = match (&edges, answer) {
-        (Some(_), Some(answer)) => Some(OutputEvidence {
-            transform: answer.into(),
-            probe_in_source_m: chain.probe_m,
-            probe_in_target_m: chain.hops.last().map_or(chain.probe_m, |h| h.point_m),
-            residual_per_hop_m: chain.hops.iter().filter_map(|h| h.residual_m).collect(),
-        }),
-        _ => None,
-    };
+    let output = answer.map(|answer| {
+        OutputEvidence::new(
+            answer.into(),
+            chain.probe_m,
+            chain.hops.iter().filter_map(|h| h.residual_m).collect(),
+        )
+    });
     let query = Query {
         kind: chain.kind.to_owned(),
         target: chain.target.as_str().to_owned(),
@@ -330,7 +318,7 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
     LookupEvidence {
         seq: chain.lookup_seq,
         query,
-        edges: edges.unwrap_or_default(),
+        edges,
         output,
         error: chain.error.clone(),
         failures: chain
