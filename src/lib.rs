@@ -45,9 +45,13 @@ pub mod demo;
 pub mod diagnose;
 pub mod evidence;
 mod frame;
+#[cfg(feature = "rerun")]
+pub mod inspect;
 pub mod observe;
 #[cfg(feature = "rerun")]
 pub mod record;
+#[cfg(feature = "rerun")]
+pub mod replay;
 pub mod spec;
 mod transform;
 pub mod tree;

@@ -6,8 +6,13 @@ use crate::output::{Outcome, Output};
 
 mod bag;
 mod check;
+mod compare;
 mod diagnose;
+#[cfg(feature = "rerun")]
+mod inspect;
 mod lookup;
+#[cfg(feature = "rerun")]
+mod replay;
 mod trace;
 mod tree;
 
@@ -31,6 +36,20 @@ pub enum Command {
     /// place, ranked with the alternatives. Exit 0 when the chain is correct, 1 on a
     /// diagnosis (explained or not), 2 on bad input.
     Diagnose(diagnose::Args),
+    /// What a recording (.rrd) holds: frames, edges, lookups, findings grouped by check and
+    /// edge, the first faulty hop of each failing lookup. Exit 0 when clean, 1 on a
+    /// warning or an error, 2 on a file that is not a frame-audit recording or is truncated.
+    #[cfg(feature = "rerun")]
+    Inspect(inspect::Args),
+    /// Whether two runs (evidence JSON or recordings) were made on the same inputs and
+    /// configuration, and how their outputs and findings differ. Exit 0 when equal, 1
+    /// when they differ, 2 on bad input.
+    Compare(compare::Args),
+    /// Re-runs the exact case of an evidence record (.json) or recording (.rrd): the
+    /// recorded edges, the same lookups and checks (with other tolerances if given), into a
+    /// new recording. Exit 0 when it reproduces, 1 when it differs, 2 on bad input.
+    #[cfg(feature = "rerun")]
+    Replay(replay::Args),
 }
 
 impl Command {
@@ -42,6 +61,11 @@ impl Command {
             Command::Tree(args) => args.run(out),
             Command::Bag(args) => args.run(out),
             Command::Diagnose(args) => args.run(out),
+            #[cfg(feature = "rerun")]
+            Command::Inspect(args) => args.run(out),
+            Command::Compare(args) => args.run(out),
+            #[cfg(feature = "rerun")]
+            Command::Replay(args) => args.run(out),
         }
     }
 }
