@@ -9,13 +9,17 @@
 use std::path::{Path, PathBuf};
 
 use frame_audit::evidence::EvidenceRecord;
+use frame_audit::evidence::rows::{self, RowWriter};
 use frame_audit::record::{Recorder, RecorderOptions};
 use frame_audit::tree::{FrameTree, LookupTime};
 use frame_audit::{Stamp, Transform};
 
-fn robot(tree: &FrameTree) {
+/// The robot's static edges; with `mm_mistake` the arm mount is typed in millimetres but
+/// declared as metres, so every lookup has findings.
+fn robot(tree: &FrameTree, mm_mistake: bool) {
+    let scale = if mm_mistake { 1000.0 } else { 1.0 };
     for (parent, child, xyz) in [
-        ("base_link", "arm_link", [0.2, 0.0, 0.4]),
+        ("base_link", "arm_link", [0.2 * scale, 0.0, 0.4 * scale]),
         ("arm_link", "wrist_link", [0.3, 0.0, 0.0]),
         ("wrist_link", "camera_link", [0.05, 0.0, 0.02]),
     ] {
@@ -44,7 +48,7 @@ fn robot(tree: &FrameTree) {
 }
 
 /// Runs `cycles` of the loop into `rrd` (and its evidence JSON beside it).
-fn run_loop(rrd: &Path, cycles: usize) -> EvidenceRecord {
+fn run_loop(rrd: &Path, cycles: usize, mm_mistake: bool) -> EvidenceRecord {
     let json = rrd.with_extension("json");
     let options = RecorderOptions {
         evidence_json: Some(json.clone()),
@@ -54,7 +58,7 @@ fn run_loop(rrd: &Path, cycles: usize) -> EvidenceRecord {
     };
     let recorder = Recorder::to_file(rrd, options).unwrap();
     let tree = FrameTree::new();
-    robot(&tree);
+    robot(&tree, mm_mistake);
     tree.attach(&recorder);
     for k in 0..cycles {
         let t = Stamp::from_nanos(k as i64 * 1_000_000);
@@ -83,8 +87,32 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 #[test]
+fn a_repeated_finding_is_written_once() {
+    let record = run_loop(&scratch("mistake.rrd"), 50, true);
+    assert!(record.lookups.iter().all(|l| !l.failures.is_empty()));
+    assert!(
+        record.lookups[0]
+            .failures
+            .iter()
+            .any(|f| f.check == "unit_plausibility")
+    );
+    let mut writer = RowWriter::new();
+    let mut labels = 0;
+    for lookup in &record.lookups {
+        let rows = writer.lookup(lookup).unwrap();
+        labels += rows
+            .iter()
+            .filter(|r| r.entity == rows::ENTITY_LABELS)
+            .count();
+    }
+    // The findings on the static arm mount are the same every cycle: one row each.
+    let per_lookup = record.lookups[0].failures.len();
+    assert_eq!(labels, per_lookup, "{:#?}", record.lookups[0].failures);
+}
+
+#[test]
 fn each_lookup_names_its_samples_and_the_static_ones_come_once() {
-    let record = run_loop(&scratch("small.rrd"), 200);
+    let record = run_loop(&scratch("small.rrd"), 200, false);
     assert_eq!(record.lookups.len(), 200);
     assert!(record.lookups.iter().all(|l| l.edges.len() == 5));
     // Every lookup used the same four static samples, bit for bit.
@@ -107,8 +135,13 @@ fn one_minute_at_one_kilohertz() {
     let rrd = std::env::var_os("FRAME_AUDIT_SIZE_OUT")
         .map(PathBuf::from)
         .unwrap_or_else(|| scratch("minute.rrd"));
-    let record = run_loop(&rrd, cycles);
+    let mm_mistake = std::env::var_os("FRAME_AUDIT_SIZE_MM_MISTAKE").is_some();
+    let record = run_loop(&rrd, cycles, mm_mistake);
     assert_eq!(record.lookups.len(), cycles);
+    assert_eq!(
+        record.lookups.iter().all(|l| !l.failures.is_empty()),
+        mm_mistake
+    );
     let bytes = std::fs::metadata(&rrd).unwrap().len();
     println!(
         "{cycles} lookups: {} ({bytes} bytes, {:.1} bytes per lookup, evidence and viewer rows)",

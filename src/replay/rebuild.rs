@@ -9,7 +9,8 @@ use crate::tree::{EdgeSample, EdgeSpec, FrameTree, TreeError};
 
 /// The translation to give in `unit` so that the tree, converting it to metres, stores
 /// exactly `meters`: the plain conversion, or the nearest float that lands on it (division
-/// by 1000 does not always invert multiplication by 1000).
+/// by 1000 does not always invert multiplication by 1000). A recorded sample's metres
+/// came from such a conversion, so one exists; otherwise the nearest is taken.
 pub(super) fn given_for(unit: LengthUnit, meters: f64) -> f64 {
     if unit == LengthUnit::Meter {
         return meters;
@@ -116,11 +117,14 @@ mod tests {
             LengthUnit::Inch,
             LengthUnit::Foot,
         ] {
-            for meters in [0.1, 0.123456789012345, 0.3, 1e-9, -2.5831, 12.5] {
+            // A stored length is always some given length converted (not every f64 is
+            // one: near a power of two the conversion skips some).
+            for given in [0.1, 0.123456789012345, 0.3, 1e-9, -2.5831, 12.5, 120.75, 310.0] {
+                let meters = unit.to_meters(given);
                 assert_eq!(
                     unit.to_meters(given_for(unit, meters)),
                     meters,
-                    "{unit:?} {meters}"
+                    "{unit:?} {given}"
                 );
             }
         }
