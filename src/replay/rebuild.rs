@@ -119,7 +119,16 @@ mod tests {
         ] {
             // A stored length is always some given length converted (not every f64 is
             // one: near a power of two the conversion skips some).
-            for given in [0.1, 0.123456789012345, 0.3, 1e-9, -2.5831, 12.5, 120.75, 310.0] {
+            for given in [
+                0.1,
+                0.123456789012345,
+                0.3,
+                1e-9,
+                -2.5831,
+                12.5,
+                120.75,
+                310.0,
+            ] {
                 let meters = unit.to_meters(given);
                 assert_eq!(
                     unit.to_meters(given_for(unit, meters)),
