@@ -8,13 +8,14 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use frame_audit::check::Tolerances;
 use frame_audit::evidence::{
     Difference, EvidenceRecord, FailureCategory, HopSource, LookupEvidence, QueryTime,
 };
 use frame_audit::record::{Recorder, RecorderOptions};
 use frame_audit::replay::{self, Replayed};
 use frame_audit::tree::{FrameTree, LookupTime};
-use frame_audit::{LengthUnit, Stamp, Tolerances, Transform};
+use frame_audit::{LengthUnit, Stamp, Transform};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("frame-audit-evidence-{}", std::process::id()));

@@ -7,9 +7,10 @@ mod common;
 use std::path::{Path, PathBuf};
 
 use common::{json, run};
+use frame_audit::check::Tolerances;
 use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
 use frame_audit::tree::FrameTree;
-use frame_audit::{Stamp, Tolerances, Transform};
+use frame_audit::{Stamp, Transform};
 
 /// The evidence of one lookup `odom <- camera_link` on a tree whose mount is at `mount_x_m`.
 fn record(mount_x_m: f64) -> EvidenceRecord {

@@ -14,7 +14,8 @@
 //! ```
 //! use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
 //! use frame_audit::tree::{FrameTree, LookupTime};
-//! use frame_audit::{Stamp, Tolerances, Transform};
+//! use frame_audit::check::Tolerances;
+//! use frame_audit::{Stamp, Transform};
 //!
 //! let tree = FrameTree::new();
 //! for (t_s, x) in [(1.0, 0.0), (2.0, 1.0)] {
@@ -233,7 +234,7 @@ impl EvidenceRecord {
     /// use frame_audit::evidence::{EvidenceError, EvidenceRecord};
     ///
     /// let path = std::env::temp_dir().join("frame-audit-evidence-doc.json");
-    /// let record = EvidenceRecord::new(frame_audit::Tolerances::default(), [0.5, 0.4, 1.0]);
+    /// let record = EvidenceRecord::new(frame_audit::check::Tolerances::default(), [0.5, 0.4, 1.0]);
     /// record.write_file(&path)?;
     /// assert_eq!(EvidenceRecord::read_file(&path)?, record);
     /// assert!(matches!(

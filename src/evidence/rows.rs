@@ -469,7 +469,8 @@ fn edge_of(hop: &HopRow, samples: &HashMap<u64, SampleRow>) -> Result<EdgeEviden
 /// use frame_audit::evidence::rows::{self, RowWriter};
 /// use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime, assemble};
 /// use frame_audit::tree::FrameTree;
-/// use frame_audit::{Tolerances, Transform};
+/// use frame_audit::Transform;
+/// use frame_audit::check::Tolerances;
 ///
 /// let tree = FrameTree::new();
 /// tree.set_static_transform(

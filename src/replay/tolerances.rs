@@ -26,7 +26,7 @@ fn known_fields(base: &Tolerances) -> Vec<String> {
 ///
 /// ```
 /// use frame_audit::replay::{ReplayError, tolerances_from_str};
-/// use frame_audit::Tolerances;
+/// use frame_audit::check::Tolerances;
 ///
 /// let base = Tolerances::default();
 /// let raised = tolerances_from_str("raise.yaml", "robot_extent_m: 500.0\n", &base)?;

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use frame_audit::Severity;
+use frame_audit::check::Severity;
 use frame_audit::inspect::{self, FailingLookup, FaultBasis, InspectError, Report};
 use serde::Serialize;
 
