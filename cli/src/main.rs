@@ -56,7 +56,19 @@ enum Command {
     Audit(commands::Command),
 }
 
+/// A closed pipe (`frame-audit inspect F | head`) ends the program quietly, as it does any
+/// Unix tool, instead of making the next `println!` panic.
+#[cfg(unix)]
+fn end_quietly_on_a_closed_pipe() {
+    // SAFETY: sets the default disposition of one signal, before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
 fn main() -> ExitCode {
+    #[cfg(unix)]
+    end_quietly_on_a_closed_pipe();
     let cli = Cli::parse();
     let out = output::Output::new(&cli.output);
     match cli.command {

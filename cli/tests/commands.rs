@@ -471,3 +471,22 @@ fn a_reflection_is_a_finding_for_check_and_bad_input_for_lookup() {
     assert_eq!(lookup.status, 2);
     assert!(lookup.stderr.contains("not rigid"), "{}", lookup.stderr);
 }
+
+// `frame-audit tree F | head` closes the pipe early: the tool ends as any Unix tool does,
+// with no panic message.
+#[cfg(unix)]
+#[test]
+fn a_closed_stdout_pipe_ends_the_tool_without_a_panic() {
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let binary = assert_cmd::cargo::cargo_bin("frame-audit");
+    let output = std::process::Command::new(binary)
+        .args(["tree", &common::data("robot.yaml")])
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&output.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert!(!output.status.success());
+}
