@@ -14,4 +14,5 @@ run none correct.rrd
 run optical optical_as_body.rrd
 run inverted inverted_mount.rrd
 run stale stale_odometry.rrd
+run wxyz wxyz_quaternion.rrd
 cargo run --quiet --release --example reach_diagnosis -- "$out/reach_diagnosis.rrd"

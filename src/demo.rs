@@ -402,8 +402,8 @@ pub fn recorder_options() -> Result<RecorderOptions, DemoError> {
         probe_m: [0.1, 0.05, 1.5],
         world_frame: Some(FrameId::new("odom")?),
         view_eye: Some(ViewEye {
-            position_m: [-2.5, -3.0, 2.5],
-            look_at_m: [1.2, 0.3, 0.3],
+            position_m: [-0.4, -2.4, 1.7],
+            look_at_m: [1.5, 0.3, 0.35],
         }),
         ..RecorderOptions::default()
     })

@@ -84,6 +84,44 @@ impl Decoded {
         out
     }
 
+    /// `(lookup, values)` per row of an f64 component, sorted by lookup.
+    fn rows_f64(&self, path: &str, component: &'static str) -> Vec<(i64, Vec<f64>)> {
+        let id = rerun::ComponentIdentifier::from(component);
+        let mut out: Vec<(i64, Vec<f64>)> = self
+            .entity(path)
+            .flat_map(|c| {
+                c.iter_component_indices("lookup".into(), id)
+                    .zip(c.iter_slices::<f64>(id))
+                    .map(|((t, _), values)| (t.as_i64(), values.to_vec()))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        out.sort_by_key(|(t, _)| *t);
+        out
+    }
+
+    fn u32s(&self, path: &str, component: &'static str) -> Vec<u32> {
+        let id = rerun::ComponentIdentifier::from(component);
+        self.entity(path)
+            .flat_map(|c| {
+                c.iter_slices::<u32>(id)
+                    .flat_map(|s| s.to_vec())
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    }
+
+    fn i64s(&self, path: &str, component: &'static str) -> Vec<i64> {
+        let id = rerun::ComponentIdentifier::from(component);
+        self.entity(path)
+            .flat_map(|c| {
+                c.iter_slices::<i64>(id)
+                    .flat_map(|s| s.to_vec())
+                    .collect::<Vec<_>>()
+            })
+            .collect()
+    }
+
     fn strings(&self, path: &str, component: &'static str) -> Vec<String> {
         let id = rerun::ComponentIdentifier::from(component);
         self.entity(path)
@@ -204,26 +242,88 @@ fn the_residual_jumps_at_the_faulty_hop_and_not_before() {
         }
     } // dropping the recorder flushes and finalizes the file
     let decoded = decode(&path);
-    let residual = decoded.f64s("/checks/residual_m", "Scalars:scalars");
-    // Three lookups of three hops each: optical (correct), mount (wrong), odom (no nominal).
-    assert_eq!(residual.len(), 9, "{residual:?}");
-    for lookup in residual.chunks(3) {
-        let (optical, mount, odom) = (lookup[0].1, lookup[1].1, lookup[2].1);
+    let chain = "odom_from_camera_optical_frame";
+    let residual = decoded.rows_f64(&format!("/checks/residual_m/{chain}"), "Scalars:scalars");
+    // Three lookups of three hops each: optical (correct), mount (wrong), odom (no nominal),
+    // one row per lookup with one value per hop; the same residuals written once and held
+    // to the last lookup, not once per lookup.
+    assert_eq!(
+        residual
+            .iter()
+            .map(|(lookup, _)| *lookup)
+            .collect::<Vec<_>>(),
+        [1, 3],
+        "{residual:?}"
+    );
+    for (_, hops) in &residual {
+        let [optical, mount, odom] = hops[..] else {
+            panic!("three hops: {hops:?}");
+        };
         assert!(
             optical < 1e-9,
-            "no residual before the faulty edge: {lookup:?}"
+            "no residual before the faulty edge: {hops:?}"
         );
-        assert!(mount > 100.0, "the jump is at the mount hop: {lookup:?}");
+        assert!(mount > 100.0, "the jump is at the mount hop: {hops:?}");
         assert!(
             (odom - mount).abs() < 1e-6,
-            "a rigid hop carries the error on: {lookup:?}"
+            "a rigid hop carries the error on: {hops:?}"
         );
-        // Consecutive steps: the hops of one lookup follow each other.
-        assert_eq!(lookup[1].0, lookup[0].0 + 1);
-        assert_eq!(lookup[2].0, lookup[1].0 + 1);
     }
-    // The bar chart of each lookup holds the same three residuals.
-    assert!(decoded.has_component("/lookup/residual_per_hop", "BarChart:values"));
+    // Each hop is its own series, named by its edge: no saw between lookups.
+    assert_eq!(
+        decoded.strings(&format!("/checks/residual_m/{chain}"), "SeriesLines:names"),
+        [
+            "hop 1: camera_link_from_camera_optical_frame",
+            "hop 2: base_link_from_camera_link",
+            "hop 3: odom_from_base_link"
+        ]
+    );
+    // The chain in 3D: green before the faulty hop, red from it on, the faulty hop labelled
+    // with its edge and the findings; a static hop's segment written once.
+    let green = 0x3c_c8_5a_ff_u32;
+    let red = 0xeb_3c_32_ff_u32;
+    for (order, color, is_static) in [
+        ("camera_link_from_camera_optical_frame", green, true),
+        ("base_link_from_camera_link", red, true),
+        ("odom_from_base_link", red, false),
+    ] {
+        let entity = format!("/lookup/chain/{chain}/{order}");
+        let colors = decoded.u32s(&entity, "LineStrips3D:colors");
+        assert!(
+            !colors.is_empty() && colors.iter().all(|c| *c == color),
+            "{entity}: {colors:x?}"
+        );
+        let rows: usize = decoded.entity(&entity).map(|c| c.num_rows()).sum();
+        // The odometry moves 0.1 m between these lookups: its segment is drawn each time.
+        assert_eq!(rows, if is_static { 1 } else { 3 }, "{entity}");
+    }
+    let labels = decoded.strings(
+        &format!("/lookup/chain/{chain}/base_link_from_camera_link"),
+        "LineStrips3D:labels",
+    );
+    assert!(
+        labels
+            .iter()
+            .any(|l| l.contains("hop 2: base_link_from_camera_link")
+                && l.contains("nominal")
+                && l.contains("m off the reference")),
+        "{labels:?}"
+    );
+    // The lookup table names the faulty hop of every lookup.
+    assert_eq!(decoded.i64s("/lookups", "faulty_hop"), [2, 2, 2]);
+    assert_eq!(
+        decoded.strings("/lookups", "faulty_edge"),
+        ["base_link_from_camera_link"; 3]
+    );
+    // The latest lookup's hops, named, in a table.
+    let summary = decoded.strings("/lookup/summary", "TextDocument:text");
+    assert_eq!(summary.len(), 1, "written once: {summary:?}");
+    assert!(
+        summary[0].contains("2. **`base_link_from_camera_link` residual ")
+            && summary[0].contains("<- the faulty hop**"),
+        "{}",
+        summary[0]
+    );
     let _ = std::fs::remove_file(&path);
 }
 
@@ -266,7 +366,11 @@ fn the_recording_holds_frames_metadata_findings_and_the_blueprint() {
             decoded.has_component(&entity, "TransformAxes3D:axis_length"),
             "{entity}"
         );
-        assert_eq!(decoded.strings(&entity, "CoordinateFrame:frame"), [frame]);
+        let names = decoded.strings(&entity, "CoordinateFrame:frame");
+        assert!(
+            !names.is_empty() && names.iter().all(|n| n == frame),
+            "{names:?}"
+        );
     }
     // The hop table: parent, child, unit, stamp and order of every hop.
     for column in [
@@ -291,6 +395,31 @@ fn the_recording_holds_frames_metadata_findings_and_the_blueprint() {
             "base_link_from_camera_link",
             "odom_from_base_link"
         ]
+    );
+    // Without a reference nothing is green: the hop a warning names is red from there on,
+    // the hops before it grey, and there is no residual plot.
+    let chain = "/lookup/chain/odom_from_camera_optical_frame";
+    assert_eq!(
+        decoded.u32s(
+            &format!("{chain}/camera_link_from_camera_optical_frame"),
+            "LineStrips3D:colors"
+        ),
+        [0x96_a0_b9_ff]
+    );
+    assert_eq!(
+        decoded.u32s(
+            &format!("{chain}/base_link_from_camera_link"),
+            "LineStrips3D:colors"
+        )[0],
+        0xeb_3c_32_ff
+    );
+    assert!(
+        decoded
+            .rows_f64(
+                "/checks/residual_m/odom_from_camera_optical_frame",
+                "Scalars:scalars"
+            )
+            .is_empty()
     );
     // The findings: a warning-level text line and a row with the numbers.
     let levels = decoded.strings("/findings", "TextLog:level");
@@ -339,12 +468,57 @@ fn the_recording_holds_frames_metadata_findings_and_the_blueprint() {
                 .collect::<Vec<_>>()
         })
         .collect();
-    for class in ["3D", "TimeSeries", "BarChart", "TextLog", "Dataframe"] {
+    for class in ["3D", "TimeSeries", "TextDocument", "TextLog", "Dataframe"] {
         assert!(
             classes.iter().any(|c| c == class),
             "no {class} view in {classes:?}"
         );
     }
+    let _ = std::fs::remove_file(&path);
+}
+
+#[test]
+fn a_repeated_finding_is_one_log_line_until_it_changes_or_clears() {
+    let path = temp_path("grouped.rrd");
+    let lookups = 100_usize;
+    {
+        let recorder = Recorder::to_file(&path, RecorderOptions::default()).unwrap();
+        let tree = FrameTree::new();
+        for k in 0..5 {
+            recorder.set_transform(&tree, &odom(k)).unwrap();
+        }
+        // Odometry stopped at 0.4 s, images keep coming at 2 s: stamp_age on every lookup.
+        let image = Stamp::from_nanos(2000 * MS);
+        for _ in 0..lookups {
+            recorder
+                .lookup_latest_for(&tree, "odom", "base_link", image)
+                .unwrap();
+        }
+        // Odometry is back, and the finding clears on the next lookup.
+        recorder.set_transform(&tree, &odom(20)).unwrap();
+        recorder
+            .lookup_latest_for(&tree, "odom", "base_link", image)
+            .unwrap();
+    }
+    let decoded = decode(&path);
+    // The table keeps every row; the log has one line when the finding appears, one when
+    // it clears, and no line per lookup.
+    let table = decoded.strings("/findings/table", "check");
+    assert_eq!(
+        table.iter().filter(|c| *c == "stamp_age").count(),
+        lookups,
+        "{table:?}"
+    );
+    let lines = decoded.strings("/findings", "TextLog:text");
+    let stale: Vec<&String> = lines.iter().filter(|l| l.contains("stamp_age")).collect();
+    assert_eq!(stale.len(), 2, "{lines:#?}");
+    assert!(stale[0].contains("first seen at lookup 1"), "{}", stale[0]);
+    assert!(
+        stale[1].starts_with("[cleared] stamp_age on odom_from_base_link")
+            && stale[1].contains(&format!("after {lookups} lookups")),
+        "{}",
+        stale[1]
+    );
     let _ = std::fs::remove_file(&path);
 }
 
@@ -372,10 +546,11 @@ fn wrapped_transforms_are_recorded_the_same_way() {
         assert!(recorder.check(&good[0]).is_empty());
     }
     let decoded = decode(&path);
-    let residual = decoded.f64s("/checks/residual_m", "Scalars:scalars");
+    let residual = decoded.rows_f64("/checks/residual_m/base_link_from_tool", "Scalars:scalars");
     // The faulty edge is applied first (it is the last factor), so the jump is at hop 1.
+    let hops = &residual[0].1;
     assert!(
-        residual[0].1 > 0.5 && (residual[1].1 - residual[0].1).abs() < 1e-6,
+        hops[0] > 0.5 && (hops[1] - hops[0]).abs() < 1e-6,
         "{residual:?}"
     );
     let kinds = decoded.strings("/lookups", "kind");

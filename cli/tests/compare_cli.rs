@@ -193,8 +193,10 @@ fn recordings_are_compared_through_their_evidence() {
     let out = run(&["compare", &mm, cut.to_str().unwrap()]);
     assert_eq!(out.status, 2, "{}", out.stderr);
     assert!(out.stderr.contains("truncated"), "{}", out.stderr);
-    // A recording from before the evidence rows.
-    let older = Path::new(env!("CARGO_MANIFEST_DIR")).join("../recordings/correct.rrd");
+    // A recording from before the evidence rows (`recordings/correct.rrd` as main shipped it
+    // before issue 8).
+    let older =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../tests/data/rrd/correct_before_evidence.rrd");
     let out = run(&["compare", &mm, older.to_str().unwrap()]);
     assert_eq!(out.status, 2, "{}", out.stderr);
     assert!(

@@ -4,9 +4,11 @@
 use rerun::EntityPath;
 use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
-    BarChartView, Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, DataframeView,
-    Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel, TimeSeriesView, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, DataframeView, Horizontal,
+    SelectionPanel, Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel, TimeSeriesView,
+    Vertical,
 };
+use rerun::external::re_log_types::EntityPathPart;
 use rerun::external::re_log_types::{BlueprintActivationCommand, LogMsg};
 use rerun::external::re_sdk_types::blueprint::archetypes::EyeControls3D;
 
@@ -25,28 +27,39 @@ pub const SCENE: &str = "scene";
 pub const TREE: &str = "tree";
 /// One labelled axes per frame.
 pub const FRAMES: &str = "frames";
-/// The probe point after each hop.
+/// Each hop of each chain as a segment from frame origin to frame origin, coloured by its
+/// residual: `lookup/chain/<target>_from_<source>/<into>_from_<from>`.
+pub const CHAIN: &str = "lookup/chain";
+/// Where each chain puts the probe point at its end: `lookup/probe/<chain>`.
 pub const PROBE: &str = "lookup/probe";
-/// The probe point pushed through the reference chain.
+/// Where the reference chain puts it: `lookup/reference_probe/<chain>`.
 pub const REFERENCE_PROBE: &str = "lookup/reference_probe";
-/// A line from where the reference puts the probe to where the chain puts it, per hop.
+/// A line from the reference's probe to the chain's: `lookup/miss/<chain>`.
 pub const MISS: &str = "lookup/miss";
-/// The source frame's axes as the partial chain places them after each hop.
-pub const PARTIAL: &str = "lookup/partial";
-/// One row per hop: the edge's metadata and check values.
+/// The latest lookup's hops as a table with edge names, residual bars and findings
+/// (markdown).
+pub const SUMMARY: &str = "lookup/summary";
+/// One row per hop, written when the hop first appears in its chain and when it changes.
 pub const HOPS: &str = "lookup/hops";
-/// One bar chart per lookup: residual per hop.
-pub const RESIDUAL_BARS: &str = "lookup/residual_per_hop";
 /// One row per lookup.
 pub const LOOKUPS: &str = "lookups";
-/// Residual per hop against the reference, metres.
+/// Residual per hop against the reference, metres, one series per hop:
+/// `checks/residual_m/<chain>/<into>_from_<from>`.
 pub const RESIDUAL: &str = "checks/residual_m";
-/// Per-edge check values, four series per row: determinant, `|R^T R - I|`, translation
-/// length in metres (unit plausibility) and age at the query time in seconds.
-pub const EDGE_CHECKS: &str = "checks/edge";
-/// One text line per finding.
+/// The per-edge check values are under `checks/edge/`, a plot per unit, one series per hop
+/// of each chain (`checks/edge/<quantity>/<chain>`), named by the hop's edge.
+///
+/// The translation length per edge, metres (unit plausibility).
+pub const EDGE_TRANSLATION: &str = "checks/edge/translation_m";
+/// The age per dynamic edge at the lookup's time, seconds.
+pub const EDGE_AGE: &str = "checks/edge/age_s";
+/// The determinant per edge (no unit).
+pub const EDGE_DETERMINANT: &str = "checks/edge/determinant";
+/// `|R^T R - I|` per edge (no unit).
+pub const EDGE_ORTHONORMALITY: &str = "checks/edge/orthonormality";
+/// The findings' text log: a line when a finding first appears, changes or clears.
 pub const FINDINGS: &str = "findings";
-/// One row per finding, with parent, child, unit, stamp, order, measured and threshold.
+/// One row per finding per lookup, with parent, child, unit, stamp, order, measured and threshold.
 pub const FINDING_TABLE: &str = "findings/table";
 /// The recorder's own health: rows dropped rather than blocking.
 pub const RECORDER: &str = "recorder/dropped_rows";
@@ -59,6 +72,9 @@ pub const CALLS: &str = "calls";
 pub const PROGRAM_TARGET: &str = "program/target";
 /// Where it ended up ([`crate::record::Recorder::log_observed`]).
 pub const PROGRAM_OBSERVED: &str = "program/observed";
+/// A line from the program's target to its observed point, when both are logged at one
+/// stamp in one frame.
+pub const PROGRAM_MISS: &str = "program/miss";
 /// The program's own text lines ([`crate::record::Recorder::log_event`]), beside the
 /// findings in the same log view.
 pub const PROGRAM_EVENTS: &str = "findings/program";
@@ -82,6 +98,13 @@ pub fn frame_entity(frame: FrameId) -> EntityPath {
     EntityPath::from(vec![FRAMES.into(), frame.as_str().into()])
 }
 
+/// `prefix/name/..`, each name one path part whatever characters it holds.
+pub(crate) fn under(prefix: &str, names: &[&str]) -> EntityPath {
+    EntityPath::from(prefix).join(&EntityPath::new(
+        names.iter().map(|n| EntityPathPart::from(*n)).collect(),
+    ))
+}
+
 /// Where the 3D view looks from and at, in the world frame (metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ViewEye {
@@ -91,57 +114,91 @@ pub struct ViewEye {
     pub look_at_m: [f64; 3],
 }
 
-/// The blueprint: the frames in 3D and the residual per hop (series and bar chart) on the
-/// left; the findings log, the per-edge check values and the edge table on the right.
+/// The blueprint of a recording with a reference: the chain in 3D, the residual per hop
+/// and the latest lookup's hops on the left; the findings, the edge checks (a plot per
+/// unit) and the hop table on the right.
 pub fn blueprint() -> Blueprint {
-    blueprint_and_3d_view().0
+    blueprint_and_3d_view(true).0
 }
 
-fn blueprint_and_3d_view() -> (Blueprint, Option<EntityPath>) {
-    let spatial: ContainerLike = Spatial3DView::new("frames and the probe point")
+fn time_series(name: &str, roots: &[&str]) -> ContainerLike {
+    TimeSeriesView::new(name)
+        .with_origin("/")
+        .with_contents(roots.iter().map(|r| format!("+ /{r}/**")))
+        .into()
+}
+
+/// Without a reference the residual plot would stay empty: the edge checks take its place.
+fn blueprint_and_3d_view(has_reference: bool) -> (Blueprint, Option<EntityPath>) {
+    let title = if has_reference {
+        "the chain, green where it matches the reference, red from the faulty hop on"
+    } else {
+        "the chain (no reference: red where a finding names the hop)"
+    };
+    let spatial: ContainerLike = Spatial3DView::new(title)
         .with_origin(format!("/{SCENE}"))
         .with_contents([
             format!("+ /{TREE}/**"),
             format!("+ /{FRAMES}/**"),
-            format!("+ /{PROBE}"),
-            format!("+ /{REFERENCE_PROBE}"),
-            format!("+ /{PARTIAL}"),
-            format!("+ /{MISS}"),
+            format!("+ /{CHAIN}/**"),
+            format!("+ /{PROBE}/**"),
+            format!("+ /{REFERENCE_PROBE}/**"),
+            format!("+ /{MISS}/**"),
             format!("+ /{PROGRAM_TARGET}"),
             format!("+ /{PROGRAM_OBSERVED}"),
+            format!("+ /{PROGRAM_MISS}"),
         ])
         .into();
     let spatial_path = match &spatial {
         ContainerLike::View(view) => Some(view.blueprint_path()),
         _ => None,
     };
-    let residual = TimeSeriesView::new("residual per hop [m] vs reference")
-        .with_origin(format!("/{RESIDUAL}"));
-    let bars = BarChartView::new("this lookup: residual at each hop [m]")
-        .with_origin(format!("/{RESIDUAL_BARS}"));
-    let checks =
-        TimeSeriesView::new("per edge: determinant, |R^T R - I|, translation [m], age [s]")
-            .with_origin(format!("/{EDGE_CHECKS}"));
-    let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
-    let hops = DataframeView::new("edges: parent, child, unit, stamp, order")
+    let residual = time_series(
+        "residual per hop vs reference [m], one line per hop",
+        &[RESIDUAL],
+    );
+    let translation = time_series("edge translation length [m]", &[EDGE_TRANSLATION]);
+    let age = time_series("edge age at the lookup [s]", &[EDGE_AGE]);
+    let rotation = time_series(
+        "rotation checks (no unit): determinant, |R^T R - I|",
+        &[EDGE_DETERMINANT, EDGE_ORTHONORMALITY],
+    );
+    let summary: ContainerLike = TextDocumentView::new("the latest lookup, hop by hop")
+        .with_origin(format!("/{SUMMARY}"))
+        .into();
+    let findings = TextLogView::new("findings (a line when one appears, changes or clears)")
+        .with_origin(format!("/{FINDINGS}"));
+    let hops = DataframeView::new("hops: parent, child, unit, stamp, order (on change)")
         .with_origin(format!("/{HOPS}"))
         .with_contents([format!("+ /{HOPS}")]);
+    // The hop table is one click behind the latest lookup's summary.
+    let lookup_tabs: ContainerLike = Tabs::new([summary, hops.into()]).into();
+    let (bottom_left, right_plots) = if has_reference {
+        (
+            vec![residual, lookup_tabs],
+            Vertical::new([Horizontal::new([translation, age]).into(), rotation]),
+        )
+    } else {
+        (
+            vec![translation, lookup_tabs],
+            Vertical::new([age, rotation]),
+        )
+    };
     // The viewer's notices open over the top right corner: keep the text log there, whose
     // left half carries the meaning, and the plots on the left.
-    let left = Vertical::new([
-        spatial,
-        Horizontal::new([residual.into(), bars.into()]).into(),
-    ])
-    .with_row_shares(vec![1.5_f32, 1.0]);
-    let right = Vertical::new([findings.into(), checks.into(), hops.into()])
-        .with_row_shares(vec![1.1_f32, 0.8, 1.1]);
+    let left = Vertical::new([spatial, Horizontal::new(bottom_left).into()])
+        .with_row_shares(vec![1.5_f32, 1.0]);
+    let right =
+        Vertical::new([findings.into(), right_plots.into()]).with_row_shares(vec![1.0_f32, 1.2]);
     let blueprint = Blueprint::new(
-        Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.3_f32, 1.0]),
+        Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.35_f32, 1.0]),
     )
     // Open at the newest lookup, and keep up with a live stream.
+    // The time panel collapsed to its slider: the views need the height.
     .with_time_panel(
         TimePanel::new()
-            .with_timeline(TIMELINE_STEP)
+            .with_state(PanelState::Collapsed)
+            .with_timeline(TIMELINE_LOOKUP)
             .with_play_state(PlayState::Following),
     )
     // The views need the room more than the panels do; both open with one click.
@@ -158,13 +215,14 @@ pub(crate) fn send_blueprint(
     rec: &rerun::RecordingStream,
     application_id: &str,
     eye: Option<ViewEye>,
+    has_reference: bool,
 ) -> Result<(), String> {
     // Rerun's blueprint sender panics when RERUN=off disables its inner stream.
     if !rec.is_enabled() || !rerun::decide_logging_enabled(true) {
         return Ok(());
     }
     let app = rerun::ApplicationId::new_or_unknown(application_id.to_owned());
-    let (blueprint, spatial_path) = blueprint_and_3d_view();
+    let (blueprint, spatial_path) = blueprint_and_3d_view(has_reference);
     let (scratch, storage) = rerun::RecordingStreamBuilder::new(app.clone())
         .memory()
         .map_err(|e| e.to_string())?;

@@ -94,6 +94,9 @@ pub(crate) struct ChainRecord {
     pub(crate) first_step: i64,
     /// The call's place among all recorded calls (assigned when queued).
     pub(crate) call_seq: i64,
+    /// A hop whose residual exceeds this departs from the reference (the nominal
+    /// tolerance); the viewer draws it red.
+    pub(crate) residual_tolerance_m: f64,
     /// The probe point pushed through, in the source frame.
     pub(crate) probe_m: [f64; 3],
     /// For a tree lookup: what the evidence needs of its query.
@@ -129,23 +132,15 @@ impl ChainRecord {
         worst_finding
     }
 
-    /// Rows this record becomes, for the dropped-row count: per hop the edge, probe,
-    /// partial axes, edge checks and table row, plus reference probe, residual and miss
-    /// line with a reference; the lookup row, its bar chart, and two rows per finding.
+    /// Rows this record becomes at most, for the dropped-row count. Always: the lookup
+    /// row, the call row, a table row per finding (and the failure's). When they change
+    /// (the viewer's rows are written on change): per hop its edge, hop-table row and
+    /// segment; per chain its plots, probe and summary.
     pub(crate) fn row_count(&self) -> u64 {
-        let per_hop: usize = self
-            .hops
-            .iter()
-            .map(|h| if h.reference_m.is_some() { 8 } else { 5 })
-            .sum();
-        let bars = usize::from(self.hops.iter().any(|h| h.reference_m.is_some()));
-        let errors = if self.error.is_some() && self.error_is_finding {
-            2
-        } else {
-            0
-        };
-        // The lookup row and the call row.
-        (per_hop + 2 + bars + errors + self.findings.len() * 2) as u64
+        let per_hop = 3 * self.hops.len();
+        let per_chain = if self.hops.is_empty() { 0 } else { 7 };
+        let errors = usize::from(self.error.is_some() && self.error_is_finding);
+        (2 + per_hop + per_chain + errors + self.findings.len()) as u64
     }
 }
 
@@ -171,7 +166,8 @@ pub(crate) struct InsertRecord {
 
 impl InsertRecord {
     pub(crate) fn row_count(&self) -> u64 {
-        // The edge and metadata rows, or the refusal's text and table rows; the call row.
+        // At most: the call row and the edge row with its metadata, or the call row, the
+        // refusal's table row and its log line.
         3
     }
 }
@@ -497,6 +493,7 @@ pub(crate) fn lookup_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        residual_tolerance_m: tolerances.nominal_m,
         probe_m,
         // The caller says when it asked; `Latest` until it does.
         tree_query: Some(Box::new(TreeQuery {
@@ -578,6 +575,7 @@ pub(crate) fn chain_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        residual_tolerance_m: tolerances.nominal_m,
         probe_m,
         tree_query: None,
         category: None,
@@ -606,6 +604,7 @@ pub(crate) fn failure_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        residual_tolerance_m: f64::INFINITY,
         probe_m: [0.0; 3],
         tree_query: None,
         category: None,
@@ -650,6 +649,7 @@ pub(crate) fn check_record(
         lookup_seq: 0,
         first_step: 0,
         call_seq: 0,
+        residual_tolerance_m: f64::INFINITY,
         probe_m: [0.0; 3],
         tree_query: None,
         category: None,

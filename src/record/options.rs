@@ -24,8 +24,14 @@ pub struct RecorderOptions {
     pub nominal: Option<Arc<FrameTree>>,
     /// Records the queue holds before new ones are dropped (default 16384).
     pub queue_capacity: usize,
-    /// How often buffered rows are sent (default 100 ms, and Rerun's batcher matches).
+    /// How often buffered rows are sent to a viewer or another stream (default 100 ms, and
+    /// Rerun's batcher matches).
     pub flush_interval: Duration,
+    /// How often buffered rows are sent to a file ([`Recorder::to_file`], default 1 s): each
+    /// send costs about 1 kB per table however few rows it holds, so sending a file ten
+    /// times less often makes a long recording about a third smaller. A flush
+    /// ([`Recorder::flush`], the last clone going) sends at once either way.
+    pub file_flush_interval: Duration,
     /// How long [`Recorder::flush`], and the final flush when the last clone goes, wait
     /// for a sink that does not take the data (default 30 s).
     pub flush_timeout: Duration,
@@ -57,6 +63,7 @@ impl Default for RecorderOptions {
             nominal: None,
             queue_capacity: 16_384,
             flush_interval: Duration::from_millis(100),
+            file_flush_interval: Duration::from_secs(1),
             flush_timeout: Duration::from_secs(30),
             trigger: None,
             max_file_bytes: None,

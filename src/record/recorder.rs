@@ -234,7 +234,11 @@ impl Recorder {
             rec,
             Arc::clone(&shared),
             WriterOptions {
-                flush_interval: options.flush_interval,
+                flush_interval: if file_path.is_some() {
+                    options.file_flush_interval
+                } else {
+                    options.flush_interval
+                },
                 health_interval: Duration::from_secs(1),
                 trigger: options.trigger,
                 max_file_bytes: options.max_file_bytes,
@@ -242,6 +246,7 @@ impl Recorder {
                 world_frame: options.world_frame,
                 application_id: options.application_id.clone(),
                 view_eye: options.view_eye,
+                has_reference: options.nominal.is_some(),
                 evidence: super::evidence_rows::EvidenceOptions::of(&options),
             },
         );

@@ -7,14 +7,10 @@ use std::sync::Arc;
 
 use rerun::components::{Scalar, Text};
 use rerun::external::arrow::array::Int64Array;
-use rerun::{AsComponents as _, RecordingStream, TimeColumn};
+use rerun::{AsComponents as _, EntityPath, RecordingStream, TimeColumn};
 
 use super::layout::{self, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};
 use crate::frame::FrameId;
-
-/// The series of the per-edge check plot, in the order of each row's values.
-pub(crate) const EDGE_CHECK_SERIES: [&str; 4] =
-    ["determinant", "|R^T R - I|", "translation [m]", "age [s]"];
 
 /// Stamps are timestamps when they look like wall-clock time, durations otherwise
 /// (simulation time counts from zero).
@@ -103,32 +99,48 @@ pub(crate) struct PointRows {
     pub(crate) color: Vec<[u8; 3]>,
 }
 
-#[derive(Default)]
-pub(crate) struct ArrowRows {
-    pub(crate) times: Times,
-    pub(crate) frame: Vec<&'static str>,
-    pub(crate) origins: Vec<[f32; 3]>,
-    pub(crate) vectors: Vec<[f32; 3]>,
-}
-
-/// One line strip per row, in a named frame.
+/// Line strips in a named frame, a few per row, with a colour and an optional label each.
 #[derive(Default)]
 pub(crate) struct LineRows {
     pub(crate) times: Times,
     pub(crate) frame: Vec<&'static str>,
-    pub(crate) strips: Vec<[[f32; 3]; 2]>,
+    pub(crate) strips: Vec<Vec<[[f32; 3]; 2]>>,
+    pub(crate) colors: Vec<Vec<[u8; 3]>>,
+    pub(crate) labels: Vec<Vec<String>>,
+    /// On-screen radius in UI points.
+    pub(crate) radius_ui: f32,
 }
 
+/// Markdown documents, one per row.
+#[derive(Default)]
+pub(crate) struct DocumentRows {
+    pub(crate) times: Times,
+    pub(crate) text: Vec<String>,
+}
+
+/// Scalars, a few per row (one per series); `counts` says how many.
 #[derive(Default)]
 pub(crate) struct ScalarRows {
     pub(crate) times: Times,
+    pub(crate) counts: Vec<usize>,
     pub(crate) values: Vec<f64>,
 }
 
+pub(crate) const PROBE_COLOR: [u8; 3] = [255, 200, 40];
+pub(crate) const REFERENCE_COLOR: [u8; 3] = [80, 200, 255];
+const MISS_COLOR: [u8; 3] = [240, 70, 70];
+
+/// The probe at a chain's end, the reference's, and the miss line between them.
 #[derive(Default)]
-pub(crate) struct BarRows {
+pub(crate) struct ProbeRows {
     pub(crate) times: Times,
-    pub(crate) values: Vec<Vec<f64>>,
+    pub(crate) frame: Vec<&'static str>,
+    pub(crate) probe: Vec<[f32; 3]>,
+    pub(crate) reference: Vec<[f32; 3]>,
+    /// The miss line's label.
+    pub(crate) label: Vec<String>,
+    pub(crate) probe_label: Vec<&'static str>,
+    pub(crate) reference_label: Vec<&'static str>,
 }
 
 #[derive(Default)]
@@ -156,7 +168,6 @@ pub(crate) struct HopTable {
 pub(crate) struct FindingRows {
     pub(crate) times: Times,
     pub(crate) text: Vec<String>,
-    pub(crate) level: Vec<&'static str>,
     pub(crate) check: Vec<&'static str>,
     pub(crate) severity: Vec<&'static str>,
     pub(crate) order: Vec<String>,
@@ -192,7 +203,7 @@ fn severity_name(severity: crate::check::Severity) -> &'static str {
     }
 }
 
-fn level(severity: crate::check::Severity) -> &'static str {
+pub(crate) fn level(severity: crate::check::Severity) -> &'static str {
     match severity {
         crate::check::Severity::Info => rerun::TextLogLevel::INFO,
         crate::check::Severity::Warn => rerun::TextLogLevel::WARN,
@@ -204,7 +215,6 @@ impl FindingRows {
     pub(crate) fn push(&mut self, time: TimePoint, row: FindingRow) {
         self.times.push(time);
         self.text.push(row.text);
-        self.level.push(level(row.severity));
         self.check.push(row.check);
         self.severity.push(severity_name(row.severity));
         self.order.push(row.order);
@@ -235,6 +245,11 @@ pub(crate) struct LookupRows {
     pub(crate) findings: Vec<i64>,
     pub(crate) worst: Vec<&'static str>,
     pub(crate) error: Vec<String>,
+    /// The first hop (application order, from 1) whose residual leaves the tolerance or
+    /// whose edge a finding names; 0 when none.
+    pub(crate) faulty_hop: Vec<i64>,
+    /// That hop's `parent_from_child` name, or empty.
+    pub(crate) faulty_edge: Vec<String>,
 }
 
 /// One row per observed call (tree call, composition, check): what was called, on which
@@ -294,21 +309,22 @@ pub(crate) struct EventRows {
 #[derive(Default)]
 pub(crate) struct Batch {
     pub(crate) edges: HashMap<FrameId, EdgeRows>,
-    pub(crate) probe: PointRows,
-    pub(crate) reference_probe: PointRows,
-    pub(crate) partial: ArrowRows,
-    pub(crate) miss: LineRows,
+    /// Point entities: the program's target and observed points, each chain's probe.
+    pub(crate) points: HashMap<EntityPath, PointRows>,
+    /// Line entities: each hop's segment, each chain's miss line, the program's miss.
+    pub(crate) lines: HashMap<EntityPath, LineRows>,
+    /// Plots: a few series per entity.
+    pub(crate) scalars: HashMap<EntityPath, ScalarRows>,
+    /// Each chain's probe.
+    pub(crate) probes: HashMap<EntityPath, ProbeRows>,
     pub(crate) hops: HopTable,
-    pub(crate) residual: ScalarRows,
-    pub(crate) edge_checks_times: Times,
-    pub(crate) edge_checks: Vec<f64>,
-    pub(crate) bars: BarRows,
     pub(crate) findings: FindingRows,
+    /// The grouped finding lines of the text log.
+    pub(crate) finding_lines: EventRows,
+    pub(crate) summary: DocumentRows,
     pub(crate) lookups: LookupRows,
     pub(crate) dropped: ScalarRows,
     pub(crate) calls: CallRows,
-    pub(crate) target: PointRows,
-    pub(crate) observed: PointRows,
     pub(crate) events: EventRows,
     /// Rows buffered, for deciding when to send.
     pub(crate) rows: usize,
@@ -344,45 +360,39 @@ impl Batch {
         for (child, rows) in self.edges {
             send_edge(rec, kind, child, rows)?;
         }
-        for (entity, rows) in [
-            (layout::PROBE, self.probe),
-            (layout::REFERENCE_PROBE, self.reference_probe),
-            (layout::PROGRAM_TARGET, self.target),
-            (layout::PROGRAM_OBSERVED, self.observed),
-        ] {
+        for (entity, rows) in self.points {
             send_points(rec, kind, entity, rows)?;
         }
-        send_partial(rec, kind, self.partial)?;
-        send_miss(rec, kind, self.miss)?;
-        for (entity, rows) in [
-            (layout::RESIDUAL, self.residual),
-            (layout::RECORDER, self.dropped),
-        ] {
+        for (entity, rows) in self.lines {
+            send_lines(rec, kind, entity, rows)?;
+        }
+        for (entity, rows) in self.probes {
+            send_probe(rec, kind, entity, rows)?;
+        }
+        let scalars = self
+            .scalars
+            .into_iter()
+            .chain(std::iter::once((layout::RECORDER.into(), self.dropped)));
+        for (entity, rows) in scalars {
             if rows.times.is_empty() {
                 continue;
             }
+            let counts = if rows.counts.is_empty() {
+                vec![1; rows.values.len()]
+            } else {
+                rows.counts
+            };
             let scalars = rerun::Scalars::new(rows.values)
-                .columns_of_unit_batches()
+                .columns(counts)
                 .map_err(failed)?;
             rec.send_columns(entity, rows.times.columns(kind), scalars)
                 .map_err(failed)?;
         }
-        if !self.edge_checks_times.is_empty() {
-            let n = self.edge_checks_times.len();
-            let scalars = rerun::Scalars::new(self.edge_checks)
-                .columns(std::iter::repeat_n(EDGE_CHECK_SERIES.len(), n))
-                .map_err(failed)?;
-            rec.send_columns(
-                layout::EDGE_CHECKS,
-                self.edge_checks_times.columns(kind),
-                scalars,
-            )
-            .map_err(failed)?;
-        }
-        send_bars(rec, kind, self.bars)?;
         send_hops(rec, kind, self.hops)?;
         send_findings(rec, kind, self.findings)?;
-        send_events(rec, kind, self.events)?;
+        send_text_log(rec, kind, layout::FINDINGS, self.finding_lines)?;
+        send_summary(rec, kind, self.summary)?;
+        send_text_log(rec, kind, layout::PROGRAM_EVENTS, self.events)?;
         send_calls(rec, kind, self.calls)?;
         send_lookups(rec, kind, self.lookups)
     }
@@ -420,7 +430,7 @@ fn send_edge(
 fn send_points(
     rec: &RecordingStream,
     kind: StampKind,
-    entity: &str,
+    entity: EntityPath,
     rows: PointRows,
 ) -> Result<(), String> {
     if rows.times.is_empty() {
@@ -445,72 +455,102 @@ fn send_points(
         .map_err(failed)
 }
 
-fn send_partial(rec: &RecordingStream, kind: StampKind, rows: ArrowRows) -> Result<(), String> {
+fn send_lines(
+    rec: &RecordingStream,
+    kind: StampKind,
+    entity: EntityPath,
+    rows: LineRows,
+) -> Result<(), String> {
+    if rows.times.is_empty() {
+        return Ok(());
+    }
+    let lengths: Vec<usize> = rows.strips.iter().map(Vec::len).collect();
+    // A row's first strip is the line itself; any further one (a label's leader) is thin.
+    let radius = rerun::components::Radius::new_ui_points(rows.radius_ui);
+    let thin = rerun::components::Radius::new_ui_points(1.0);
+    let lines = rerun::LineStrips3D::new(rows.strips.into_iter().flatten())
+        .with_colors(rows.colors.into_iter().flatten())
+        .with_labels(rows.labels.into_iter().flatten())
+        .with_radii(lengths.iter().flat_map(|n| {
+            std::iter::once(radius).chain(std::iter::repeat_n(thin, n.saturating_sub(1)))
+        }))
+        .columns(lengths)
+        .map_err(failed)?;
+    let frames = rerun::CoordinateFrame::update_fields()
+        .with_many_frame(rows.frame)
+        .columns_of_unit_batches()
+        .map_err(failed)?;
+    rec.send_columns(entity, rows.times.columns(kind), lines.chain(frames))
+        .map_err(failed)
+}
+
+fn send_probe(
+    rec: &RecordingStream,
+    kind: StampKind,
+    entity: EntityPath,
+    rows: ProbeRows,
+) -> Result<(), String> {
     if rows.times.is_empty() {
         return Ok(());
     }
     let n = rows.times.len();
-    let colors: Vec<[u8; 3]> = (0..n)
-        .flat_map(|_| [[230, 60, 60], [60, 200, 60], [60, 110, 240]])
-        .collect();
-    let arrows = rerun::Arrows3D::from_vectors(rows.vectors)
-        .with_origins(rows.origins)
-        .with_colors(colors)
-        .columns(std::iter::repeat_n(3, n))
+    let points = rerun::Points3D::new(
+        rows.probe
+            .iter()
+            .zip(&rows.reference)
+            .flat_map(|(p, r)| [*p, *r]),
+    )
+    .with_colors((0..n).flat_map(|_| [PROBE_COLOR, REFERENCE_COLOR]))
+    .with_labels(
+        rows.probe_label
+            .into_iter()
+            .zip(rows.reference_label)
+            .flat_map(|(p, r)| [p, r]),
+    )
+    .with_radii(std::iter::repeat_n(
+        rerun::components::Radius::new_ui_points(6.0),
+        2 * n,
+    ))
+    .columns(std::iter::repeat_n(2, n))
+    .map_err(failed)?;
+    let lines = rerun::LineStrips3D::update_fields()
+        .with_strips(
+            rows.reference
+                .iter()
+                .zip(&rows.probe)
+                .map(|(r, p)| [*r, *p]),
+        )
+        .with_colors(std::iter::repeat_n(MISS_COLOR, n))
+        .with_radii(std::iter::repeat_n(
+            rerun::components::Radius::new_ui_points(1.5),
+            n,
+        ))
+        .with_labels(rows.label)
+        .columns_of_unit_batches()
         .map_err(failed)?;
     let frames = rerun::CoordinateFrame::update_fields()
         .with_many_frame(rows.frame)
         .columns_of_unit_batches()
         .map_err(failed)?;
     rec.send_columns(
-        layout::PARTIAL,
+        entity,
         rows.times.columns(kind),
-        arrows.chain(frames),
+        points.chain(lines).chain(frames),
     )
     .map_err(failed)
 }
 
-fn send_miss(rec: &RecordingStream, kind: StampKind, rows: LineRows) -> Result<(), String> {
-    if rows.times.is_empty() {
+fn send_summary(rec: &RecordingStream, kind: StampKind, d: DocumentRows) -> Result<(), String> {
+    if d.times.is_empty() {
         return Ok(());
     }
-    let n = rows.times.len();
-    let lines = rerun::LineStrips3D::new(rows.strips)
-        .with_colors(std::iter::repeat_n([240_u8, 70, 70], n))
-        .with_radii(std::iter::repeat_n(
-            rerun::components::Radius::new_ui_points(2.0),
-            n,
-        ))
+    let n = d.text.len();
+    let documents = rerun::TextDocument::update_fields()
+        .with_many_text(d.text)
+        .with_many_media_type(std::iter::repeat_n(rerun::MediaType::markdown(), n))
         .columns_of_unit_batches()
         .map_err(failed)?;
-    let frames = rerun::CoordinateFrame::update_fields()
-        .with_many_frame(rows.frame)
-        .columns_of_unit_batches()
-        .map_err(failed)?;
-    rec.send_columns(layout::MISS, rows.times.columns(kind), lines.chain(frames))
-        .map_err(failed)
-}
-
-fn send_bars(rec: &RecordingStream, kind: StampKind, rows: BarRows) -> Result<(), String> {
-    if rows.times.is_empty() {
-        return Ok(());
-    }
-    // Bars are labelled with hop numbers, 1 at the source end.
-    let hop_numbers: Vec<rerun::components::TensorData> = rows
-        .values
-        .iter()
-        .map(|v| (1..=v.len() as u32).collect::<Vec<u32>>().into())
-        .collect();
-    let bars = rerun::BarChart::update_fields()
-        .with_many_abscissa(hop_numbers)
-        .with_many_color(std::iter::repeat_n(
-            rerun::Color::from_rgb(230, 120, 40),
-            rows.times.len(),
-        ))
-        .with_many_values(rows.values)
-        .columns_of_unit_batches()
-        .map_err(failed)?;
-    rec.send_columns(layout::RESIDUAL_BARS, rows.times.columns(kind), bars)
+    rec.send_columns(layout::SUMMARY, d.times.columns(kind), documents)
         .map_err(failed)
 }
 
@@ -542,13 +582,6 @@ fn send_findings(rec: &RecordingStream, kind: StampKind, f: FindingRows) -> Resu
     if f.times.is_empty() {
         return Ok(());
     }
-    let logs = rerun::TextLog::update_fields()
-        .with_many_text(f.text.clone())
-        .with_many_level(f.level)
-        .columns_of_unit_batches()
-        .map_err(failed)?;
-    rec.send_columns(layout::FINDINGS, f.times.columns(kind), logs)
-        .map_err(failed)?;
     let values = rerun::AnyValues::default()
         .with_component::<Text>("check", f.check)
         .with_component::<Text>("severity", f.severity)
@@ -577,11 +610,18 @@ fn send_lookups(rec: &RecordingStream, kind: StampKind, l: LookupRows) -> Result
         .with_component::<Scalar>("final_residual_m", l.final_residual_m)
         .with_component_from_data("findings", i64s(l.findings))
         .with_component::<Text>("worst", l.worst)
-        .with_component::<Text>("error", l.error);
+        .with_component::<Text>("error", l.error)
+        .with_component_from_data("faulty_hop", i64s(l.faulty_hop))
+        .with_component::<Text>("faulty_edge", l.faulty_edge);
     send_any(rec, layout::LOOKUPS, l.times.columns(kind), &values)
 }
 
-fn send_events(rec: &RecordingStream, kind: StampKind, e: EventRows) -> Result<(), String> {
+fn send_text_log(
+    rec: &RecordingStream,
+    kind: StampKind,
+    entity: &str,
+    e: EventRows,
+) -> Result<(), String> {
     if e.times.is_empty() {
         return Ok(());
     }
@@ -590,7 +630,7 @@ fn send_events(rec: &RecordingStream, kind: StampKind, e: EventRows) -> Result<(
         .with_many_level(e.level)
         .columns_of_unit_batches()
         .map_err(failed)?;
-    rec.send_columns(layout::PROGRAM_EVENTS, e.times.columns(kind), logs)
+    rec.send_columns(entity, e.times.columns(kind), logs)
         .map_err(failed)
 }
 

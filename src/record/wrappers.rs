@@ -340,7 +340,17 @@ impl Recorder {
                 report.findings.clone(),
                 &inner.options.tolerances,
             );
+            let (target, stamp) = (composed.into_frame(), record.query);
             Recorder::push_chain(inner, record);
+            // The known point and where the chain puts it, with the miss between them: what
+            // the 3D view can show even without a reference chain.
+            let _ = self.log_target("known point", target, expected_in_target_m, stamp);
+            let _ = self.log_observed(
+                "where the chain puts it",
+                target,
+                composed.apply_point(point_in_source_m),
+                stamp,
+            );
         }
         Ok(report)
     }

@@ -2,7 +2,7 @@
 //! ([`super::rows`]), and hands them to Rerun at least every flush interval. Only this
 //! thread ever waits on Rerun, so a slow or failed sink never stalls the instrumented code.
 
-use std::collections::{HashSet, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, SyncSender};
@@ -15,12 +15,9 @@ use super::layout;
 use super::model::{
     ChainRecord, EventRecord, FindingsRecord, InsertRecord, PointKind, PointRecord, Record,
 };
-use super::rows::{
-    Batch, CallRow, EDGE_CHECK_SERIES, FindingRow, StampKind, TimePoint, worst_name,
-};
+use super::rows::{Batch, CallRow, FindingRow, StampKind, TimePoint, level, worst_name};
 use crate::check::Severity;
 use crate::frame::FrameId;
-use crate::tree::HopDirection;
 
 /// Buffered rows are sent when this many accumulate, even before the flush interval.
 const MAX_BUFFERED_ROWS: usize = 8192;
@@ -86,8 +83,15 @@ pub(crate) struct WriterOptions {
     pub(crate) world_frame: Option<FrameId>,
     pub(crate) application_id: String,
     pub(crate) view_eye: Option<layout::ViewEye>,
+    /// Whether lookups have a reference (a nominal tree): without one the residual plot
+    /// would stay empty and the layout shows the edge checks in its place.
+    pub(crate) has_reference: bool,
     pub(crate) evidence: super::evidence_rows::EvidenceOptions,
 }
+
+mod chain_view;
+mod finding_groups;
+mod thin;
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
     v.map(|x| x as f32)
@@ -98,19 +102,37 @@ fn column_major(rows: &[[f64; 3]; 3]) -> [f32; 9] {
     std::array::from_fn(|i| rows[i % 3][i / 3] as f32)
 }
 
-/// `ideal` when `value` is within float noise of it (1e-12).
-fn snap(value: f64, ideal: f64) -> f64 {
-    if (value - ideal).abs() < 1e-12 {
-        ideal
-    } else {
-        value
-    }
-}
-
-const PROBE_COLOR: [u8; 3] = [255, 200, 40];
-const REFERENCE_COLOR: [u8; 3] = [80, 200, 255];
 const TARGET_COLOR: [u8; 3] = [60, 220, 90];
 const OBSERVED_COLOR: [u8; 3] = [240, 60, 200];
+const LABEL_COLOR: [u8; 3] = [220, 220, 230];
+/// A static child this close to its parent shares the parent's label (an optical frame on
+/// its camera), so the two names do not print over each other (metres).
+const SAME_PLACE_M: f64 = 0.03;
+
+/// The last value written on an edge's entity, so a hop that repeats it writes nothing.
+type EdgeValue = (FrameId, [f32; 3], [f32; 9]);
+/// Whether an edge's value moved by more than the drawing resolution: 1 cm, or about
+/// 0.3 degrees in any matrix element, or to another parent.
+fn edge_moved(a: &EdgeValue, b: &EdgeValue) -> bool {
+    let far = |x: &[f32], y: &[f32], limit: f32| {
+        x.iter().zip(y).any(|(p, q)| {
+            let d = (p - q).abs();
+            d.is_nan() || d > limit
+        })
+    };
+    a.0 != b.0 || far(&a.1, &b.1, 0.01) || far(&a.2, &b.2, 0.005)
+}
+
+/// An edge's metadata as last written: parent, unit, authority, kind.
+type EdgeMeta = (FrameId, &'static str, String, &'static str);
+
+/// A point of the program's own, kept to draw the miss between target and observed.
+#[derive(Clone, Copy)]
+struct ProgramPoint {
+    stamp_ns: i64,
+    frame: FrameId,
+    position_m: [f64; 3],
+}
 
 pub(crate) struct Writer {
     rec: RecordingStream,
@@ -119,12 +141,22 @@ pub(crate) struct Writer {
     batch: Batch,
     stamp_kind: Option<StampKind>,
     known_frames: HashSet<FrameId>,
+    /// Frames whose label another frame's carries, and the labels that carry others.
+    label_shared_with: HashMap<FrameId, Vec<FrameId>>,
+    label_hidden: HashSet<FrameId>,
     world_sent: bool,
     ring: VecDeque<Record>,
     after_left: usize,
     capped: bool,
     dropped_rows_sent: u64,
     last_time: TimePoint,
+    edge_values: HashMap<FrameId, EdgeValue>,
+    edge_meta: HashMap<FrameId, EdgeMeta>,
+    views: chain_view::ChainViews,
+    groups: finding_groups::FindingGroups,
+    program_target: Option<ProgramPoint>,
+    program_observed: Option<ProgramPoint>,
+    sends_since_views: u32,
     evidence: super::evidence_rows::EvidenceRows,
 }
 
@@ -138,12 +170,21 @@ impl Writer {
             batch: Batch::default(),
             stamp_kind: None,
             known_frames: HashSet::new(),
+            label_shared_with: HashMap::new(),
+            label_hidden: HashSet::new(),
             world_sent: false,
             ring: VecDeque::new(),
             after_left: 0,
             capped: false,
             dropped_rows_sent: 0,
             last_time: (0, 0, 0),
+            edge_values: HashMap::new(),
+            edge_meta: HashMap::new(),
+            views: chain_view::ChainViews::default(),
+            groups: finding_groups::FindingGroups::default(),
+            program_target: None,
+            program_observed: None,
+            sends_since_views: 0,
         }
     }
 
@@ -155,14 +196,11 @@ impl Writer {
             &self.rec,
             &self.options.application_id,
             self.options.view_eye,
+            self.options.has_reference,
         ) {
             eprintln!("frame-audit: the recording has no layout ({reason}); the data is complete");
         }
         self.evidence.send_header(&self.rec);
-        let _ = self.rec.log_static(
-            layout::EDGE_CHECKS,
-            &rerun::SeriesLines::new().with_names(EDGE_CHECK_SERIES),
-        );
         let mut next_send = Instant::now() + self.options.flush_interval;
         let mut next_health = Instant::now() + self.options.health_interval;
         loop {
@@ -190,9 +228,25 @@ impl Writer {
                 next_health = Instant::now() + self.options.health_interval;
             }
         }
+        self.log_still_present();
+        self.flush_views();
         self.send_batch();
         let _ = self.flush_rerun(Duration::from_secs(30));
         self.evidence.write_json();
+    }
+
+    /// The findings still present when the recording ends, each with its count.
+    fn log_still_present(&mut self) {
+        for line in self.groups.still_present() {
+            self.push_finding_line(self.last_time, line);
+        }
+    }
+
+    fn push_finding_line(&mut self, time: TimePoint, line: finding_groups::Line) {
+        self.batch.finding_lines.times.push(time);
+        self.batch.finding_lines.text.push(line.text);
+        self.batch.finding_lines.level.push(level(line.severity));
+        self.batch.rows += 1;
     }
 
     fn flush_rerun(&self, timeout: Duration) -> Result<(), String> {
@@ -268,14 +322,52 @@ impl Writer {
 
     fn note_frame(&mut self, frame: FrameId) {
         if self.known_frames.insert(frame) {
-            let _ = self.rec.log_static(
-                layout::frame_entity(frame),
-                &[
-                    &rerun::CoordinateFrame::new(frame.as_str()) as &dyn rerun::AsComponents,
-                    &rerun::TransformAxes3D::new(0.1_f32).with_show_frame(true),
-                ],
-            );
+            self.log_frame(frame);
         }
+    }
+
+    /// The frame's axes, and its name as a label (the axes' own name labels cannot be
+    /// merged, so frames in one place would print their names over each other).
+    fn log_frame(&mut self, frame: FrameId) {
+        let mut label = frame.as_str().to_owned();
+        if let Some(others) = self.label_shared_with.get(&frame) {
+            for other in others {
+                label.push_str(&format!(" = {other}"));
+            }
+        }
+        let name = rerun::Points3D::new([[0.0_f32; 3]])
+            .with_labels([label])
+            .with_colors([LABEL_COLOR])
+            .with_radii([rerun::components::Radius::new_ui_points(2.0)])
+            .with_show_labels(!self.label_hidden.contains(&frame));
+        let _ = self.rec.log_static(
+            layout::frame_entity(frame),
+            &[
+                &rerun::CoordinateFrame::new(frame.as_str()) as &dyn rerun::AsComponents,
+                &rerun::TransformAxes3D::new(0.1_f32).with_show_frame(false),
+                &name,
+            ],
+        );
+    }
+
+    /// A static child in its parent's place shares the parent's label.
+    fn note_same_place(&mut self, parent: FrameId, child: FrameId, t_m: [f64; 3]) {
+        let length = t_m.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let same_place = length.is_finite() && length < SAME_PLACE_M;
+        if !same_place || self.label_hidden.contains(&child) {
+            return;
+        }
+        // Only one level: a parent that itself shares its label keeps it hidden.
+        if self.label_hidden.contains(&parent) {
+            return;
+        }
+        self.label_hidden.insert(child);
+        self.label_shared_with
+            .entry(parent)
+            .or_default()
+            .push(child);
+        self.log_frame(child);
+        self.log_frame(parent);
     }
 
     fn note_world(&mut self, frame: FrameId) {
@@ -310,16 +402,52 @@ impl Writer {
         self.note_frame(point.frame);
         let time = (stamp_ns, point.lookup_seq, point.step);
         self.last_time = time;
-        let (rows, color) = match point.kind {
-            PointKind::Target => (&mut self.batch.target, TARGET_COLOR),
-            PointKind::Observed => (&mut self.batch.observed, OBSERVED_COLOR),
+        let (entity, color) = match point.kind {
+            PointKind::Target => (layout::PROGRAM_TARGET, TARGET_COLOR),
+            PointKind::Observed => (layout::PROGRAM_OBSERVED, OBSERVED_COLOR),
         };
-        rows.times.push(time);
-        rows.frame.push(point.frame.as_str());
-        rows.position.push(f32s(point.position_m));
-        rows.label.push(point.label);
-        rows.color.push(color);
-        self.batch.rows += 1;
+        let here = ProgramPoint {
+            stamp_ns,
+            frame: point.frame,
+            position_m: point.position_m,
+        };
+        let other = match point.kind {
+            PointKind::Target => {
+                self.program_target = Some(here);
+                self.program_observed
+            }
+            PointKind::Observed => {
+                self.program_observed = Some(here);
+                self.program_target
+            }
+        };
+        self.push_points(
+            &entity.into(),
+            vec![(
+                time,
+                chain_view::PointRow {
+                    frame: point.frame.as_str(),
+                    position: f32s(point.position_m),
+                    label: point.label,
+                    color,
+                },
+            )],
+        );
+        // The miss between where the program sent something and where it ended up.
+        if let Some(other) = other.filter(|o| o.stamp_ns == stamp_ns && o.frame == point.frame) {
+            let rows = &mut self.batch.lines;
+            let line = rows.entry(layout::PROGRAM_MISS.into()).or_default();
+            line.radius_ui = 2.0;
+            line.times.push(time);
+            line.frame.push(point.frame.as_str());
+            line.strips
+                .push(vec![[f32s(other.position_m), f32s(here.position_m)]]);
+            line.colors.push(vec![[240, 70, 70]]);
+            // Unlabelled: the two points carry labels, and a third between them would
+            // print over both; the program's own line says by how much.
+            line.labels.push(vec![String::new()]);
+            self.batch.rows += 1;
+        }
     }
 
     fn add_event(&mut self, event: EventRecord) {
@@ -350,13 +478,15 @@ impl Writer {
     }
 
     fn add_findings(&mut self, record: &FindingsRecord) {
-        for finding in &record.findings {
+        let time = (0, record.lookup_seq, record.step);
+        let texts: Vec<String> = record.findings.iter().map(ToString::to_string).collect();
+        for (finding, text) in record.findings.iter().zip(&texts) {
             let stamp_ns = finding.stamp.nanos();
             self.note_stamp(stamp_ns);
             self.batch.findings.push(
                 (stamp_ns, record.lookup_seq, record.step),
                 FindingRow {
-                    text: finding.to_string(),
+                    text: text.clone(),
                     severity: finding.severity,
                     check: finding.check.name(),
                     order: finding.subject.name(),
@@ -369,11 +499,29 @@ impl Writer {
                     threshold: finding.threshold,
                 },
             );
-            self.batch.rows += 2;
+            self.batch.rows += 1;
+        }
+        let seen: Vec<finding_groups::Seen<'_>> = record
+            .findings
+            .iter()
+            .zip(&texts)
+            .map(|(f, text)| finding_groups::Seen {
+                check: f.check.name(),
+                into: f.subject.into,
+                from: f.subject.from,
+                severity: f.severity,
+                measured: f.measured,
+                text,
+            })
+            .collect();
+        let stamp_ns = record.findings.first().map_or(time.0, |f| f.stamp.nanos());
+        for line in self.groups.observe(None, record.lookup_seq, &seen, false) {
+            self.push_finding_line((stamp_ns, record.lookup_seq, record.step), line);
         }
     }
 
-    /// A `Transform3D` row of the edge `parent -> child`.
+    /// A `Transform3D` row of the edge `parent -> child`; a hop that repeats the value last
+    /// written writes nothing (unless `always`, for an insert: the data itself).
     fn add_edge(
         &mut self,
         parent: FrameId,
@@ -381,16 +529,30 @@ impl Writer {
         time: TimePoint,
         rows: &[[f64; 3]; 3],
         t_m: [f64; 3],
+        always: bool,
     ) {
         self.note_world(parent);
         self.note_frame(parent);
         self.note_frame(child);
+        let value: EdgeValue = (parent, f32s(t_m), column_major(rows));
+        // A hop that repeats an edge's value, or moves it less than the drawing resolution
+        // (an interpolated hop between samples already drawn), adds nothing to the view;
+        // the exact value is in the evidence rows.
+        if !always
+            && self
+                .edge_values
+                .get(&child)
+                .is_some_and(|last| !edge_moved(last, &value))
+        {
+            return;
+        }
         let edge = self.batch.edges.entry(child).or_default();
         edge.times.push(time);
         edge.parent.push(parent.as_str());
         edge.child.push(child.as_str());
-        edge.translation.push(f32s(t_m));
-        edge.columns_major.push(column_major(rows));
+        edge.translation.push(value.1);
+        edge.columns_major.push(value.2);
+        self.edge_values.insert(child, value);
         self.batch.rows += 1;
     }
 
@@ -427,42 +589,72 @@ impl Writer {
                 time,
                 &rows,
                 insert.translation_m,
+                true,
             );
-            let edge = self.batch.edges.entry(insert.child).or_default();
-            edge.inserts.push(time);
-            edge.insert_parent.push(insert.parent.as_str());
-            edge.unit.push(insert.unit.symbol());
-            edge.authority
-                .push(insert.authority.as_deref().unwrap_or("").to_owned());
-            edge.kind.push(if insert.is_static {
-                "static"
-            } else {
-                "dynamic"
-            });
-            edge.edge_stamp_ns.push(stamp_ns);
-            self.batch.rows += 1;
+            if insert.is_static {
+                self.note_same_place(insert.parent, insert.child, insert.translation_m);
+            }
+            // The metadata once per edge, and again when it changes (a re-parenting, a new
+            // authority): not with every sample.
+            let meta: EdgeMeta = (
+                insert.parent,
+                insert.unit.symbol(),
+                insert.authority.as_deref().unwrap_or("").to_owned(),
+                if insert.is_static {
+                    "static"
+                } else {
+                    "dynamic"
+                },
+            );
+            if self.edge_meta.get(&insert.child) != Some(&meta) {
+                let edge = self.batch.edges.entry(insert.child).or_default();
+                edge.inserts.push(time);
+                edge.insert_parent.push(insert.parent.as_str());
+                edge.unit.push(meta.1);
+                edge.authority.push(meta.2.clone());
+                edge.kind.push(meta.3);
+                edge.edge_stamp_ns.push(stamp_ns);
+                self.edge_meta.insert(insert.child, meta);
+                self.batch.rows += 1;
+            }
             return;
         };
+        let text = format!(
+            "refused {} {} -> {} [{}] at {}: {why}",
+            insert.call, insert.parent, insert.child, insert.unit, insert.stamp
+        );
+        let severity = finding.as_ref().map_or(Severity::Error, |f| f.severity);
+        let check = finding.as_ref().map_or("insert", |f| f.check.name());
+        let measured = finding.as_ref().map_or(f64::NAN, |f| f.measured);
+        let seen = [finding_groups::Seen {
+            check,
+            into: insert.parent,
+            from: insert.child,
+            severity,
+            measured,
+            text: &text,
+        }];
+        let lines = self.groups.observe(None, insert.lookup_seq, &seen, false);
+        for line in lines {
+            self.push_finding_line(time, line);
+        }
         self.batch.findings.push(
             time,
             FindingRow {
-                text: format!(
-                    "refused {} {} -> {} [{}] at {}: {why}",
-                    insert.call, insert.parent, insert.child, insert.unit, insert.stamp
-                ),
-                severity: finding.as_ref().map_or(Severity::Error, |f| f.severity),
-                check: finding.as_ref().map_or("insert", |f| f.check.name()),
+                text,
+                severity,
+                check,
                 order: format!("{}_from_{}", insert.parent, insert.child),
                 parent: insert.parent,
                 child: insert.child,
                 unit: insert.unit.symbol(),
                 stamp_ns,
                 hop: None,
-                measured: finding.as_ref().map_or(f64::NAN, |f| f.measured),
+                measured,
                 threshold: finding.as_ref().map_or(f64::NAN, |f| f.threshold),
             },
         );
-        self.batch.rows += 2;
+        self.batch.rows += 1;
     }
 
     fn add_chain(&mut self, chain: &ChainRecord) {
@@ -479,94 +671,22 @@ impl Writer {
                 time,
                 &hop.parent_from_child_rows,
                 hop.parent_from_child_m,
+                false,
             );
-            let b = &mut self.batch;
-            let into = hop.into.as_str();
-            b.probe.times.push(time);
-            b.probe.frame.push(into);
-            b.probe.position.push(f32s(hop.point_m));
-            b.probe.label.push(format!("hop {}: in {into}", k + 1));
-            b.probe.color.push(PROBE_COLOR);
-            if let Some(reference) = hop.reference_m {
-                b.reference_probe.times.push(time);
-                b.reference_probe.frame.push(into);
-                b.reference_probe.position.push(f32s(reference));
-                b.reference_probe
-                    .label
-                    .push(format!("reference after hop {}", k + 1));
-                b.reference_probe.color.push(REFERENCE_COLOR);
-                b.residual.times.push(time);
-                b.residual.values.push(hop.residual_m.unwrap_or(f64::NAN));
-                // From where the probe should be to where it is: it points at the probe
-                // even when a mistake threw it out of view.
-                b.miss.times.push(time);
-                b.miss.frame.push(into);
-                b.miss.strips.push([f32s(reference), f32s(hop.point_m)]);
-                b.rows += 3;
-            }
-            b.partial.times.push(time);
-            b.partial.frame.push(into);
-            for axis in &hop.partial_axes {
-                b.partial.origins.push(f32s(hop.partial_origin_m));
-                b.partial.vectors.push(f32s(axis.map(|v| v * 0.15)));
-            }
-            // The plot snaps float noise to the ideal value, so a correct chain draws flat
-            // lines, and draws a static edge's age as 0 (a gap would break the line); the
-            // edge table keeps the raw numbers.
-            b.edge_checks_times.push(time);
-            b.edge_checks.extend([
-                snap(hop.determinant, 1.0),
-                snap(hop.orthonormality, 0.0),
-                hop.translation_length_m,
-                hop.age_s.unwrap_or(0.0),
-            ]);
-            let h = &mut b.hops;
-            h.times.push(time);
-            h.lookup.push(chain.lookup_seq);
-            h.hop.push(k as i64 + 1);
-            h.order.push(format!("{into}_from_{}", hop.from));
-            h.parent.push(hop.parent.as_str());
-            h.child.push(hop.child.as_str());
-            h.direction.push(match hop.direction {
-                HopDirection::Up => "up (parent_from_child)",
-                HopDirection::Down => "down (child_from_parent)",
-            });
-            h.unit.push(hop.unit.symbol());
-            h.authority
-                .push(hop.authority.as_deref().unwrap_or("").to_owned());
-            h.kind
-                .push(if hop.is_static { "static" } else { "dynamic" });
-            h.edge_stamp_ns.push(hop.edge_stamp.nanos());
-            h.factor.push(hop.factor.unwrap_or(f64::NAN));
-            h.residual_m.push(hop.residual_m.unwrap_or(f64::NAN));
-            h.determinant.push(hop.determinant);
-            h.orthonormality.push(hop.orthonormality);
-            h.translation_m.push(hop.translation_length_m);
-            h.age_s.push(hop.age_s.unwrap_or(f64::NAN));
-            b.rows += 4;
         }
-        let b = &mut self.batch;
-        if chain.hops.iter().any(|h| h.residual_m.is_some()) {
-            b.bars.times.push(lookup_time);
-            b.bars.values.push(
-                chain
-                    .hops
-                    .iter()
-                    .map(|h| h.residual_m.unwrap_or(0.0))
-                    .collect(),
-            );
-            b.rows += 1;
-        }
-        for finding in &chain.findings {
+        let faulty = chain_view::first_faulty_hop(chain);
+        self.view_chain(chain, faulty);
+        let texts: Vec<String> = chain.findings.iter().map(ToString::to_string).collect();
+        for (finding, text) in chain.findings.iter().zip(&texts) {
             // A finding's hop counts in composition order; steps run in application order.
             let step = finding
                 .hop
                 .map(|hop| last_step - hop.min(chain.hops.len().saturating_sub(1)) as i64)
                 .unwrap_or(last_step);
-            b.findings.push(
+            self.batch.findings.push(
                 (stamp_ns, chain.lookup_seq, step),
                 FindingRow {
-                    text: finding.to_string(),
+                    text: text.clone(),
                     severity: finding.severity,
                     check: finding.check.name(),
                     order: finding.subject.name(),
@@ -579,8 +699,22 @@ impl Writer {
                     threshold: finding.threshold,
                 },
             );
-            b.rows += 2;
+            self.batch.rows += 1;
         }
+        let mut seen: Vec<finding_groups::Seen<'_>> = chain
+            .findings
+            .iter()
+            .zip(&texts)
+            .map(|(f, text)| finding_groups::Seen {
+                check: f.check.name(),
+                into: f.subject.into,
+                from: f.subject.from,
+                severity: f.severity,
+                measured: f.measured,
+                text,
+            })
+            .collect();
+        let b = &mut self.batch;
         b.calls.push(
             lookup_time,
             CallRow {
@@ -595,14 +729,21 @@ impl Writer {
             },
         );
         b.rows += 1;
-        if let Some(error) = chain.error.as_ref().filter(|_| chain.error_is_finding) {
+        let error_text = chain
+            .error
+            .as_ref()
+            .filter(|_| chain.error_is_finding)
+            .map(|error| {
+                format!(
+                    "{} {} <- {} at {} failed: {error}",
+                    chain.kind, chain.target, chain.source, chain.query
+                )
+            });
+        if let Some(text) = &error_text {
             b.findings.push(
                 lookup_time,
                 FindingRow {
-                    text: format!(
-                        "{} {} <- {} at {} failed: {error}",
-                        chain.kind, chain.target, chain.source, chain.query
-                    ),
+                    text: text.clone(),
                     severity: Severity::Error,
                     check: chain.kind,
                     order: format!("{}_from_{}", chain.target, chain.source),
@@ -615,7 +756,15 @@ impl Writer {
                     threshold: f64::NAN,
                 },
             );
-            b.rows += 2;
+            b.rows += 1;
+            seen.push(finding_groups::Seen {
+                check: chain.kind,
+                into: chain.target,
+                from: chain.source,
+                severity: Severity::Error,
+                measured: f64::NAN,
+                text,
+            });
         }
         let l = &mut b.lookups;
         l.times.push(lookup_time);
@@ -634,7 +783,21 @@ impl Writer {
         l.findings.push(chain.findings.len() as i64);
         l.worst.push(worst_name(chain.worst()));
         l.error.push(chain.error.clone().unwrap_or_default());
+        l.faulty_hop.push(faulty.map_or(0, |k| k as i64 + 1));
+        l.faulty_edge.push(
+            faulty
+                .and_then(|k| chain.hops.get(k))
+                .map(|h| format!("{}_from_{}", h.parent, h.child))
+                .unwrap_or_default(),
+        );
         b.rows += 1;
+        let scope = Some((chain.target, chain.source));
+        let lines = self
+            .groups
+            .observe(scope, chain.lookup_seq, &seen, !chain.hops.is_empty());
+        for line in lines {
+            self.push_finding_line(self.last_time, line);
+        }
         self.evidence.add_chain(chain, lookup_time);
     }
 
@@ -645,6 +808,13 @@ impl Writer {
             self.batch.dropped.times.push(self.last_time);
             self.batch.dropped.values.push(dropped as f64);
             self.batch.rows += 1;
+        }
+        // The plots' held samples every ten sends (a second at the default interval): each
+        // costs a chunk per plot, and a chunk's schema outweighs a few rows.
+        self.sends_since_views += 1;
+        if self.sends_since_views >= 10 {
+            self.sends_since_views = 0;
+            self.flush_views();
         }
         if self.batch.rows == 0 {
             return;

@@ -1,0 +1,259 @@
+//! Findings grouped for the text log: a line when a finding first appears, when it
+//! changes (another severity, or a measured value that moved by half or more), and when it
+//! clears (a later lookup of the same chain no longer has it), each with a running count;
+//! never one line per lookup. The per-lookup table keeps every row.
+
+use std::collections::HashMap;
+
+use crate::check::Severity;
+use crate::frame::FrameId;
+
+/// The lookups of one chain (its target and source, whichever lookup form asked), or
+/// `None` for findings that belong to no chain (refused inserts, findings the program
+/// logged).
+pub(crate) type Scope = Option<(FrameId, FrameId)>;
+
+/// What identifies a finding across lookups: its scope, check and edge.
+type Key = (Scope, &'static str, FrameId, FrameId);
+
+/// One finding as the grouping sees it.
+pub(crate) struct Seen<'a> {
+    pub(crate) check: &'static str,
+    pub(crate) into: FrameId,
+    pub(crate) from: FrameId,
+    pub(crate) severity: Severity,
+    pub(crate) measured: f64,
+    pub(crate) text: &'a str,
+}
+
+/// A line for the text log.
+pub(crate) struct Line {
+    pub(crate) severity: Severity,
+    pub(crate) text: String,
+}
+
+struct Group {
+    /// Lookups (or occurrences, out of a chain) that had it.
+    count: u64,
+    first_lookup: i64,
+    last_lookup: i64,
+    logged_severity: Severity,
+    logged_measured: f64,
+    text: String,
+}
+
+#[derive(Default)]
+pub(crate) struct FindingGroups {
+    groups: HashMap<Key, Group>,
+    /// Lookups per chain, for "n of m".
+    lookups: HashMap<Scope, u64>,
+}
+
+fn materially_changed(before: f64, now: f64) -> bool {
+    match (before.is_finite(), now.is_finite()) {
+        (true, true) => (now - before).abs() > 0.5 * before.abs().max(f64::MIN_POSITIVE),
+        (false, false) => false,
+        _ => true,
+    }
+}
+
+impl FindingGroups {
+    /// One lookup of `scope` (or one occurrence outside a chain) with its findings; the
+    /// lines to log. A lookup that could not be evaluated (it failed before producing a
+    /// chain) does not clear what it did not see: `can_clear` false.
+    pub(crate) fn observe(
+        &mut self,
+        scope: Scope,
+        lookup: i64,
+        findings: &[Seen<'_>],
+        can_clear: bool,
+    ) -> Vec<Line> {
+        let mut lines = Vec::new();
+        let lookups = self.lookups.entry(scope).or_default();
+        *lookups += 1;
+        let mut present: Vec<Key> = Vec::with_capacity(findings.len());
+        for seen in findings {
+            let key = (scope, seen.check, seen.into, seen.from);
+            if present.contains(&key) {
+                continue;
+            }
+            present.push(key);
+            match self.groups.get_mut(&key) {
+                None => {
+                    let when = if scope.is_some() {
+                        format!("first seen at lookup {lookup}")
+                    } else {
+                        "first time".to_owned()
+                    };
+                    lines.push(Line {
+                        severity: seen.severity,
+                        text: format!("{} ({when})", seen.text),
+                    });
+                    self.groups.insert(
+                        key,
+                        Group {
+                            count: 1,
+                            first_lookup: lookup,
+                            last_lookup: lookup,
+                            logged_severity: seen.severity,
+                            logged_measured: seen.measured,
+                            text: seen.text.to_owned(),
+                        },
+                    );
+                }
+                Some(group) => {
+                    group.count += 1;
+                    group.last_lookup = lookup;
+                    group.text.clear();
+                    group.text.push_str(seen.text);
+                    if group.logged_severity != seen.severity
+                        || materially_changed(group.logged_measured, seen.measured)
+                    {
+                        let when = if scope.is_some() {
+                            format!(
+                                "changed at lookup {lookup}; {} lookups with it since lookup {}",
+                                group.count, group.first_lookup
+                            )
+                        } else {
+                            format!("changed; {} times so far", group.count)
+                        };
+                        lines.push(Line {
+                            severity: seen.severity,
+                            text: format!("{} ({when})", seen.text),
+                        });
+                        group.logged_severity = seen.severity;
+                        group.logged_measured = seen.measured;
+                    }
+                }
+            }
+        }
+        // Out of a chain nothing clears: there is no later lookup that could show it gone.
+        if scope.is_some() && can_clear {
+            let cleared: Vec<Key> = self
+                .groups
+                .keys()
+                .filter(|k| k.0 == scope && !present.contains(k))
+                .copied()
+                .collect();
+            for key in cleared {
+                if let Some(group) = self.groups.remove(&key) {
+                    lines.push(Line {
+                        severity: Severity::Info,
+                        text: format!(
+                            "[cleared] {} on {}_from_{} at lookup {lookup}, after {} lookups (lookups {} to {})",
+                            key.1, key.2, key.3, group.count, group.first_lookup, group.last_lookup
+                        ),
+                    });
+                }
+            }
+        }
+        lines
+    }
+
+    /// For the end of a recording: every finding still present, with its count.
+    pub(crate) fn still_present(&self) -> Vec<Line> {
+        let mut groups: Vec<(&Key, &Group)> = self.groups.iter().collect();
+        groups.sort_by_key(|(_, g)| (g.first_lookup, std::cmp::Reverse(g.logged_severity)));
+        groups
+            .into_iter()
+            .map(|(key, group)| {
+                let count = match key.0 {
+                    Some((target, source)) => format!(
+                        "in {} of {} lookups of {target} <- {source}, lookups {} to {}",
+                        group.count,
+                        self.lookups.get(&key.0).copied().unwrap_or(group.count),
+                        group.first_lookup,
+                        group.last_lookup
+                    ),
+                    None => format!("{} times", group.count),
+                };
+                Line {
+                    severity: group.logged_severity,
+                    text: format!("{} (still present at the end: {count})", group.text),
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame(name: &str) -> FrameId {
+        FrameId::new(name).unwrap()
+    }
+
+    fn seen(measured: f64, severity: Severity) -> Seen<'static> {
+        Seen {
+            check: "mixed_units",
+            into: frame("base_link"),
+            from: frame("camera_link"),
+            severity,
+            measured,
+            text: "[warn] mixed_units on base_link_from_camera_link",
+        }
+    }
+
+    #[test]
+    fn a_repeated_finding_is_one_line_until_it_changes_or_clears() {
+        let scope: Scope = Some((frame("odom"), frame("camera_link")));
+        let mut groups = FindingGroups::default();
+        let mut lines = Vec::new();
+        for lookup in 1..=100 {
+            lines.extend(groups.observe(scope, lookup, &[seen(1000.0, Severity::Warn)], true));
+        }
+        assert_eq!(lines.len(), 1, "one line for 100 identical lookups");
+        assert!(lines[0].text.contains("first seen at lookup 1"));
+        let changed = groups.observe(scope, 101, &[seen(1000.0, Severity::Error)], true);
+        assert_eq!(changed.len(), 1);
+        assert!(
+            changed[0].text.contains("101 lookups with it"),
+            "{}",
+            changed[0].text
+        );
+        // A small drift of the measured value is not a change.
+        assert!(
+            groups
+                .observe(scope, 102, &[seen(1100.0, Severity::Error)], true)
+                .is_empty()
+        );
+        let end = groups.still_present();
+        assert_eq!(end.len(), 1);
+        assert!(
+            end[0].text.contains("in 102 of 102 lookups"),
+            "{}",
+            end[0].text
+        );
+        // A lookup that failed before producing a chain does not clear it.
+        assert!(groups.observe(scope, 103, &[], false).is_empty());
+        let cleared = groups.observe(scope, 104, &[], true);
+        assert_eq!(cleared.len(), 1);
+        assert!(
+            cleared[0].text.contains("after 102 lookups"),
+            "{}",
+            cleared[0].text
+        );
+        assert_eq!(cleared[0].severity, Severity::Info);
+        assert!(groups.still_present().is_empty());
+    }
+
+    #[test]
+    fn another_chain_does_not_clear_a_finding() {
+        let a: Scope = Some((frame("odom"), frame("camera_link")));
+        let b: Scope = Some((frame("odom"), frame("base_link")));
+        let mut groups = FindingGroups::default();
+        assert_eq!(
+            groups
+                .observe(a, 1, &[seen(2.0, Severity::Warn)], true)
+                .len(),
+            1
+        );
+        assert!(groups.observe(b, 2, &[], true).is_empty());
+        assert!(
+            groups
+                .observe(a, 3, &[seen(2.0, Severity::Warn)], true)
+                .is_empty()
+        );
+    }
+}
