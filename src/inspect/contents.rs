@@ -466,10 +466,17 @@ pub(crate) fn fill_unchanged_hops(lookups: &[LookupRow], rows: Vec<HopRow>) -> V
         );
         let state = chains.entry(key).or_default();
         let n = usize::try_from(lookup.hops).unwrap_or(0).min(MAX_HOPS);
+        if n == 0 {
+            // A failed lookup has no hops, and the writer keeps the chain's rows through
+            // it: so does the reader, or the next lookups would lose their unchanged hops.
+            continue;
+        }
         state.resize(n, None);
         for row in by_lookup.remove(&lookup.lookup).unwrap_or_default() {
-            let slot = usize::try_from(row.hop - 1)
-                .ok()
+            let slot = row
+                .hop
+                .checked_sub(1)
+                .and_then(|k| usize::try_from(k).ok())
                 .and_then(|k| state.get_mut(k));
             match slot {
                 Some(slot) => *slot = Some(row),
@@ -544,6 +551,38 @@ mod tests {
                 (3, 2, Some(0.7)),
             ]
         );
+    }
+
+    #[test]
+    fn a_failed_lookup_between_two_keeps_the_chains_unchanged_hops() {
+        // Lookup 2 failed (no hops); lookup 3 changed nothing, lookup 4 only hop 2.
+        let lookups = [lookup(1, 2), lookup(2, 0), lookup(3, 2), lookup(4, 2)];
+        let rows = vec![hop(1, 1, 0.0), hop(1, 2, 0.5), hop(4, 2, 0.7)];
+        let filled = fill_unchanged_hops(&lookups, rows);
+        let got: Vec<(i64, i64, Option<f64>)> = filled
+            .iter()
+            .map(|h| (h.lookup, h.hop, h.residual_m))
+            .collect();
+        assert_eq!(
+            got,
+            [
+                (1, 1, Some(0.0)),
+                (1, 2, Some(0.5)),
+                (3, 1, Some(0.0)),
+                (3, 2, Some(0.5)),
+                (4, 1, Some(0.0)),
+                (4, 2, Some(0.7)),
+            ]
+        );
+    }
+
+    #[test]
+    fn a_hop_number_at_the_edge_of_i64_is_kept_not_overflowed() {
+        let lookups = [lookup(1, 1)];
+        let rows = vec![hop(1, i64::MIN, 0.1)];
+        let filled = fill_unchanged_hops(&lookups, rows);
+        assert_eq!(filled.len(), 1);
+        assert_eq!(filled[0].hop, i64::MIN);
     }
 
     #[test]

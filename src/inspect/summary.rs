@@ -276,7 +276,8 @@ pub fn faulty_hop(
 /// A finding's hop counts in composition order (0 at the target end); the hop table in
 /// application order (1 at the source end).
 fn application_hop(lookup: &LookupRow, composition_index: i64) -> i64 {
-    lookup.hops - composition_index
+    // Both numbers come from the file: a damaged one must not overflow.
+    lookup.hops.saturating_sub(composition_index)
 }
 
 impl Recording {

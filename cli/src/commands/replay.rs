@@ -19,8 +19,9 @@ REC is an evidence record (.json, written with --evidence PATH or the recorder's
 evidence_json option) or a recording (.rrd) that carries the evidence rows. Each recorded \
 tree lookup is rebuilt from its exact edges (f64 samples at their stamps, units, static \
 flags, authorities, the nominal edges its residual was measured against) and re-run with \
-its checks; chains of the caller's own transforms and failed lookups are listed as not \
-replayed. --rrd OUT writes the replay as a new recording; --evidence PATH its evidence.
+its checks, and so are the caller's own compositions and checks; known-point checks, \
+chains audited against a reference chain of the caller's own, and failed lookups are \
+listed as not replayed. --rrd OUT writes the replay as a new recording; --evidence PATH its evidence.
 
 --tolerances FILE (YAML or JSON) replaces the tolerances it names, e.g. \
 `robot_extent_m: 1000.0`; the others keep the recorded values.
