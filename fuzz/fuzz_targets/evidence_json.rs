@@ -5,7 +5,8 @@
 #![no_main]
 
 use frame_audit::evidence::rows::{self, RowWriter};
-use frame_audit::evidence::{EvidenceRecord, assemble};
+use frame_audit::evidence::EvidenceRecord;
+use frame_audit::evidence::rows::assemble;
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {

@@ -9,7 +9,7 @@
 //!
 //! Every recording carries its evidence as rows ([`rows`]): the run's header once, each
 //! edge sample once, and one row per lookup that names its samples by id;
-//! [`assemble`] turns the rows back into a record, and [`crate::replay`] re-runs it.
+//! [`rows::assemble`] turns the rows back into a record, and [`crate::replay`] re-runs it.
 //!
 //! ```
 //! use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
@@ -62,7 +62,7 @@ pub use lookup::{
     EdgeEvidence, HopSource, LookupEvidence, OutputEvidence, PoseEvidence, Query, QueryTime,
     ReferenceEvidence, SampleEvidence, TimeTravelEvidence,
 };
-pub use rows::{EvidenceGap, assemble};
+use rows::EvidenceGap;
 
 /// The schema version this build writes and reads.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -255,6 +255,7 @@ impl EvidenceRecord {
 
 #[cfg(test)]
 mod tests {
+    use super::rows::assemble;
     use super::*;
     use crate::frame::Stamp;
     use crate::transform::Transform;

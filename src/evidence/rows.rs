@@ -466,8 +466,8 @@ fn edge_of(hop: &HopRow, samples: &HashMap<u64, SampleRow>) -> Result<EdgeEviden
 /// # Examples
 ///
 /// ```
-/// use frame_audit::evidence::rows::{self, RowWriter};
-/// use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime, assemble};
+/// use frame_audit::evidence::rows::{self, RowWriter, assemble};
+/// use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
 /// use frame_audit::tree::FrameTree;
 /// use frame_audit::Transform;
 /// use frame_audit::check::Tolerances;

@@ -3,11 +3,12 @@
 use std::path::Path;
 
 use super::{InspectError, Recording, read_recording};
-use crate::evidence::{EvidenceRecord, assemble};
+use crate::evidence::EvidenceRecord;
+use crate::evidence::rows::assemble;
 
 impl Recording {
     /// The evidence record rebuilt from the recording's evidence rows
-    /// ([`crate::evidence::assemble`]). From a file cut short it holds the lookups read
+    /// ([`crate::evidence::rows::assemble`]). From a file cut short it holds the lookups read
     /// before the cut; [`EvidenceRecord::gaps`] names what could not be resolved.
     ///
     /// # Errors

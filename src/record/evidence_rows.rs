@@ -13,11 +13,11 @@ use super::layout::{self, TIMELINE_LOOKUP};
 use super::model::{ChainRecord, HopRecord};
 use super::rows::TimePoint;
 use super::{RecorderOptions, Trigger};
-use crate::evidence::rows::{Row, RowWriter};
+use crate::evidence::rows::{Row, RowWriter, assemble};
 use crate::evidence::{
     EdgeEvidence, EvidenceRecord, FailureLabel, HopSource, LookupEvidence, OutputEvidence,
     PoseEvidence, Query, QueryTime, RecorderSettings, ReferenceEvidence, SampleEvidence,
-    TimeTravelEvidence, assemble,
+    TimeTravelEvidence,
 };
 use crate::tree::Pose;
 
