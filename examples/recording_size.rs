@@ -29,8 +29,9 @@ use frame_audit::record::{Recorder, RecorderOptions};
 use frame_audit::tree::FrameTree;
 use frame_audit::{LengthUnit, Stamp, Transform, convention};
 
-/// GitHub's limit for an attachment.
-const LIMIT_BYTES: f64 = 25.0 * 1024.0 * 1024.0;
+/// The limit for an attachment, in decimal megabytes (GitHub says "25MB"; 25 MiB
+/// would be 26,214,400 bytes).
+const LIMIT_BYTES: f64 = 25_000_000.0;
 const CYCLE_NS: i64 = 1_000_000;
 
 #[derive(clap::Parser)]
@@ -179,9 +180,9 @@ fn main() -> anyhow::Result<()> {
         bytes,
         minute / 1e6,
         if minute <= LIMIT_BYTES {
-            "fits in 25 MB"
+            "fits in 25,000,000 bytes"
         } else {
-            "does NOT fit in 25 MB"
+            "does NOT fit in 25,000,000 bytes"
         },
         stats.dropped_records
     );
