@@ -505,14 +505,7 @@ impl Writer {
             .findings
             .iter()
             .zip(&texts)
-            .map(|(f, text)| finding_groups::Seen {
-                check: f.check.name(),
-                into: f.subject.into,
-                from: f.subject.from,
-                severity: f.severity,
-                measured: f.measured,
-                text,
-            })
+            .map(|(f, text)| finding_groups::Seen::of(f, text))
             .collect();
         let stamp_ns = record.findings.first().map_or(time.0, |f| f.stamp.nanos());
         for line in self.groups.observe(None, record.lookup_seq, &seen, false) {
@@ -705,14 +698,7 @@ impl Writer {
             .findings
             .iter()
             .zip(&texts)
-            .map(|(f, text)| finding_groups::Seen {
-                check: f.check.name(),
-                into: f.subject.into,
-                from: f.subject.from,
-                severity: f.severity,
-                measured: f.measured,
-                text,
-            })
+            .map(|(f, text)| finding_groups::Seen::of(f, text))
             .collect();
         let b = &mut self.batch;
         b.calls.push(

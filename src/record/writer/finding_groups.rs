@@ -5,7 +5,7 @@
 
 use std::collections::HashMap;
 
-use crate::check::Severity;
+use crate::check::{Finding, Severity};
 use crate::frame::FrameId;
 
 /// The lookups of one chain (its target and source, whichever lookup form asked), or
@@ -24,6 +24,20 @@ pub(crate) struct Seen<'a> {
     pub(crate) severity: Severity,
     pub(crate) measured: f64,
     pub(crate) text: &'a str,
+}
+
+impl<'a> Seen<'a> {
+    /// A finding as the groups see it, with the text line it was logged as.
+    pub(crate) fn of(finding: &Finding, text: &'a str) -> Seen<'a> {
+        Seen {
+            check: finding.check.name(),
+            into: finding.subject.into,
+            from: finding.subject.from,
+            severity: finding.severity,
+            measured: finding.measured,
+            text,
+        }
+    }
 }
 
 /// A line for the text log.
