@@ -433,3 +433,171 @@ fn records_written_earlier_read_and_reproduce() {
             .any(|e| matches!(e.source, HopSource::Between { .. }))
     );
 }
+
+/// A run of the caller's own chains: a known point checked with and without a reference
+/// chain, a chain audited against a reference, then what cannot be replayed (a refused
+/// insert, findings the program logged itself, a failed lookup).
+fn record_own_chains(rrd: &Path) -> EvidenceRecord {
+    let json = rrd.with_extension("json");
+    let options = RecorderOptions {
+        evidence_json: Some(json.clone()),
+        ..RecorderOptions::default()
+    };
+    let recorder = Recorder::to_file(rrd, options).unwrap();
+    // The mount typed in millimetres but declared as metres, and the right one.
+    let chain = [
+        Transform::builder("odom", "base_link")
+            .translation_m([1.0, 0.5, 0.0])
+            .stamp(at(1.0))
+            .build()
+            .unwrap(),
+        mount(120.0, 310.0),
+    ];
+    let reference = [chain[0].clone(), mount(0.12, 0.31)];
+    let point_in_camera_m = [1.5, 0.0, 0.0];
+    let expected_in_odom_m = [1.0 + 0.12 + 1.5, 0.5, 0.31];
+    recorder.set_failure_category(Some(FailureCategory::Perception));
+    let report = recorder
+        .known_point(
+            &chain,
+            point_in_camera_m,
+            expected_in_odom_m,
+            Some(&reference),
+        )
+        .unwrap();
+    assert_eq!(report.first_divergent_hop, Some(1));
+    recorder
+        .known_point(&reference, point_in_camera_m, expected_in_odom_m, None)
+        .unwrap();
+    recorder
+        .audit_chain(&chain, Some(at(1.05)), Some(&reference))
+        .unwrap();
+    recorder.set_failure_category(None);
+    let tree = FrameTree::new();
+    tree.attach(&recorder);
+    tree.set_static_transform(&mount(0.12, 0.31)).unwrap();
+    // `camera_link` has a parent already: refused.
+    let ghost = Transform::builder("ghost", "camera_link")
+        .static_edge()
+        .build()
+        .unwrap();
+    assert!(tree.set_static_transform(&ghost).is_err());
+    recorder.log_findings(&report.findings);
+    assert!(
+        tree.lookup("base_link", "no_such_frame", LookupTime::Latest)
+            .is_err()
+    );
+    recorder.flush().unwrap();
+    EvidenceRecord::read_file(&json).unwrap()
+}
+
+#[test]
+fn known_points_and_reference_chains_replay_bit_for_bit() {
+    let rrd = scratch("own_chains.rrd");
+    let record = record_own_chains(&rrd);
+    let kinds: Vec<&str> = record
+        .lookups
+        .iter()
+        .map(|l| l.query.kind.as_str())
+        .collect();
+    assert_eq!(
+        kinds,
+        [
+            "known_point",
+            "known_point",
+            "chain",
+            "set_static_transform",
+            "findings",
+            "lookup"
+        ]
+    );
+    let output = record.lookups[0].output.as_ref().unwrap();
+    assert_eq!(
+        output.expected_in_target_m,
+        Some([1.0 + 0.12 + 1.5, 0.5, 0.31])
+    );
+    assert_eq!(output.residual_per_hop_m.len(), 2);
+    assert!(
+        record.lookups[0]
+            .edges
+            .iter()
+            .all(|e| e.reference.is_some())
+    );
+    assert!(
+        record.lookups[1]
+            .edges
+            .iter()
+            .all(|e| e.reference.is_none())
+    );
+
+    let out = scratch("own_chains_replayed.rrd");
+    let replayed = replay_with(&record, None, &out);
+    let skipped: Vec<&str> = replayed.skipped.iter().map(|s| s.kind.as_str()).collect();
+    assert_eq!(
+        skipped,
+        ["set_static_transform", "findings", "lookup"],
+        "{:?}",
+        replayed.skipped
+    );
+    assert!(replayed.skipped[0].reason.contains("refused insert"));
+    assert_eq!(replayed.record.lookups.len(), 3);
+    assert!(replayed.comparison.is_equal(), "{:#?}", replayed.comparison);
+    for (original, again) in record.lookups.iter().zip(&replayed.record.lookups) {
+        assert_eq!(original.output, again.output, "bit for bit");
+        assert_eq!(original.edges, again.edges);
+        assert_eq!(checks(original), checks(again));
+        assert!(
+            again
+                .failures
+                .iter()
+                .all(|f| f.category == Some(FailureCategory::Perception))
+        );
+    }
+    assert!(checks(&replayed.record.lookups[0]).contains(&"known_point"));
+    assert!(!checks(&replayed.record.lookups[1]).contains(&"known_point"));
+    verify(&out);
+
+    // The same rows in the recording: its evidence reads back as the JSON does.
+    let from_rrd = frame_audit::inspect::read_evidence(&rrd).unwrap();
+    assert!(record.compare(&from_rrd).is_equal());
+
+    // A looser known-point tolerance clears the known-point finding and nothing else.
+    let loose = Tolerances {
+        known_point_m: 1000.0,
+        ..record.configuration.tolerances.clone()
+    };
+    let replayed = replay_with(&record, Some(&loose), &scratch("own_chains_loose.rrd"));
+    let before = checks(&record.lookups[0]);
+    let after = checks(&replayed.record.lookups[0]);
+    let expected: Vec<&str> = before
+        .iter()
+        .copied()
+        .filter(|c| *c != "known_point")
+        .collect();
+    assert_eq!(after, expected);
+    assert!(before.len() > after.len());
+}
+
+#[test]
+fn refused_inserts_and_logged_findings_are_failure_labels() {
+    let record = record_own_chains(&scratch("labels.rrd"));
+    let refused = &record.lookups[3];
+    assert!(
+        refused.error.as_deref().unwrap().contains("ghost"),
+        "{refused:?}"
+    );
+    assert_eq!(refused.failures.len(), 1);
+    assert_eq!(refused.failures[0].child, "camera_link");
+    assert_eq!(refused.failures[0].severity, "error");
+    let logged = &record.lookups[4];
+    let first = &record.lookups[0];
+    let known: Vec<_> = first
+        .failures
+        .iter()
+        .filter(|f| f.check == "known_point")
+        .collect();
+    assert!(!known.is_empty());
+    assert!(logged.failures.iter().any(|f| f.check == "known_point"));
+    // Logged after the category was cleared.
+    assert!(logged.failures.iter().all(|f| f.category.is_none()));
+}

@@ -193,6 +193,29 @@ fn recordings_are_compared_through_their_evidence() {
     let out = run(&["compare", &mm, cut.to_str().unwrap()]);
     assert_eq!(out.status, 2, "{}", out.stderr);
     assert!(out.stderr.contains("truncated"), "{}", out.stderr);
+    // Damaged but whole in length: a message that does not decode makes the record
+    // incomplete too. (Damage inside a compressed payload can also decode into other
+    // values unnoticed: Rerun's format has no checksum. Then the record reads whole.)
+    let mut detected = 0;
+    for percent in [10, 25, 40] {
+        let mut damaged = bytes.clone();
+        let at = damaged.len() * percent / 100;
+        damaged[at..at + 64].fill(0xff);
+        let damaged_path = dir.path().join(format!("damaged_{percent}.rrd"));
+        std::fs::write(&damaged_path, &damaged).unwrap();
+        let out = run(&["compare", "--json", &mm, damaged_path.to_str().unwrap()]);
+        let doc = json(&out);
+        let incomplete = doc["incomplete"].as_array().unwrap();
+        match out.status {
+            2 => {
+                assert!(!incomplete.is_empty(), "{doc}");
+                detected += 1;
+            }
+            0 => assert!(incomplete.is_empty() && doc["equal"] == true, "{doc}"),
+            other => panic!("exit {other} for damage at {percent} %: {doc}"),
+        }
+    }
+    assert!(detected > 0, "no damaged message was reported");
     // A recording from before the evidence rows (`recordings/correct.rrd` as main shipped it
     // before issue 8).
     let older =

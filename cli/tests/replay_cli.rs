@@ -155,3 +155,37 @@ fn bad_input_is_named_and_exits_2() {
     ]);
     assert_eq!(out.status, 2);
 }
+
+#[test]
+fn an_incomplete_or_empty_record_is_not_called_reproduced() {
+    let dir = tempfile::tempdir().unwrap();
+    let (rrd, evidence) = recorded(dir.path());
+    // Cut: what was read is replayed, and the exit says the input was incomplete.
+    let bytes = std::fs::read(&rrd).unwrap();
+    let cut = dir.path().join("cut.rrd");
+    std::fs::write(&cut, &bytes[..bytes.len() * 9 / 10]).unwrap();
+    let out = run(&["replay", cut.to_str().unwrap(), "--json"]);
+    assert_eq!(out.status, 2, "{}{}", out.stdout, out.stderr);
+    let answer = json(&out);
+    let incomplete = answer["incomplete"].as_array().unwrap();
+    assert!(
+        incomplete[0].as_str().unwrap().contains("truncated"),
+        "{answer}"
+    );
+    assert!(
+        out.stderr.contains("replayed what was read"),
+        "{}",
+        out.stderr
+    );
+    // A record with no lookups: nothing reproduced, exit 1.
+    let mut record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&evidence).unwrap()).unwrap();
+    record["lookups"] = serde_json::json!([]);
+    let empty = dir.path().join("no_lookups.json");
+    std::fs::write(&empty, record.to_string()).unwrap();
+    let out = run(&["replay", empty.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "{}{}", out.stdout, out.stderr);
+    assert!(out.stdout.contains("nothing replayed"), "{}", out.stdout);
+    let out = run(&["replay", empty.to_str().unwrap(), "--json"]);
+    assert_eq!(json(&out)["reproduced"], false);
+}

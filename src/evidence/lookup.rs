@@ -155,6 +155,11 @@ pub struct ReferenceEvidence {
     pub parent_from_child: PoseEvidence,
     /// The unit the reference declared.
     pub unit: LengthUnit,
+    /// For a reference transform of the caller's own, its linear part exactly as given,
+    /// row by row (it may be no rotation; `parent_from_child` then holds the identity
+    /// rotation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linear_rows: Option<[[f64; 3]; 3]>,
 }
 
 /// One exact edge of a lookup, in the order the hops are applied (source side first).
@@ -196,6 +201,10 @@ pub struct OutputEvidence {
     pub probe_in_target_m: [f64; 3],
     /// The residual per hop against the reference, metres (empty without a reference).
     pub residual_per_hop_m: Vec<f64>,
+    /// For a known-point check, where the point is known to be in the target frame,
+    /// metres (the probe is the point in the source frame).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expected_in_target_m: Option<[f64; 3]>,
 }
 
 impl OutputEvidence {
@@ -211,6 +220,15 @@ impl OutputEvidence {
             probe_in_source_m,
             probe_in_target_m: Pose::from(transform).apply_point(probe_in_source_m),
             residual_per_hop_m,
+            expected_in_target_m: None,
+        }
+    }
+
+    /// The same output with the known point's expected position in the target frame.
+    pub fn with_expected(self, expected_in_target_m: Option<[f64; 3]>) -> OutputEvidence {
+        OutputEvidence {
+            expected_in_target_m,
+            ..self
         }
     }
 }

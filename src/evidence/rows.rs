@@ -149,6 +149,9 @@ pub struct OutputRow {
     /// As [`OutputEvidence::residual_per_hop_m`].
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub residual_per_hop_m: Vec<f64>,
+    /// As [`OutputEvidence::expected_in_target_m`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub expected_in_target_m: Option<[f64; 3]>,
 }
 
 /// One audited lookup: the row on [`ENTITY_LOOKUPS`].
@@ -355,6 +358,7 @@ impl RowWriter {
                     transform: o.transform,
                     probe_in_source_m: o.probe_in_source_m,
                     residual_per_hop_m: o.residual_per_hop_m.clone(),
+                    expected_in_target_m: o.expected_in_target_m,
                 }),
                 error: lookup.error.clone(),
                 failures,
@@ -596,9 +600,10 @@ fn resolve(
         seq: row.seq,
         query: row.query,
         edges,
-        output: row
-            .output
-            .map(|o| OutputEvidence::new(o.transform, o.probe_in_source_m, o.residual_per_hop_m)),
+        output: row.output.map(|o| {
+            OutputEvidence::new(o.transform, o.probe_in_source_m, o.residual_per_hop_m)
+                .with_expected(o.expected_in_target_m)
+        }),
         error: row.error,
         failures,
     })

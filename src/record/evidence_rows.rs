@@ -10,7 +10,7 @@ use rerun::components::Text;
 use rerun::{RecordingStream, TimeColumn};
 
 use super::layout::{self, TIMELINE_LOOKUP};
-use super::model::{ChainRecord, HopRecord};
+use super::model::{self, ChainRecord, FindingsRecord, HopRecord, InsertRecord};
 use super::rows::TimePoint;
 use super::{RecorderOptions, Trigger};
 use crate::evidence::rows::{Row, RowWriter, assemble};
@@ -19,6 +19,7 @@ use crate::evidence::{
     PoseEvidence, Query, QueryTime, RecorderSettings, ReferenceEvidence, SampleEvidence,
     TimeTravelEvidence,
 };
+use crate::transform::Transform;
 use crate::tree::Pose;
 
 /// What the writer needs to write the evidence.
@@ -149,8 +150,25 @@ impl EvidenceRows {
 
     /// The evidence rows of one audited record, at `time` (the lookup row's).
     pub(crate) fn add_chain(&mut self, chain: &ChainRecord, time: TimePoint) {
-        let lookup = lookup_evidence(chain);
-        let rows = match self.rows.lookup(&lookup) {
+        self.add_lookup(&lookup_evidence(chain), time);
+    }
+
+    /// The evidence of a refused insert, at `time`: its error and its failure label.
+    pub(crate) fn add_refused_insert(&mut self, insert: &InsertRecord, time: TimePoint) {
+        if let Some(lookup) = refused_insert_evidence(insert) {
+            self.add_lookup(&lookup, time);
+        }
+    }
+
+    /// The evidence of findings the program logged itself, at `time`.
+    pub(crate) fn add_findings(&mut self, record: &FindingsRecord, time: TimePoint) {
+        if let Some(lookup) = findings_evidence(record) {
+            self.add_lookup(&lookup, time);
+        }
+    }
+
+    fn add_lookup(&mut self, lookup: &LookupEvidence, time: TimePoint) {
+        let rows = match self.rows.lookup(lookup) {
             Ok(rows) => rows,
             Err(_) => {
                 self.unwritable += 1;
@@ -211,6 +229,7 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> EdgeEvidence {
             tree.reference.map(|(pose, unit)| ReferenceEvidence {
                 parent_from_child: pose_of(pose),
                 unit,
+                linear_rows: None,
             }),
         ),
         None => {
@@ -229,7 +248,7 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> EdgeEvidence {
             } else {
                 HopSource::Exact(sample)
             };
-            (source, pose, None)
+            (source, pose, hop.own_reference.as_ref().map(own_reference))
         }
     };
     let age_ns = match hop.tree {
@@ -252,6 +271,20 @@ fn edge_of(hop: &HopRecord, checked_at_ns: Option<i64>) -> EdgeEvidence {
         parent_from_child: pose_of(parent_from_child),
         age_ns,
         reference,
+    }
+}
+
+/// A reference transform of the caller's own, exactly as given (its rows too, since it
+/// may be no rotation).
+fn own_reference(reference: &Transform) -> ReferenceEvidence {
+    let rows = model::rows_of(reference.linear());
+    ReferenceEvidence {
+        parent_from_child: PoseEvidence {
+            quat_xyzw: rotation_of_rows(&rows).unwrap_or([0.0, 0.0, 0.0, 1.0]),
+            translation_m: reference.translation_m().into(),
+        },
+        unit: reference.unit(),
+        linear_rows: Some(rows),
     }
 }
 
@@ -300,6 +333,7 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             chain.probe_m,
             chain.hops.iter().filter_map(|h| h.residual_m).collect(),
         )
+        .with_expected(chain.expected_m)
     });
     let query = Query {
         kind: chain.kind.to_owned(),
@@ -327,4 +361,74 @@ pub(crate) fn lookup_evidence(chain: &ChainRecord) -> LookupEvidence {
             .map(|f| FailureLabel::of(f, chain.category))
             .collect(),
     }
+}
+
+/// The evidence of a refused insert (kind: the insert call): no edges, since the refused
+/// value may be one JSON cannot hold; its error, and its finding as a label (a refusal
+/// that is no check's finding, a re-parenting or a cycle, gets an `insert` label).
+fn refused_insert_evidence(insert: &InsertRecord) -> Option<LookupEvidence> {
+    let (why, finding) = insert.refused.as_ref()?;
+    let label = match finding {
+        Some(finding) => FailureLabel::of(finding, insert.category),
+        None => FailureLabel {
+            check: "insert".to_owned(),
+            severity: crate::check::Severity::Error.to_string(),
+            parent: insert.parent.as_str().to_owned(),
+            child: insert.child.as_str().to_owned(),
+            hop: None,
+            stamp_ns: insert.stamp.nanos(),
+            measured: None,
+            threshold: None,
+            message: why.clone(),
+            category: insert.category,
+        },
+    };
+    Some(LookupEvidence {
+        seq: insert.lookup_seq,
+        query: Query {
+            kind: insert.call.to_owned(),
+            target: insert.parent.as_str().to_owned(),
+            source: insert.child.as_str().to_owned(),
+            time: QueryTime::At(insert.stamp.nanos()),
+            time_travel: None,
+            evaluated_at_ns: None,
+            checked_at_ns: None,
+        },
+        edges: Vec::new(),
+        output: None,
+        error: Some(why.clone()),
+        failures: vec![label],
+    })
+}
+
+/// The evidence of findings the program logged itself (kind `findings`): the findings as
+/// labels, under the frames of the first one and the newest stamp.
+fn findings_evidence(record: &FindingsRecord) -> Option<LookupEvidence> {
+    let first = record.findings.first()?;
+    let stamp_ns = record
+        .findings
+        .iter()
+        .map(|f| f.stamp.nanos())
+        .max()
+        .unwrap_or_default();
+    Some(LookupEvidence {
+        seq: record.lookup_seq,
+        query: Query {
+            kind: "findings".to_owned(),
+            target: first.subject.into.as_str().to_owned(),
+            source: first.subject.from.as_str().to_owned(),
+            time: QueryTime::At(stamp_ns),
+            time_travel: None,
+            evaluated_at_ns: None,
+            checked_at_ns: None,
+        },
+        edges: Vec::new(),
+        output: None,
+        error: None,
+        failures: record
+            .findings
+            .iter()
+            .map(|f| FailureLabel::of(f, record.category))
+            .collect(),
+    })
 }

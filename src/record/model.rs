@@ -71,6 +71,9 @@ pub(crate) struct HopRecord {
     pub(crate) age_s: Option<f64>,
     /// The exact edge, for a hop of a tree lookup.
     pub(crate) tree: Option<TreeHop>,
+    /// For a chain of the caller's own audited against a reference chain: the reference
+    /// transform of this hop, as given (the evidence keeps it, so a replay can rebuild it).
+    pub(crate) own_reference: Option<Transform>,
 }
 
 /// An audited lookup, chain, composition or check.
@@ -105,6 +108,8 @@ pub(crate) struct ChainRecord {
     pub(crate) category: Option<FailureCategory>,
     /// For a chain of the caller's own: the time its stamps were checked at, if given.
     pub(crate) own_query: Option<Stamp>,
+    /// For a known-point check: where the point is known to be in the target frame.
+    pub(crate) expected_m: Option<[f64; 3]>,
 }
 
 impl ChainRecord {
@@ -162,6 +167,8 @@ pub(crate) struct InsertRecord {
     pub(crate) lookup_seq: i64,
     pub(crate) step: i64,
     pub(crate) call_seq: i64,
+    /// The caller's category for a refusal (assigned when queued).
+    pub(crate) category: Option<FailureCategory>,
 }
 
 impl InsertRecord {
@@ -211,6 +218,8 @@ pub(crate) struct FindingsRecord {
     pub(crate) findings: Vec<Finding>,
     pub(crate) lookup_seq: i64,
     pub(crate) step: i64,
+    /// The caller's category for these findings.
+    pub(crate) category: Option<FailureCategory>,
 }
 
 /// What the writer thread receives.
@@ -260,7 +269,7 @@ impl Record {
     }
 }
 
-fn rows_of(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+pub(crate) fn rows_of(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
     std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
 }
 
@@ -339,6 +348,7 @@ fn hop_records(
                 translation_length_m: t.translation_m().norm(),
                 age_s: (!t.is_static()).then(|| query.nanos_since(t.stamp()) as f64 * 1e-9),
                 tree: hop.tree,
+                own_reference: None,
             }
         })
         .collect()
@@ -508,6 +518,7 @@ pub(crate) fn lookup_record(
         })),
         category: None,
         own_query: None,
+        expected_m: None,
     }
 }
 
@@ -559,7 +570,12 @@ pub(crate) fn chain_record(
         reference.map(|r| r.iter().rev().cloned().collect());
     let query_stamp =
         query.unwrap_or_else(|| chain.iter().map(Transform::stamp).max().unwrap_or_default());
-    let hops = hop_records(&inputs, reference_applied.as_deref(), probe_m, query_stamp);
+    let mut hops = hop_records(&inputs, reference_applied.as_deref(), probe_m, query_stamp);
+    if let Some(reference_applied) = reference_applied {
+        for (hop, reference) in hops.iter_mut().zip(reference_applied) {
+            hop.own_reference = Some(reference);
+        }
+    }
     let mut findings = chain_findings(chain, reference, query, tolerances);
     findings.extend(extra_findings);
     ChainRecord {
@@ -580,6 +596,7 @@ pub(crate) fn chain_record(
         tree_query: None,
         category: None,
         own_query: query,
+        expected_m: None,
     }
 }
 
@@ -609,6 +626,7 @@ pub(crate) fn failure_record(
         tree_query: None,
         category: None,
         own_query: None,
+        expected_m: None,
     }
 }
 
@@ -654,6 +672,7 @@ pub(crate) fn check_record(
         tree_query: None,
         category: None,
         own_query: None,
+        expected_m: None,
     })
 }
 
@@ -680,5 +699,6 @@ pub(crate) fn insert_record(insert: &crate::tree::observer::InsertEvent<'_>) -> 
         lookup_seq: 0,
         step: 0,
         call_seq: 0,
+        category: None,
     }
 }

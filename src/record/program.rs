@@ -161,6 +161,9 @@ impl Recorder {
             findings: findings.to_vec(),
             lookup_seq,
             step,
+            category: super::category::decode(
+                inner.category.load(std::sync::atomic::Ordering::Relaxed),
+            ),
         };
         Recorder::push(inner, model::Record::Findings(Box::new(record)));
     }

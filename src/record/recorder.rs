@@ -403,6 +403,9 @@ impl Recorder {
     pub(super) fn push_insert(inner: &Inner, mut insert: model::InsertRecord) {
         insert.lookup_seq = inner.lookups.load(Ordering::Relaxed);
         insert.step = inner.steps.load(Ordering::Relaxed);
+        if insert.refused.is_some() {
+            insert.category = super::category::decode(inner.category.load(Ordering::Relaxed));
+        }
         Recorder::push(inner, Record::Insert(Box::new(insert)));
     }
 }

@@ -5,6 +5,7 @@
 use super::model;
 pub(crate) use super::model::ChainRecord;
 use super::{Recorder, RecorderOptions, evidence_rows};
+use crate::check::Finding;
 use crate::evidence::{EvidenceRecord, FailureCategory, LookupEvidence};
 use crate::frame::{FrameId, Stamp};
 use crate::transform::Transform;
@@ -53,8 +54,13 @@ pub(crate) struct ReplayedChain<'a> {
     /// A transform with the record's frames (the composed chain, or an inverse's).
     pub(crate) composed: &'a Transform,
     pub(crate) chain: &'a [Transform],
+    /// The reference chain it was audited against (composition order), if any.
+    pub(crate) reference: Option<&'a [Transform]>,
     pub(crate) query: Option<Stamp>,
     pub(crate) probe_m: [f64; 3],
+    /// For a known-point check: the point's expected position, and the check's findings.
+    pub(crate) expected_m: Option<[f64; 3]>,
+    pub(crate) extra_findings: Vec<Finding>,
     pub(crate) category: Option<FailureCategory>,
 }
 
@@ -69,13 +75,14 @@ pub(crate) fn replayed_chain(
             kind: own.kind,
             composed: own.composed,
             chain: own.chain,
-            reference: None,
+            reference: own.reference,
             query: own.query,
             probe_m: own.probe_m,
         },
-        Vec::new(),
+        own.extra_findings,
         &options.tolerances,
     );
+    record.expected_m = own.expected_m;
     record.category = own.category;
     record.lookup_seq = seq;
     let evidence = evidence_rows::lookup_evidence(&record);

@@ -328,7 +328,7 @@ impl Recorder {
         )?;
         if let Some(inner) = &self.inner {
             let composed = check::compose_chain(chain)?;
-            let record = model::chain_record(
+            let mut record = model::chain_record(
                 model::OwnChain {
                     kind: "known_point",
                     composed: &composed,
@@ -340,6 +340,7 @@ impl Recorder {
                 report.findings.clone(),
                 &inner.options.tolerances,
             );
+            record.expected_m = Some(expected_in_target_m);
             let (target, stamp) = (composed.into_frame(), record.query);
             Recorder::push_chain(inner, record);
             // The known point and where the chain puts it, with the miss between them: what

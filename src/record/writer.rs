@@ -511,6 +511,8 @@ impl Writer {
         for line in self.groups.observe(None, record.lookup_seq, &seen, false) {
             self.push_finding_line((stamp_ns, record.lookup_seq, record.step), line);
         }
+        self.evidence
+            .add_findings(record, (stamp_ns, record.lookup_seq, record.step));
     }
 
     /// A `Transform3D` row of the edge `parent -> child`; a hop that repeats the value last
@@ -631,6 +633,7 @@ impl Writer {
         for line in lines {
             self.push_finding_line(time, line);
         }
+        self.evidence.add_refused_insert(insert, time);
         self.batch.findings.push(
             time,
             FindingRow {

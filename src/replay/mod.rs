@@ -10,11 +10,15 @@
 //! with its own evidence), and the replay's evidence comes back to
 //! [`EvidenceRecord::compare`] with the original.
 //!
-//! Checks, chains, compositions and inverses of the caller's own transforms replay the
-//! same way, from their exact values (a linear part that is no rotation kept as given).
-//! Lookups that failed (no edges to rebuild), known-point checks and chains audited
-//! against a reference chain of the caller's own (which the evidence does not hold) are
-//! not replayed: [`Replayed::skipped`] lists them.
+//! Checks, chains, compositions, inverses and known-point checks of the caller's own
+//! transforms replay the same way, from their exact values (a linear part that is no
+//! rotation kept as given), against the reference chain they were audited with and the
+//! known point's expected position, both of which the evidence keeps. What cannot be
+//! replayed is listed in [`Replayed::skipped`] with the reason: a lookup that failed (the
+//! evidence holds no edges for it, only its error), a refused insert or findings the
+//! program logged itself (the tree or the code that produced them is not in the
+//! evidence), and records from an older frame-audit that did not keep a reference chain
+//! or an expected point.
 //!
 //! ```
 //! use frame_audit::evidence::EvidenceRecord;
@@ -54,9 +58,9 @@ use std::sync::{Arc, Mutex};
 use thiserror::Error;
 
 use crate::check::Tolerances;
-use crate::evidence::HopSource;
 use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
-use crate::frame::{FrameId, Stamp};
+use crate::evidence::{EdgeEvidence, HopSource};
+use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::record::replayed::{self, ReplayedChain, ReplayedLookup};
 use crate::record::{RecordError, Recorder, RecorderOptions};
 use crate::transform::Transform;
@@ -174,60 +178,126 @@ fn tree_kind(kind: &str) -> Option<&'static str> {
 
 /// The records of the caller's own chains that replay, by name.
 fn own_kind(kind: &str) -> Option<&'static str> {
-    ["check", "chain", "compose", "compose_chain", "inverse"]
-        .into_iter()
-        .find(|k| *k == kind)
+    [
+        "check",
+        "chain",
+        "compose",
+        "compose_chain",
+        "inverse",
+        "known_point",
+    ]
+    .into_iter()
+    .find(|k| *k == kind)
 }
 
-/// The caller's own transforms of a recorded chain, in composition order, rebuilt from
-/// their exact values (a linear part that is no rotation stays as it was).
+/// The rows of a rotation given as a unit quaternion `[x, y, z, w]`.
+fn rows_of_quat([x, y, z, w]: [f64; 4]) -> [[f64; 3]; 3] {
+    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
+    let m = q.to_rotation_matrix();
+    std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
+}
+
+/// A transform of the caller's own, `edge.parent_from_child`, rebuilt from its exact
+/// values: the linear part as given (it may be no rotation), the translation in metres.
+fn own_transform(
+    edge: &EdgeEvidence,
+    rows: [[f64; 3]; 3],
+    translation_m: [f64; 3],
+    unit: LengthUnit,
+    authority: Option<&str>,
+) -> Result<Transform, String> {
+    let (stamp_ns, is_static) = match edge.source {
+        HopSource::Static(s) => (s.stamp_ns, true),
+        HopSource::Exact(s) => (s.stamp_ns, false),
+        HopSource::Between { .. } => {
+            return Err("an interpolated hop in a chain of the caller's own".to_owned());
+        }
+    };
+    let mut builder = Transform::builder(edge.parent.as_str(), edge.child.as_str())
+        .matrix3_row_major(rows)
+        .translation(translation_m.map(|m| rebuild::given_for(unit, m)), unit)
+        .stamp(Stamp::from_nanos(stamp_ns));
+    if is_static {
+        builder = builder.static_edge();
+    }
+    if let Some(authority) = authority {
+        builder = builder.authority(authority);
+    }
+    builder
+        .build()
+        .map_err(|e| format!("its transforms cannot be rebuilt: {e}"))
+}
+
+/// The caller's own transforms of a recorded chain, in composition order.
 fn own_chain(lookup: &LookupEvidence) -> Result<Vec<Transform>, String> {
     lookup
         .edges
         .iter()
         .rev()
         .map(|edge| {
-            let (sample, is_static) = match edge.source {
-                HopSource::Static(s) => (s, true),
-                HopSource::Exact(s) => (s, false),
+            let sample = match edge.source {
+                HopSource::Static(s) | HopSource::Exact(s) => s,
                 HopSource::Between { .. } => {
                     return Err("an interpolated hop in a chain of the caller's own".to_owned());
                 }
             };
             // The recorder always writes the rows of the caller's own transforms; a record
             // without them gives its rotation.
-            let rows = sample.linear_rows.unwrap_or_else(|| {
-                let [x, y, z, w] = sample.pose.quat_xyzw;
-                let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-                    w, x, y, z,
-                ));
-                let m = q.to_rotation_matrix();
-                std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
-            });
-            let mut builder = Transform::builder(edge.parent.as_str(), edge.child.as_str())
-                .matrix3_row_major(rows)
-                .translation(
-                    sample
-                        .pose
-                        .translation_m
-                        .map(|m| rebuild::given_for(edge.unit, m)),
-                    edge.unit,
-                )
-                .stamp(Stamp::from_nanos(sample.stamp_ns));
-            if is_static {
-                builder = builder.static_edge();
-            }
-            if let Some(authority) = &edge.authority {
-                builder = builder.authority(authority.as_str());
-            }
-            builder
-                .build()
-                .map_err(|e| format!("its transforms cannot be rebuilt: {e}"))
+            let rows = sample
+                .linear_rows
+                .unwrap_or_else(|| rows_of_quat(sample.pose.quat_xyzw));
+            own_transform(
+                edge,
+                rows,
+                sample.pose.translation_m,
+                edge.unit,
+                edge.authority.as_deref(),
+            )
         })
         .collect()
 }
 
-/// One chain of the caller's own, replayed.
+/// The reference chain a chain of the caller's own was audited against, in composition
+/// order, or `None` when it had none.
+fn own_reference(lookup: &LookupEvidence) -> Result<Option<Vec<Transform>>, String> {
+    if lookup.edges.iter().all(|e| e.reference.is_none()) {
+        if lookup
+            .output
+            .as_ref()
+            .is_some_and(|o| !o.residual_per_hop_m.is_empty())
+        {
+            // Recorded by a frame-audit that did not keep the reference chain.
+            return Err("its reference chain is not in the evidence".to_owned());
+        }
+        return Ok(None);
+    }
+    lookup
+        .edges
+        .iter()
+        .rev()
+        .map(|edge| {
+            let reference = edge.reference.ok_or_else(|| {
+                format!(
+                    "the hop {} -> {} has no reference value",
+                    edge.parent, edge.child
+                )
+            })?;
+            let rows = reference
+                .linear_rows
+                .unwrap_or_else(|| rows_of_quat(reference.parent_from_child.quat_xyzw));
+            own_transform(
+                edge,
+                rows,
+                reference.parent_from_child.translation_m,
+                reference.unit,
+                None,
+            )
+        })
+        .collect::<Result<Vec<_>, _>>()
+        .map(Some)
+}
+
+/// One chain of the caller's own (a known-point check too), replayed.
 fn replay_own(
     lookup: &LookupEvidence,
     kind: &'static str,
@@ -241,23 +311,41 @@ fn replay_own(
         });
     }
     let output = lookup.output.as_ref();
-    if output.is_some_and(|o| !o.residual_per_hop_m.is_empty()) {
-        return Err("its reference chain is not in the evidence".to_owned());
-    }
     let chain = own_chain(lookup)?;
+    let reference = own_reference(lookup)?;
+    let probe_m = output.map_or(options.probe_m, |o| o.probe_in_source_m);
     let _quiet = crate::observe::Quiet::enter();
     let composed = match kind {
         "inverse" => chain.first().map(Transform::rigid_inverse),
         _ => crate::check::compose_chain(&chain).ok(),
     }
     .ok_or_else(|| "its transforms do not compose".to_owned())?;
+    let (expected_m, extra_findings) = if kind == "known_point" {
+        let expected = output.and_then(|o| o.expected_in_target_m).ok_or_else(|| {
+            "its known point's expected position is not in the evidence".to_owned()
+        })?;
+        let report = crate::check::known_point(
+            &chain,
+            probe_m,
+            expected,
+            reference.as_deref(),
+            &options.tolerances,
+        )
+        .map_err(|e| format!("its known-point check does not run: {e}"))?;
+        (Some(expected), report.findings)
+    } else {
+        (None, Vec::new())
+    };
     Ok(replayed::replayed_chain(
         ReplayedChain {
             kind,
             composed: &composed,
             chain: &chain,
+            reference: reference.as_deref(),
             query: lookup.query.checked_at_ns.map(Stamp::from_nanos),
-            probe_m: output.map_or(options.probe_m, |o| o.probe_in_source_m),
+            probe_m,
+            expected_m,
+            extra_findings,
             category: lookup.failures.iter().find_map(|f| f.category),
         },
         options,
@@ -355,6 +443,39 @@ fn replay_one(
     Ok((record, evidence))
 }
 
+/// Why a record of `kind` that is neither a tree lookup nor a chain of the caller's own is
+/// not replayed.
+fn not_replayed(kind: &str) -> String {
+    match kind {
+        "findings" => "findings the program computed and logged itself: the code that \
+                       computed them is not in the evidence"
+            .to_owned(),
+        "set_transform" | "set_static_transform" | "insert" | "insert_batch" | "reparent" => {
+            "a refused insert: the tree it was refused by is not in the evidence".to_owned()
+        }
+        other => format!("`{other}` records are not replayed"),
+    }
+}
+
+/// A replayed known-point check's point and where the chain puts it, drawn as the
+/// recorder's `known_point` draws them.
+fn log_known_point(recorder: &Recorder, evidence: &LookupEvidence, stamp: Stamp) {
+    let Some(output) = &evidence.output else {
+        return;
+    };
+    let Some(expected_m) = output.expected_in_target_m else {
+        return;
+    };
+    let target = evidence.query.target.as_str();
+    let _ = recorder.log_target("known point", target, expected_m, stamp);
+    let _ = recorder.log_observed(
+        "where the chain puts it",
+        target,
+        output.probe_in_target_m,
+        stamp,
+    );
+}
+
 /// Replays every tree lookup of `record` and records each through `recorder`, auditing
 /// with the recorder's options (see [`recorder_options`]: the recorded tolerances, or
 /// others).
@@ -382,11 +503,13 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
         } else if let Some(kind) = own_kind(&lookup.query.kind) {
             replay_own(lookup, kind, options, seq)
         } else {
-            Err(format!("`{}` records are not replayed", lookup.query.kind))
+            Err(not_replayed(&lookup.query.kind))
         };
         match result {
             Ok((chain, evidence)) => {
+                let stamp = chain.query;
                 recorder.push_replayed(chain);
+                log_known_point(recorder, &evidence, stamp);
                 replayed.lookups.push(evidence);
                 original.lookups.push(lookup.clone());
             }

@@ -3,12 +3,12 @@
 //! evidence JSON file or a recording (.rrd) that carries the evidence rows.
 
 use std::collections::BTreeSet;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::Context as _;
 use frame_audit::evidence::{Comparison, Difference, EvidenceRecord};
 use serde::Serialize;
 
+use super::evidence_file;
 use crate::answer::to_json;
 use crate::output::{Outcome, Output, Status};
 
@@ -20,70 +20,14 @@ Differences are grouped by kind (configuration, lookup count, inputs, outputs, f
 one line each with the lookups concerned.
 
 Exit status: 0 when the two records are equal, 1 when they differ, 2 on bad input (a \
-file that cannot be read, is not evidence, or is a truncated recording: the comparison of \
-what was read is still printed).")]
+file that cannot be read or is not evidence, or a record that is incomplete: a truncated \
+or damaged recording, evidence rows that do not resolve; the comparison of what was read \
+is still printed).")]
 pub struct Args {
     /// The first record (.json or .rrd).
     left: PathBuf,
     /// The second record (.json or .rrd).
     right: PathBuf,
-}
-
-/// One side, read.
-struct Side {
-    record: EvidenceRecord,
-    /// Why the side is incomplete (a truncated recording), if it is.
-    incomplete: Option<String>,
-}
-
-fn is_recording(path: &Path) -> bool {
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("rrd"))
-    {
-        return true;
-    }
-    let mut magic = [0_u8; 4];
-    std::fs::File::open(path)
-        .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
-        .is_ok_and(|()| &magic == b"RRF2")
-}
-
-#[cfg(feature = "rerun")]
-fn read_recording_side(path: &Path) -> anyhow::Result<Side> {
-    let recording = super::inspect::read_recording_quietly(path)?;
-    let record = recording.evidence_record(path)?;
-    let incomplete = recording.truncation.as_ref().map(|t| {
-        format!(
-            "{} is truncated: {} ({} of {} bytes read); compared what was read",
-            path.display(),
-            t.reason,
-            t.read_bytes,
-            t.total_bytes
-        )
-    });
-    Ok(Side { record, incomplete })
-}
-
-#[cfg(not(feature = "rerun"))]
-fn read_recording_side(path: &Path) -> anyhow::Result<Side> {
-    anyhow::bail!(
-        "{}: reading a recording needs frame-audit built with the `rerun` feature; compare \
-         evidence JSON files instead",
-        path.display()
-    )
-}
-
-fn read_side(path: &Path) -> anyhow::Result<Side> {
-    if is_recording(path) {
-        return read_recording_side(path);
-    }
-    let record = EvidenceRecord::read_file(path)
-        .with_context(|| format!("{}: not an evidence record", path.display()))?;
-    Ok(Side {
-        record,
-        incomplete: None,
-    })
 }
 
 #[derive(Serialize)]
@@ -107,12 +51,12 @@ impl Args {
             )
             .into());
         }
-        let left = read_side(&self.left)?;
-        let right = read_side(&self.right)?;
+        let left = evidence_file::read(&self.left)?;
+        let right = evidence_file::read(&self.right)?;
         let comparison = left.record.compare(&right.record);
         let incomplete: Vec<String> = [&left, &right]
             .iter()
-            .filter_map(|s| s.incomplete.clone())
+            .flat_map(|s| s.incomplete.iter().cloned())
             .collect();
         let (left_name, right_name) = (
             self.left.display().to_string(),
@@ -142,7 +86,7 @@ impl Args {
             );
         }
         for why in &incomplete {
-            eprintln!("warning: {why}");
+            eprintln!("warning: {why}; compared what was read");
         }
         Ok(if !incomplete.is_empty() {
             Status::Unreadable

@@ -8,6 +8,7 @@ mod bag;
 mod check;
 mod compare;
 mod diagnose;
+mod evidence_file;
 #[cfg(feature = "rerun")]
 mod inspect;
 mod lookup;

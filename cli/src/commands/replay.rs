@@ -4,12 +4,12 @@
 
 use std::path::{Path, PathBuf};
 
-use anyhow::Context as _;
 use frame_audit::evidence::{Difference, EvidenceRecord};
 use frame_audit::record::Recorder;
 use frame_audit::replay::{self, Skipped};
 use serde::Serialize;
 
+use super::evidence_file;
 use crate::answer::to_json;
 use crate::output::{Outcome, Output, Status};
 
@@ -19,15 +19,17 @@ REC is an evidence record (.json, written with --evidence PATH or the recorder's
 evidence_json option) or a recording (.rrd) that carries the evidence rows. Each recorded \
 tree lookup is rebuilt from its exact edges (f64 samples at their stamps, units, static \
 flags, authorities, the nominal edges its residual was measured against) and re-run with \
-its checks, and so are the caller's own compositions and checks; known-point checks, \
-chains audited against a reference chain of the caller's own, and failed lookups are \
-listed as not replayed. --rrd OUT writes the replay as a new recording; --evidence PATH its evidence.
+its checks, and so are the caller's own compositions, chains (against their reference \
+chain), checks and known-point checks; failed lookups, refused inserts and findings the \
+program logged itself are listed as not replayed, with the reason. --rrd OUT writes the replay as a new recording; --evidence PATH its evidence.
 
 --tolerances FILE (YAML or JSON) replaces the tolerances it names, e.g. \
 `robot_extent_m: 1000.0`; the others keep the recorded values.
 
 Exit status: 0 when the replay reproduces the record (same outputs and findings), 1 when \
-it differs (other tolerances, another build), 2 on bad input.")]
+it differs (other tolerances, another build) or nothing could be replayed, 2 on bad input, \
+including an incomplete record (a truncated or damaged recording: what was read is still \
+replayed and compared).")]
 pub struct Args {
     /// The evidence record (.json) or recording (.rrd) to replay.
     record: PathBuf,
@@ -37,28 +39,6 @@ pub struct Args {
     tolerances: Option<PathBuf>,
 }
 
-fn is_recording(path: &Path) -> bool {
-    if path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("rrd"))
-    {
-        return true;
-    }
-    let mut magic = [0_u8; 4];
-    std::fs::File::open(path)
-        .and_then(|mut f| std::io::Read::read_exact(&mut f, &mut magic))
-        .is_ok_and(|()| &magic == b"RRF2")
-}
-
-fn read_record(path: &Path) -> anyhow::Result<EvidenceRecord> {
-    if is_recording(path) {
-        return frame_audit::inspect::read_evidence(path)
-            .with_context(|| format!("{}: no evidence to replay", path.display()));
-    }
-    EvidenceRecord::read_file(path)
-        .with_context(|| format!("{}: not an evidence record", path.display()))
-}
-
 #[derive(Serialize)]
 struct Answer<'a> {
     ok: bool,
@@ -66,6 +46,7 @@ struct Answer<'a> {
     replayed: usize,
     skipped: Vec<SkippedAnswer<'a>>,
     reproduced: bool,
+    incomplete: &'a [String],
     recording: Option<String>,
     differences: &'a [Difference],
 }
@@ -79,7 +60,8 @@ struct SkippedAnswer<'a> {
 
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
-        let record = read_record(&self.record)?;
+        let file = evidence_file::read(&self.record)?;
+        let record = file.record;
         let tolerances = match &self.tolerances {
             Some(path) => Some(replay::read_tolerances(
                 path,
@@ -96,7 +78,8 @@ impl Args {
         };
         let replayed = replay::replay(&record, &recorder)?;
         drop(recorder);
-        let reproduced = replayed.comparison.is_equal();
+        // Nothing replayed reproduces nothing, however equal the empty lists are.
+        let reproduced = replayed.comparison.is_equal() && !replayed.record.lookups.is_empty();
         if out.json {
             println!(
                 "{}",
@@ -114,18 +97,31 @@ impl Args {
                         })
                         .collect(),
                     reproduced,
+                    incomplete: &file.incomplete,
                     recording: out.rrd.as_ref().map(|p| p.display().to_string()),
                     differences: &replayed.comparison.differences,
                 })
             );
         } else {
             print_text(out, &self.record, &replayed.record, &replayed.skipped);
-            print_differences(out, reproduced, &replayed.comparison.differences);
+            if replayed.record.lookups.is_empty() {
+                println!(
+                    "{}",
+                    out.bold("nothing replayed: the record holds nothing to replay")
+                );
+            } else {
+                print_differences(out, reproduced, &replayed.comparison.differences);
+            }
             if let Some(path) = &out.rrd {
                 println!("recording: {}", path.display());
             }
         }
-        Ok(if reproduced {
+        for why in &file.incomplete {
+            eprintln!("warning: {why}; replayed what was read");
+        }
+        Ok(if !file.incomplete.is_empty() {
+            Status::Unreadable
+        } else if reproduced {
             Status::Clean
         } else {
             Status::Findings
