@@ -85,11 +85,12 @@ fn calls(chunks: &[Chunk]) -> Vec<Call> {
                 column_strings(c, "unit"),
                 column_strings(c, "outcome"),
             );
-            let (stamp, waited, seq) = (
-                column_i64s(c, "stamp_ns"),
-                column_i64s(c, "waited_ns"),
-                column_i64s(c, "seq"),
-            );
+            // A call's stamp is its row's time on the stamp timeline.
+            let stamp: Vec<i64> = c
+                .iter_component_indices("stamp".into(), "call".into())
+                .map(|(t, _)| t.as_i64())
+                .collect();
+            let (waited, seq) = (column_i64s(c, "waited_ns"), column_i64s(c, "seq"));
             (0..call.len())
                 .map(|i| Call {
                     seq: seq[i],

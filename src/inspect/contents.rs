@@ -307,7 +307,11 @@ impl Builder {
             if parent.is_empty() || child.is_empty() {
                 continue;
             }
-            let stamp = t.i64("stamp_ns", row).unwrap_or(0);
+            // The stamp timeline; older recordings also had a `stamp_ns` column.
+            let stamp = t
+                .time(layout::TIMELINE_STAMP, row)
+                .or_else(|| t.i64("stamp_ns", row))
+                .unwrap_or(0);
             self.edge(&parent, &child);
             self.insert_calls
                 .entry((child, parent))

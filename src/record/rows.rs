@@ -239,7 +239,6 @@ pub(crate) struct LookupRows {
     pub(crate) kind: Vec<&'static str>,
     pub(crate) target: Vec<&'static str>,
     pub(crate) source: Vec<&'static str>,
-    pub(crate) query_ns: Vec<i64>,
     pub(crate) hops: Vec<i64>,
     pub(crate) final_residual_m: Vec<f64>,
     pub(crate) findings: Vec<i64>,
@@ -262,7 +261,6 @@ pub(crate) struct CallRows {
     pub(crate) parent: Vec<&'static str>,
     pub(crate) child: Vec<&'static str>,
     pub(crate) unit: Vec<&'static str>,
-    pub(crate) stamp_ns: Vec<i64>,
     pub(crate) outcome: Vec<String>,
     pub(crate) waited_ns: Vec<i64>,
 }
@@ -276,7 +274,6 @@ pub(crate) struct CallRow {
     pub(crate) parent: &'static str,
     pub(crate) child: &'static str,
     pub(crate) unit: &'static str,
-    pub(crate) stamp_ns: i64,
     /// `"ok"`, or the error.
     pub(crate) outcome: String,
     /// -1 when the call does not wait.
@@ -291,7 +288,6 @@ impl CallRows {
         self.parent.push(row.parent);
         self.child.push(row.child);
         self.unit.push(row.unit);
-        self.stamp_ns.push(row.stamp_ns);
         self.outcome.push(row.outcome);
         self.waited_ns.push(row.waited_ns);
     }
@@ -605,7 +601,6 @@ fn send_lookups(rec: &RecordingStream, kind: StampKind, l: LookupRows) -> Result
         .with_component::<Text>("kind", l.kind)
         .with_component::<Text>("target", l.target)
         .with_component::<Text>("source", l.source)
-        .with_component_from_data("query_ns", i64s(l.query_ns))
         .with_component_from_data("hops", i64s(l.hops))
         .with_component::<Scalar>("final_residual_m", l.final_residual_m)
         .with_component_from_data("findings", i64s(l.findings))
@@ -644,7 +639,6 @@ fn send_calls(rec: &RecordingStream, kind: StampKind, c: CallRows) -> Result<(),
         .with_component::<Text>("parent", c.parent)
         .with_component::<Text>("child", c.child)
         .with_component::<Text>("unit", c.unit)
-        .with_component_from_data("stamp_ns", i64s(c.stamp_ns))
         .with_component::<Text>("outcome", c.outcome)
         .with_component_from_data("waited_ns", i64s(c.waited_ns));
     send_any(rec, layout::CALLS, c.times.columns(kind), &values)

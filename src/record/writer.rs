@@ -464,7 +464,6 @@ impl Writer {
                     parent: "",
                     child: "",
                     unit: "",
-                    stamp_ns,
                     outcome: event.text.clone(),
                     waited_ns: -1,
                 },
@@ -564,7 +563,6 @@ impl Writer {
                 parent: insert.parent.as_str(),
                 child: insert.child.as_str(),
                 unit: insert.unit.symbol(),
-                stamp_ns,
                 outcome: insert
                     .refused
                     .as_ref()
@@ -712,7 +710,6 @@ impl Writer {
                 parent: chain.target.as_str(),
                 child: chain.source.as_str(),
                 unit: "m",
-                stamp_ns,
                 outcome: chain.error.clone().unwrap_or_else(|| "ok".to_owned()),
                 waited_ns: chain.waited_ns.unwrap_or(-1),
             },
@@ -760,7 +757,6 @@ impl Writer {
         l.kind.push(chain.kind);
         l.target.push(chain.target.as_str());
         l.source.push(chain.source.as_str());
-        l.query_ns.push(stamp_ns);
         l.hops.push(chain.hops.len() as i64);
         l.final_residual_m.push(
             chain
