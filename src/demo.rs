@@ -389,9 +389,10 @@ pub struct DemoOutcome {
     pub dropped_records: u64,
 }
 
-/// The recorder options of the demo: the nominal tree as the reference, the typical
-/// detection (1.5 m ahead of the camera) as the probe point, and a view from behind and
-/// above the robot's start, looking down its path towards the cup.
+/// The recorder options of the demo: the nominal tree as the reference, a typical
+/// detection (2 m ahead of the camera and half a metre to its right, where its label
+/// clears the frame names at the default eye) as the probe point, and a view from behind
+/// and above the robot's start, looking down its path towards the cup.
 ///
 /// # Errors
 ///
@@ -399,7 +400,7 @@ pub struct DemoOutcome {
 pub fn recorder_options() -> Result<RecorderOptions, DemoError> {
     Ok(RecorderOptions {
         nominal: Some(Arc::new(SimulatedRobot::nominal_tree()?)),
-        probe_m: [0.1, 0.05, 1.5],
+        probe_m: [0.5, 0.05, 2.0],
         world_frame: Some(FrameId::new("odom")?),
         view_eye: Some(ViewEye {
             position_m: [-0.4, -2.4, 1.7],

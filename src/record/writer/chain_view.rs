@@ -182,25 +182,48 @@ fn from_origin_in_into(hop: &HopRecord) -> [f64; 3] {
     }
 }
 
-/// The target frame's z axis (up, REP 103) seen from hop `k`'s `into` frame: the partial
-/// transforms give `into_k_from_source` and `target_from_source`.
-fn up_in_into(chain: &ChainRecord, k: usize) -> [f64; 3] {
+/// A direction given in the chain's target frame, seen from hop `k`'s `into` frame and
+/// normalised: the partial transforms give `into_k_from_source` and `target_from_source`.
+fn target_direction_in_into(chain: &ChainRecord, k: usize, in_target: [f64; 3]) -> [f64; 3] {
     let (Some(hop), Some(last)) = (chain.hops.get(k), chain.hops.last()) else {
-        return [0.0, 0.0, 1.0];
+        return in_target;
     };
-    let mut up = [0.0; 3];
+    let mut seen = [0.0; 3];
     for (j, axis) in hop.partial_axes.iter().enumerate() {
-        let weight = last.partial_axes[j][2];
-        for (u, a) in up.iter_mut().zip(axis) {
+        // The direction's component along the source frame's axis j.
+        let weight: f64 = (0..3).map(|i| last.partial_axes[j][i] * in_target[i]).sum();
+        for (u, a) in seen.iter_mut().zip(axis) {
             *u += weight * a;
         }
     }
-    let norm = up.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let norm = seen.iter().map(|v| v * v).sum::<f64>().sqrt();
     if norm.is_finite() && norm > 1e-9 {
-        up.map(|v| v / norm)
+        seen.map(|v| v / norm)
     } else {
-        [0.0, 0.0, 1.0]
+        in_target
     }
+}
+
+/// Where the faulty hop's leader points, in the target frame: up (REP 103's z), and when
+/// the recording sets the eye in the target frame, also to the left of the screen, where a
+/// view framed on the robot has room for a label.
+fn leader_in_target(
+    chain: &ChainRecord,
+    eye: Option<layout::ViewEye>,
+    world: Option<FrameId>,
+) -> [f64; 3] {
+    let up = [0.0, 0.0, 1.4];
+    let Some(eye) = eye.filter(|_| world == Some(chain.target)) else {
+        return up;
+    };
+    let forward: [f64; 3] = std::array::from_fn(|i| eye.look_at_m[i] - eye.position_m[i]);
+    // up x forward points left on the screen.
+    let left = [-forward[1], forward[0], 0.0];
+    let norm = (left[0] * left[0] + left[1] * left[1]).sqrt();
+    if !norm.is_finite() || norm < 1e-9 {
+        return up;
+    }
+    [2.0 * left[0] / norm, 2.0 * left[1] / norm, up[2]]
 }
 
 fn bar(residual_m: f64, largest_m: f64) -> String {
@@ -374,18 +397,25 @@ impl Writer {
                     .map(|f| f.check.name())
                     .collect();
                 checks.dedup();
+                // The edge on the first line, what is wrong with it on the second: half
+                // the width of one line, so it crowds fewer other labels.
                 let mut label = format!("hop {}: {}_from_{}", k + 1, hop.parent, hop.child);
-                if !checks.is_empty() {
-                    label.push_str(&format!(" - {}", checks.join(", ")));
-                }
+                let mut wrong: Vec<String> = checks.iter().map(|c| (*c).to_owned()).collect();
                 if residual > chain.residual_tolerance_m {
-                    label.push_str(&format!(" - {residual:.3} m off the reference"));
+                    wrong.push(format!("{residual:.3} m off the reference"));
+                }
+                if !wrong.is_empty() {
+                    label.push('\n');
+                    label.push_str(&wrong.join(", "));
                 }
                 // A leader line from the segment's middle, so the label clears the frame
                 // names even when the segment has no length (a pure rotation).
                 // Near the into frame's end: a mistake can throw the other end hundreds of
                 // metres out of view.
-                let up = up_in_into(chain, k);
+                let toward =
+                    leader_in_target(chain, self.options.view_eye, self.options.world_frame);
+                let length_m = toward.iter().map(|v| v * v).sum::<f64>().sqrt();
+                let leader = target_direction_in_into(chain, k, toward).map(|v| v * length_m);
                 let length = far_end.iter().map(|v| v * v).sum::<f32>().sqrt();
                 let along = if length > 0.0 {
                     (0.5 * length).min(0.25) / length
@@ -395,7 +425,7 @@ impl Writer {
                 let middle = far_end.map(|v| v * along);
                 // Long enough that the label, at the leader's middle, clears the names of
                 // frames on a short mount.
-                let tip: [f32; 3] = std::array::from_fn(|i| middle[i] + 1.4 * up[i] as f32);
+                let tip: [f32; 3] = std::array::from_fn(|i| middle[i] + leader[i] as f32);
                 row.strips.push([middle, tip]);
                 row.colors.push(FAULTY);
                 row.labels = vec![String::new(), label];
@@ -518,7 +548,7 @@ impl Writer {
         let (label, probe_label, reference_label) = if misses {
             (String::new(), "the chain's probe", "the reference's")
         } else {
-            (String::new(), "the probe, where the reference puts it", "")
+            (String::new(), "probe = reference", "")
         };
         let mut out = Vec::new();
         self.views
