@@ -59,7 +59,7 @@ use thiserror::Error;
 
 use crate::check::Tolerances;
 use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
-use crate::evidence::{EdgeEvidence, HopSource};
+use crate::evidence::{EdgeEvidence, HopSource, SampleEvidence};
 use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::record::replayed::{self, ReplayedChain, ReplayedLookup};
 use crate::record::{RecordError, Recorder, RecorderOptions};
@@ -197,8 +197,20 @@ fn rows_of_quat([x, y, z, w]: [f64; 4]) -> [[f64; 3]; 3] {
     std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
 }
 
+/// The one sample of a hop of the caller's own, and whether it is static.
+fn own_sample(edge: &EdgeEvidence) -> Result<(SampleEvidence, bool), String> {
+    match edge.source {
+        HopSource::Static(s) => Ok((s, true)),
+        HopSource::Exact(s) => Ok((s, false)),
+        HopSource::Between { .. } => {
+            Err("an interpolated hop in a chain of the caller's own".to_owned())
+        }
+    }
+}
+
 /// A transform of the caller's own, `edge.parent_from_child`, rebuilt from its exact
-/// values: the linear part as given (it may be no rotation), the translation in metres.
+/// values: the linear part as given (it may be no rotation), the translation in metres,
+/// at the stamp of the edge's sample.
 fn own_transform(
     edge: &EdgeEvidence,
     rows: [[f64; 3]; 3],
@@ -206,13 +218,8 @@ fn own_transform(
     unit: LengthUnit,
     authority: Option<&str>,
 ) -> Result<Transform, String> {
-    let (stamp_ns, is_static) = match edge.source {
-        HopSource::Static(s) => (s.stamp_ns, true),
-        HopSource::Exact(s) => (s.stamp_ns, false),
-        HopSource::Between { .. } => {
-            return Err("an interpolated hop in a chain of the caller's own".to_owned());
-        }
-    };
+    let (sample, is_static) = own_sample(edge)?;
+    let stamp_ns = sample.stamp_ns;
     let mut builder = Transform::builder(edge.parent.as_str(), edge.child.as_str())
         .matrix3_row_major(rows)
         .translation(translation_m.map(|m| rebuild::given_for(unit, m)), unit)
@@ -235,12 +242,7 @@ fn own_chain(lookup: &LookupEvidence) -> Result<Vec<Transform>, String> {
         .iter()
         .rev()
         .map(|edge| {
-            let sample = match edge.source {
-                HopSource::Static(s) | HopSource::Exact(s) => s,
-                HopSource::Between { .. } => {
-                    return Err("an interpolated hop in a chain of the caller's own".to_owned());
-                }
-            };
+            let (sample, _) = own_sample(edge)?;
             // The recorder always writes the rows of the caller's own transforms; a record
             // without them gives its rotation.
             let rows = sample
