@@ -59,7 +59,7 @@ use thiserror::Error;
 
 use crate::check::Tolerances;
 use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
-use crate::evidence::{EdgeEvidence, HopSource, SampleEvidence};
+use crate::evidence::{EdgeEvidence, HopSource, PoseEvidence, SampleEvidence};
 use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::record::replayed::{self, ReplayedChain, ReplayedLookup};
 use crate::record::{RecordError, Recorder, RecorderOptions};
@@ -209,15 +209,18 @@ fn own_sample(edge: &EdgeEvidence) -> Result<(SampleEvidence, bool), String> {
 }
 
 /// A transform of the caller's own, `edge.parent_from_child`, rebuilt from its exact
-/// values: the linear part as given (it may be no rotation), the translation in metres,
-/// at the stamp of the edge's sample.
+/// values: the linear part as given (`linear_rows`, which may be no rotation; the pose's
+/// rotation when a record has none), the translation in metres, at the stamp of the
+/// edge's sample.
 fn own_transform(
     edge: &EdgeEvidence,
-    rows: [[f64; 3]; 3],
-    translation_m: [f64; 3],
+    linear_rows: Option<[[f64; 3]; 3]>,
+    pose: PoseEvidence,
     unit: LengthUnit,
     authority: Option<&str>,
 ) -> Result<Transform, String> {
+    let rows = linear_rows.unwrap_or_else(|| rows_of_quat(pose.quat_xyzw));
+    let translation_m = pose.translation_m;
     let (sample, is_static) = own_sample(edge)?;
     let stamp_ns = sample.stamp_ns;
     let mut builder = Transform::builder(edge.parent.as_str(), edge.child.as_str())
@@ -243,15 +246,10 @@ fn own_chain(lookup: &LookupEvidence) -> Result<Vec<Transform>, String> {
         .rev()
         .map(|edge| {
             let (sample, _) = own_sample(edge)?;
-            // The recorder always writes the rows of the caller's own transforms; a record
-            // without them gives its rotation.
-            let rows = sample
-                .linear_rows
-                .unwrap_or_else(|| rows_of_quat(sample.pose.quat_xyzw));
             own_transform(
                 edge,
-                rows,
-                sample.pose.translation_m,
+                sample.linear_rows,
+                sample.pose,
                 edge.unit,
                 edge.authority.as_deref(),
             )
@@ -284,13 +282,10 @@ fn own_reference(lookup: &LookupEvidence) -> Result<Option<Vec<Transform>>, Stri
                     edge.parent, edge.child
                 )
             })?;
-            let rows = reference
-                .linear_rows
-                .unwrap_or_else(|| rows_of_quat(reference.parent_from_child.quat_xyzw));
             own_transform(
                 edge,
-                rows,
-                reference.parent_from_child.translation_m,
+                reference.linear_rows,
+                reference.parent_from_child,
                 reference.unit,
                 None,
             )
