@@ -534,18 +534,21 @@ mod tests {
         }
     }
 
+    /// `(lookup, hop, residual)` of each row after filling in the unchanged hops.
+    fn filled(lookups: &[LookupRow], rows: Vec<HopRow>) -> Vec<(i64, i64, Option<f64>)> {
+        fill_unchanged_hops(lookups, rows)
+            .iter()
+            .map(|h| (h.lookup, h.hop, h.residual_m))
+            .collect()
+    }
+
     #[test]
     fn unchanged_hops_are_carried_to_the_next_lookups() {
         let lookups = [lookup(1, 2), lookup(2, 2), lookup(3, 2), lookup(4, 0)];
         // Lookup 1 writes both hops, lookup 3 only the one that changed; lookup 4 failed.
         let rows = vec![hop(1, 1, 0.0), hop(1, 2, 0.5), hop(3, 2, 0.7)];
-        let filled = fill_unchanged_hops(&lookups, rows);
-        let got: Vec<(i64, i64, Option<f64>)> = filled
-            .iter()
-            .map(|h| (h.lookup, h.hop, h.residual_m))
-            .collect();
         assert_eq!(
-            got,
+            filled(&lookups, rows),
             [
                 (1, 1, Some(0.0)),
                 (1, 2, Some(0.5)),
@@ -562,13 +565,8 @@ mod tests {
         // Lookup 2 failed (no hops); lookup 3 changed nothing, lookup 4 only hop 2.
         let lookups = [lookup(1, 2), lookup(2, 0), lookup(3, 2), lookup(4, 2)];
         let rows = vec![hop(1, 1, 0.0), hop(1, 2, 0.5), hop(4, 2, 0.7)];
-        let filled = fill_unchanged_hops(&lookups, rows);
-        let got: Vec<(i64, i64, Option<f64>)> = filled
-            .iter()
-            .map(|h| (h.lookup, h.hop, h.residual_m))
-            .collect();
         assert_eq!(
-            got,
+            filled(&lookups, rows),
             [
                 (1, 1, Some(0.0)),
                 (1, 2, Some(0.5)),

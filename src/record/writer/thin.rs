@@ -82,7 +82,12 @@ mod tests {
     use super::*;
 
     fn run(values: &[f64]) -> Vec<(i64, f64)> {
-        let mut thin = Thinned::holding();
+        offer_all(Thinned::holding(), values)
+    }
+
+    /// Offers `values` at steps 0, 1, ... (resolution 0.5) and returns `(step, value)` of
+    /// what was written.
+    fn offer_all(mut thin: Thinned<f64>, values: &[f64]) -> Vec<(i64, f64)> {
         let mut out = Vec::new();
         for (k, v) in values.iter().enumerate() {
             let t = k as i64;
@@ -119,19 +124,8 @@ mod tests {
 
     #[test]
     fn a_drawing_is_written_on_change_only() {
-        let mut thin = Thinned::default();
-        let mut out = Vec::new();
-        for (k, v) in [1.0, 1.0, 1.0, 5.0, 5.0].iter().enumerate() {
-            let t = k as i64;
-            thin.offer(
-                (t, t, t),
-                *v,
-                |a: &f64, b: &f64| moved(*a, *b, 0.5),
-                &mut out,
-            );
-        }
-        thin.flush(&mut out);
-        let steps: Vec<i64> = out.iter().map(|((_, _, s), _)| *s).collect();
+        let written = offer_all(Thinned::default(), &[1.0, 1.0, 1.0, 5.0, 5.0]);
+        let steps: Vec<i64> = written.iter().map(|(s, _)| *s).collect();
         assert_eq!(steps, [0, 3]);
     }
 
