@@ -76,7 +76,7 @@ fn main() -> ExitCode {
         other => match run_builtin(other) {
             Ok(()) => ExitCode::SUCCESS,
             Err(e) => {
-                eprintln!("error: {e:#}");
+                eprintln!("error: {}", output::message_of(&e));
                 ExitCode::from(2)
             }
         },

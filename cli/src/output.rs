@@ -132,7 +132,7 @@ impl Report for Outcome {
             Ok(Status::Findings) => ExitCode::from(1),
             Ok(Status::Unreadable) => ExitCode::from(2),
             Err(BadInput(error)) => {
-                let message = format!("{error:#}");
+                let message = message_of(&error);
                 if out.json {
                     println!("{}", crate::answer::error_json("invalid_input", &message));
                 }
@@ -140,5 +140,54 @@ impl Report for Outcome {
                 ExitCode::from(2)
             }
         }
+    }
+}
+
+/// The error and its causes on one line, like `{error:#}`, but without a cause the line
+/// already holds: the library's messages name their source, so `{:#}` would print it twice.
+pub fn message_of(error: &anyhow::Error) -> String {
+    let mut message = String::new();
+    for cause in error.chain() {
+        let text = cause.to_string();
+        if message.contains(&text) {
+            continue;
+        }
+        if !message.is_empty() {
+            message.push_str(": ");
+        }
+        message.push_str(&text);
+    }
+    message
+}
+
+#[cfg(test)]
+mod tests {
+    use super::message_of;
+
+    /// An error whose message names its source, as the library's errors do.
+    #[derive(Debug)]
+    struct Outer {
+        source: std::io::Error,
+    }
+
+    impl std::fmt::Display for Outer {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            write!(f, "outer: {}", self.source)
+        }
+    }
+
+    impl std::error::Error for Outer {
+        fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+            Some(&self.source)
+        }
+    }
+
+    #[test]
+    fn a_cause_the_message_already_names_is_not_repeated() {
+        let io = std::io::Error::other("disk on fire");
+        let error = anyhow::Error::new(Outer { source: io }).context("reading f.rrd");
+        assert_eq!(message_of(&error), "reading f.rrd: outer: disk on fire");
+        let plain = anyhow::anyhow!("inner").context("outer");
+        assert_eq!(message_of(&plain), "outer: inner");
     }
 }

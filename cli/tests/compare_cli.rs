@@ -194,25 +194,41 @@ fn recordings_are_compared_through_their_evidence() {
     assert_eq!(out.status, 2, "{}", out.stderr);
     assert!(out.stderr.contains("truncated"), "{}", out.stderr);
     // Damaged but whole in length: a message that does not decode makes the record
-    // incomplete too. (Damage inside a compressed payload can also decode into other
-    // values unnoticed: Rerun's format has no checksum. Then the record reads whole.)
+    // incomplete too, or, when it held the evidence header or a stream header, unreadable with
+    // the damage named. Which messages sit where depends on the SDK's batching, so several
+    // offsets are tried.
+    // (Damage inside a compressed payload can also decode into other values unnoticed:
+    // Rerun's format has no checksum. Then the record reads whole.)
     let mut detected = 0;
-    for percent in [10, 25, 40] {
+    for percent in (1..50).step_by(4) {
         let mut damaged = bytes.clone();
         let at = damaged.len() * percent / 100;
         damaged[at..at + 64].fill(0xff);
         let damaged_path = dir.path().join(format!("damaged_{percent}.rrd"));
         std::fs::write(&damaged_path, &damaged).unwrap();
         let out = run(&["compare", "--json", &mm, damaged_path.to_str().unwrap()]);
+        assert!(!out.stderr.contains("panicked"), "{}", out.stderr);
         let doc = json(&out);
-        let incomplete = doc["incomplete"].as_array().unwrap();
-        match out.status {
-            2 => {
+        match (out.status, doc["incomplete"].as_array()) {
+            (2, Some(incomplete)) => {
                 assert!(!incomplete.is_empty(), "{doc}");
                 detected += 1;
             }
-            0 => assert!(incomplete.is_empty() && doc["equal"] == true, "{doc}"),
-            other => panic!("exit {other} for damage at {percent} %: {doc}"),
+            (2, None) => {
+                assert_eq!(doc["ok"], false, "{doc}");
+                let message = doc["error"]["message"].as_str().unwrap_or_default();
+                assert!(message.contains("damaged_"), "{doc}");
+                // The damage took the evidence header, or the header of the recording's
+                // stream after the blueprint's, where reading has to stop.
+                assert!(
+                    message.contains("did not decode") || message.contains("truncated after"),
+                    "{doc}"
+                );
+                detected += 1;
+            }
+            (0, Some(incomplete)) => assert!(incomplete.is_empty() && doc["equal"] == true),
+            (1, Some(incomplete)) => assert!(incomplete.is_empty() && doc["equal"] == false),
+            (other, _) => panic!("exit {other} for damage at {percent} %: {doc}"),
         }
     }
     assert!(detected > 0, "no damaged message was reported");

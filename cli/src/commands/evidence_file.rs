@@ -31,7 +31,6 @@ fn is_recording(path: &Path) -> bool {
 #[cfg(feature = "rerun")]
 fn read_recording(path: &Path) -> anyhow::Result<EvidenceFile> {
     let recording = super::inspect::read_recording_quietly(path)?;
-    let record = recording.evidence_record(path)?;
     let mut incomplete = Vec::new();
     if let Some(t) = &recording.truncation {
         incomplete.push(format!(
@@ -44,15 +43,35 @@ fn read_recording(path: &Path) -> anyhow::Result<EvidenceFile> {
     }
     if recording.skipped_messages > 0 {
         incomplete.push(format!(
-            "{}: {} messages did not decode and were skipped ({})",
+            "{}: {} {} not decode and {} skipped ({})",
             path.display(),
             recording.skipped_messages,
+            match recording.skipped_messages {
+                1 => "message did",
+                _ => "messages did",
+            },
+            match recording.skipped_messages {
+                1 => "was",
+                _ => "were",
+            },
             recording
                 .first_skip_reason
                 .as_deref()
                 .unwrap_or("no reason given")
         ));
     }
+    // A damaged or cut file can lose the rows the record is built from (its header among
+    // them); then the damage is the reason to give, not only the missing row.
+    let record = recording.evidence_record(path).map_err(|error| {
+        let error = anyhow::Error::new(error);
+        match incomplete.is_empty() {
+            true => error,
+            false => error.context(format!(
+                "the evidence record cannot be rebuilt from a damaged recording: {}",
+                incomplete.join("; ")
+            )),
+        }
+    })?;
     Ok(EvidenceFile {
         incomplete: with_gaps(path, &record, incomplete),
         record,
