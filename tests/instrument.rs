@@ -669,13 +669,14 @@ fn compositions_and_checks_in_user_code_are_recorded_once_each() {
     );
     let events = strings(&chunks, "/findings/program", "TextLog:text");
     assert_eq!(events, ["reach missed by 0.2 m"]);
+    // Each point's label hangs from a second, unlabelled anchor of its row.
     assert_eq!(
         strings(&chunks, "/program/target", "Points3D:labels"),
-        ["goal"]
+        ["", "goal"]
     );
     assert_eq!(
         strings(&chunks, "/program/observed", "Points3D:labels"),
-        ["reached"]
+        ["", "reached"]
     );
     let checks = strings(&chunks, "/findings/table", "check");
     assert!(
@@ -770,5 +771,69 @@ fn a_latest_lookup_is_checked_against_the_newest_stamp_the_program_used() {
     }
     let checks = strings(&decode(&path), "/findings/table", "check");
     assert_eq!(checks, ["stamp_age"]);
+    let _ = std::fs::remove_file(&path);
+}
+
+fn positions(chunks: &[Chunk], path: &str) -> Vec<[f32; 3]> {
+    let entity = rerun::EntityPath::from(path);
+    chunks
+        .iter()
+        .filter(|c| c.entity_path() == &entity)
+        .flat_map(|c| {
+            c.iter_slices::<[f32; 3]>("Points3D:positions".into())
+                .flat_map(|s| s.to_vec())
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+#[test]
+fn program_labels_sit_above_their_points_and_merge_where_the_points_meet() {
+    let path = temp_path("program-labels.rrd");
+    {
+        let options = RecorderOptions {
+            world_frame: Some(frame_audit::FrameId::new("odom").unwrap()),
+            ..RecorderOptions::default()
+        };
+        let recorder = Recorder::to_file(&path, options).unwrap();
+        // A miss: two labels, each lifted above its point in the scene's z.
+        recorder
+            .log_target("goal", "odom", [1.0, 0.0, 0.0], at_ms(0))
+            .unwrap();
+        recorder
+            .log_observed("reached", "odom", [1.0, 0.2, 0.0], at_ms(0))
+            .unwrap();
+        // A hit (1 mm apart): one label names both; the target is written again without.
+        recorder
+            .log_target("goal", "odom", [2.0, 0.0, 0.0], at_ms(100))
+            .unwrap();
+        recorder
+            .log_observed("reached", "odom", [2.0, 0.001, 0.0], at_ms(100))
+            .unwrap();
+        // Outside the scene's frame, up is unknown: the label stays at the point.
+        recorder
+            .log_target("goal", "camera_optical_frame", [0.0, 0.0, 1.0], at_ms(200))
+            .unwrap();
+        recorder.flush().unwrap();
+    }
+    let chunks = decode(&path);
+    let labelled = |entity: &str| -> Vec<String> {
+        strings(&chunks, entity, "Points3D:labels")
+            .into_iter()
+            .filter(|l| !l.is_empty())
+            .collect()
+    };
+    assert_eq!(labelled("/program/target"), ["goal", "goal", "goal"]);
+    assert_eq!(labelled("/program/observed"), ["reached", "goal = reached"]);
+    let target = positions(&chunks, "/program/target");
+    // Rows: the miss, the hit, the hit again unlabelled, the optical one; two points each.
+    assert_eq!(target.len(), 8, "{target:?}");
+    assert_eq!(target[0], [1.0, 0.0, 0.0]);
+    assert_eq!(target[1], [1.0, 0.0, 0.25]);
+    assert_eq!(target[4], target[2]);
+    assert_eq!(target[6], [0.0, 0.0, 1.0]);
+    assert_eq!(target[7], target[6]);
+    let target_labels = strings(&chunks, "/program/target", "Points3D:labels");
+    assert_eq!(target_labels[5], "", "{target_labels:?}");
     let _ = std::fs::remove_file(&path);
 }

@@ -108,6 +108,10 @@ const LABEL_COLOR: [u8; 3] = [220, 220, 230];
 /// A static child this close to its parent shares the parent's label (an optical frame on
 /// its camera), so the two names do not print over each other (metres).
 const SAME_PLACE_M: f64 = 0.03;
+/// How far above a program point its label is anchored (metres, the scene's z). The
+/// viewer prints a label under its anchor, where frame names sit under their origins;
+/// lifted, a target's or an observation's name no longer lands on a nearby frame's.
+const PROGRAM_LABEL_LIFT_M: f32 = 0.25;
 
 /// The last value written on an edge's entity, so a hop that repeats it writes nothing.
 type EdgeValue = (FrameId, [f32; 3], [f32; 9]);
@@ -126,12 +130,30 @@ fn edge_moved(a: &EdgeValue, b: &EdgeValue) -> bool {
 /// An edge's metadata as last written: parent, unit, authority, kind.
 type EdgeMeta = (FrameId, &'static str, String, &'static str);
 
-/// A point of the program's own, kept to draw the miss between target and observed.
-#[derive(Clone, Copy)]
+/// A point of the program's own as last written, kept to draw the miss between target and
+/// observed, and to merge their labels where the two coincide.
+#[derive(Clone)]
 struct ProgramPoint {
     stamp_ns: i64,
+    time: TimePoint,
     frame: FrameId,
     position_m: [f64; 3],
+    label_at: [f32; 3],
+    label: String,
+    color: [u8; 3],
+}
+
+impl ProgramPoint {
+    /// The point's row in the 3D view, with `label`.
+    fn row(&self, label: String) -> chain_view::PointRow {
+        chain_view::PointRow {
+            frame: self.frame.as_str(),
+            position: f32s(self.position_m),
+            label_at: self.label_at,
+            label,
+            color: self.color,
+        }
+    }
 }
 
 pub(crate) struct Writer {
@@ -144,7 +166,8 @@ pub(crate) struct Writer {
     /// Frames whose label another frame's carries, and the labels that carry others.
     label_shared_with: HashMap<FrameId, Vec<FrameId>>,
     label_hidden: HashSet<FrameId>,
-    world_sent: bool,
+    /// The frame the 3D view renders in, once the first edge has named it.
+    scene_frame: Option<FrameId>,
     ring: VecDeque<Record>,
     after_left: usize,
     capped: bool,
@@ -172,7 +195,7 @@ impl Writer {
             known_frames: HashSet::new(),
             label_shared_with: HashMap::new(),
             label_hidden: HashSet::new(),
-            world_sent: false,
+            scene_frame: None,
             ring: VecDeque::new(),
             after_left: 0,
             capped: false,
@@ -371,9 +394,9 @@ impl Writer {
     }
 
     fn note_world(&mut self, frame: FrameId) {
-        if !self.world_sent {
-            self.world_sent = true;
+        if self.scene_frame.is_none() {
             let world = self.options.world_frame.unwrap_or(frame);
+            self.scene_frame = Some(world);
             // The 3D view renders in the frame of its origin entity; z is up (REP 103).
             let _ = self.rec.log_static(
                 layout::SCENE,
@@ -402,39 +425,72 @@ impl Writer {
         self.note_frame(point.frame);
         let time = (stamp_ns, point.lookup_seq, point.step);
         self.last_time = time;
-        let (entity, color) = match point.kind {
-            PointKind::Target => (layout::PROGRAM_TARGET, TARGET_COLOR),
-            PointKind::Observed => (layout::PROGRAM_OBSERVED, OBSERVED_COLOR),
+        let (entity, other_entity, color) = match point.kind {
+            PointKind::Target => (
+                layout::PROGRAM_TARGET,
+                layout::PROGRAM_OBSERVED,
+                TARGET_COLOR,
+            ),
+            PointKind::Observed => (
+                layout::PROGRAM_OBSERVED,
+                layout::PROGRAM_TARGET,
+                OBSERVED_COLOR,
+            ),
         };
+        let position = f32s(point.position_m);
+        // Up is known only in the scene's frame (z up); elsewhere the label stays at the point.
+        let mut label_at = position;
+        if self.scene_frame.or(self.options.world_frame) == Some(point.frame) {
+            label_at[2] += PROGRAM_LABEL_LIFT_M;
+        }
         let here = ProgramPoint {
             stamp_ns,
+            time,
             frame: point.frame,
             position_m: point.position_m,
+            label_at,
+            label: point.label.clone(),
+            color,
         };
         let other = match point.kind {
             PointKind::Target => {
-                self.program_target = Some(here);
-                self.program_observed
+                let other = self.program_observed.clone();
+                self.program_target = Some(here.clone());
+                other
             }
             PointKind::Observed => {
-                self.program_observed = Some(here);
-                self.program_target
+                let other = self.program_target.clone();
+                self.program_observed = Some(here.clone());
+                other
             }
         };
-        self.push_points(
-            &entity.into(),
-            vec![(
-                time,
-                chain_view::PointRow {
-                    frame: point.frame.as_str(),
-                    position: f32s(point.position_m),
-                    label: point.label,
-                    color,
-                },
-            )],
-        );
+        let paired = other.filter(|o| o.stamp_ns == stamp_ns && o.frame == point.frame);
+        let apart_m = paired.as_ref().map(|o| {
+            o.position_m
+                .iter()
+                .zip(&here.position_m)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt()
+        });
+        let mut label = point.label;
+        if let (Some(other), Some(apart_m)) = (&paired, apart_m)
+            && apart_m < SAME_PLACE_M
+        {
+            // Where the program's point landed on its target, one label names both (two
+            // would print over each other): the earlier point is written again unlabelled.
+            label = match point.kind {
+                PointKind::Target => format!("{label} = {}", other.label),
+                PointKind::Observed => format!("{} = {label}", other.label),
+            };
+            self.push_points(
+                &other_entity.into(),
+                vec![(other.time, other.row(String::new()))],
+            );
+        }
+        self.push_points(&entity.into(), vec![(time, here.row(label))]);
         // The miss between where the program sent something and where it ended up.
-        if let Some(other) = other.filter(|o| o.stamp_ns == stamp_ns && o.frame == point.frame) {
+        if let Some(other) = paired {
             let rows = &mut self.batch.lines;
             let line = rows.entry(layout::PROGRAM_MISS.into()).or_default();
             line.radius_ui = 2.0;

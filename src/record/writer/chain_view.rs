@@ -118,6 +118,8 @@ pub(crate) struct ProbeRow {
 pub(crate) struct PointRow {
     pub(crate) frame: &'static str,
     pub(crate) position: [f32; 3],
+    /// Where the label hangs from (the point itself, or above it).
+    pub(crate) label_at: [f32; 3],
     pub(crate) label: String,
     pub(crate) color: [u8; 3],
 }
@@ -316,6 +318,7 @@ impl Writer {
             target.times.push(time);
             target.frame.push(row.frame);
             target.position.push(row.position);
+            target.label_at.push(row.label_at);
             target.label.push(row.label);
             target.color.push(row.color);
             self.batch.rows += 1;
@@ -546,7 +549,7 @@ impl Writer {
         let misses = miss_m.is_nan() || miss_m > chain.residual_tolerance_m;
         // The faulty hop's label gives the distance already.
         let (label, probe_label, reference_label) = if misses {
-            (String::new(), "the chain's probe", "the reference's")
+            (String::new(), "the chain's probe", "the reference's probe")
         } else {
             (String::new(), "probe = reference", "")
         };
