@@ -42,18 +42,15 @@ fn read_recording(path: &Path) -> anyhow::Result<EvidenceFile> {
         ));
     }
     if recording.skipped_messages > 0 {
+        let (messages, were) = if recording.skipped_messages == 1 {
+            ("message", "was")
+        } else {
+            ("messages", "were")
+        };
         incomplete.push(format!(
-            "{}: {} {} not decode and {} skipped ({})",
+            "{}: {} {messages} did not decode and {were} skipped ({})",
             path.display(),
             recording.skipped_messages,
-            match recording.skipped_messages {
-                1 => "message did",
-                _ => "messages did",
-            },
-            match recording.skipped_messages {
-                1 => "was",
-                _ => "were",
-            },
             recording
                 .first_skip_reason
                 .as_deref()
@@ -64,13 +61,13 @@ fn read_recording(path: &Path) -> anyhow::Result<EvidenceFile> {
     // them); then the damage is the reason to give, not only the missing row.
     let record = recording.evidence_record(path).map_err(|error| {
         let error = anyhow::Error::new(error);
-        match incomplete.is_empty() {
-            true => error,
-            false => error.context(format!(
-                "the evidence record cannot be rebuilt from a damaged recording: {}",
-                incomplete.join("; ")
-            )),
+        if incomplete.is_empty() {
+            return error;
         }
+        error.context(format!(
+            "the evidence record cannot be rebuilt from a damaged recording: {}",
+            incomplete.join("; ")
+        ))
     })?;
     Ok(EvidenceFile {
         incomplete: with_gaps(path, &record, incomplete),
