@@ -1,5 +1,5 @@
 //! Auditing an existing robot loop by adding one line. The loop (in
-//! `frame_audit::demo::reach_loop`, shown below in outline) is ordinary tf-style code: a
+//! `demo::reach_loop` in `cli/src/demo.rs`, shown below in outline) is ordinary tf-style code: a
 //! camera sees a cup, the detection is mapped into the odometry frame with
 //! `tree.lookup(..)`, and the gripper reaches for it. It knows nothing of recording.
 //!
@@ -25,7 +25,12 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use frame_audit::demo::{self, Mistake, SimulatedRobot};
+// The demo robot is the command line's; the example shares its file.
+#[path = "../cli/src/demo.rs"]
+#[allow(dead_code)] // the command line uses the rest
+mod demo;
+
+use demo::{Mistake, SimulatedRobot};
 use frame_audit::record::Recorder;
 use frame_audit::tree::FrameTree;
 

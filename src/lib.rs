@@ -4,7 +4,8 @@
 //! stamp and authority; the checks a careful debugger runs before retraining a model; and
 //! (with the `rerun` feature) recordings of every lookup, hop by hop.
 //!
-//! Conventions, used everywhere:
+//! ## Conventions, used everywhere
+//!
 //! - `a_from_b` maps coordinates in frame `b` into frame `a`: `p_a = a_from_b * p_b`
 //!   (column vectors); `a_from_c = a_from_b * b_from_c`. A tree edge is `parent_from_child`.
 //! - Lengths carry a [`LengthUnit`]; internally everything is metres.
@@ -12,16 +13,42 @@
 //! - Angles are radians; quaternion order is in the name (`quat_xyzw`, `quat_wxyz`).
 //! - Roll-pitch-yaw is ROS's: fixed axes X, Y, Z, `R = Rz(yaw) Ry(pitch) Rx(roll)`.
 //!
-//! The root holds the vocabulary every module speaks in: frame names ([`FrameId`]), length
-//! units ([`LengthUnit`]), stamps ([`Stamp`]) and the stamped, typed transform `a_from_b`
-//! ([`Transform`], built with [`TransformBuilder`]). A `Transform` keeps the raw 3x3 linear
-//! part and the translation exactly as given, so a reflection or a scale stays detectable by
-//! the checks: a unit quaternion or an isometry could never have determinant -1. Everything
-//! else has one path, in its module: [`check`], [`tree`], [`spec`], [`diagnose`], ...
+//! ## A guide to the crate, layer by layer
 //!
-//! When a check says a point lands in the wrong place, [`diagnose`] names the edge and
-//! the mistake (inverted, a unit mix-up, optical read as body, a stale sample, ...) from
-//! one known point; its module docs are the guide.
+//! Each layer uses only the ones above it in this list.
+//!
+//! | layer | where | what it holds |
+//! |---|---|---|
+//! | vocabulary | the root, [`convention`] | [`FrameId`], [`LengthUnit`], [`Stamp`]; the typed transform `a_from_b` ([`Transform`], built with [`TransformBuilder`]); REP 103, FRD, ENU, NED |
+//! | the spine | [`observe`] | one [`observe::Observer`] trait for every event, one registry: a tree's attachment, the thread's scoped default, the process default |
+//! | checks | [`check`] | each check a function returning [`check::Finding`]s; [`check::Tolerances`] |
+//! | the tree | [`tree`] | the time buffer with tf2's semantics; one traced walk behind every lookup form |
+//! | reasoning | [`diagnose`] | which edge and which mistake explain where a known point landed |
+//! | evidence | [`evidence`] | the serde record of a case: exact edges, query, outputs, tolerances |
+//! | inputs | `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | tree files and URDF; ROS 2 bags audited offline |
+//! | Rerun | `record`, `inspect`, `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
+//!
+//! A `Transform` keeps the raw 3x3 linear part and the translation exactly as given, so a
+//! reflection or a scale stays detectable by the checks: a unit quaternion or an isometry
+//! could never have determinant -1.
+//!
+//! ## Where to start
+//!
+//! - Audit one transform or a chain: [`check::audit_transform`], [`check::audit_chain`].
+//! - Hold a robot's frames: [`tree::FrameTree`] (inserts, lookups, time travel).
+//! - Record a program's frames: attach a `record::Recorder` to its tree
+//!   (`tree.attach(&recorder)`), or make it the process default ([`observe::set_global`]).
+//! - Name the faulty edge from one known point: [`diagnose`].
+//! - The command line, the file formats, the JSON contract and the measurements are in the
+//!   repository's `docs/`.
+//!
+//! ## Features
+//!
+//! `default-features = false` is the core: the vocabulary, the spine, the checks, the tree,
+//! diagnosis and evidence, from about 30 crates and no C compiler. `spec` adds tree files
+//! and URDF; `bag` ROS 2 MCAP bags (zstd and lz4 are C libraries); `bag-sqlite` `.db3` bags
+//! (bundled SQLite); `rerun` the recorder, `inspect` and `replay`. The default turns them
+//! all on, as the command line does.
 //!
 //! ```
 //! use frame_audit::{check, LengthUnit, Transform};
@@ -37,11 +64,10 @@
 //! ```
 #![deny(missing_docs)]
 
+#[cfg(feature = "bag")]
 pub mod bag;
 pub mod check;
 pub mod convention;
-#[cfg(feature = "rerun")]
-pub mod demo;
 pub mod diagnose;
 pub mod evidence;
 mod frame;
@@ -52,6 +78,7 @@ pub mod observe;
 pub mod record;
 #[cfg(feature = "rerun")]
 pub mod replay;
+#[cfg(feature = "spec")]
 pub mod spec;
 mod transform;
 pub mod tree;

@@ -1,6 +1,6 @@
 //! Instrumenting a program that was not written for it: the program below uses only
 //! `FrameTree` calls, `Transform` methods and check functions; one added line
-//! (`tree.attach(&recorder)`, or `record::with_default`) records all of it. Checked with
+//! (`tree.attach(&recorder)`, or `observe::with_default`) records all of it. Checked with
 //! Rerun's own decoder; results compared with recording on, off and detached.
 #![cfg(feature = "rerun")]
 
@@ -12,7 +12,8 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
 use frame_audit::check::{self, Tolerances};
-use frame_audit::record::{self, EventLevel, Recorder, RecorderOptions};
+use frame_audit::observe::{self, EventLevel};
+use frame_audit::record::{self, Recorder, RecorderOptions};
 use frame_audit::tree::{EdgeSample, EdgeSpec, FrameTree, LookupTime, TreeConfig};
 use frame_audit::{LengthUnit, Stamp, Transform};
 use rerun::external::re_log_encoding::DecoderApp;
@@ -613,7 +614,7 @@ fn compositions_and_checks_in_user_code_are_recorded_once_each() {
             .build()
             .unwrap();
         let tree = FrameTree::new(); // a library's tree: nothing attached
-        record::with_default(&recorder, || {
+        observe::with_default(&recorder, || {
             let a_from_c = a_from_b.compose(&b_from_c).unwrap();
             a_from_c.inverse().unwrap();
             assert!(b_from_c.compose(&a_from_b).is_err());
@@ -700,11 +701,11 @@ fn set_global_child_records_a_library_tree() {
     }
     let path = std::env::var("CHILD_RRD").unwrap();
     let recorder = Recorder::to_file(&path, RecorderOptions::default()).unwrap();
-    record::set_global(recorder.clone()).unwrap();
+    observe::set_global(&recorder).unwrap();
     let again = Recorder::to_file(format!("{path}.second"), RecorderOptions::default()).unwrap();
     assert!(matches!(
-        record::set_global(again),
-        Err(record::RecordError::GlobalAlreadySet)
+        observe::set_global(&again),
+        Err(observe::GlobalAlreadySet)
     ));
     assert!(record::global().is_enabled());
     // A library's tree and its compositions, on another thread: nothing passed around.
@@ -836,4 +837,161 @@ fn program_labels_sit_above_their_points_and_merge_where_the_points_meet() {
     let target_labels = strings(&chunks, "/program/target", "Points3D:labels");
     assert_eq!(target_labels[5], "", "{target_labels:?}");
     let _ = std::fs::remove_file(&path);
+}
+
+/// The promise of a recording: under a publisher thread inserting at 2 kHz, every lookup
+/// the recording (and its evidence record) holds is the answer the program got. Before the
+/// traced walk, an attached lookup answered from one read of the tree and recorded the hops
+/// of a second one, so an insert in between made them differ.
+#[test]
+fn under_a_2_khz_publisher_every_recorded_lookup_is_the_answer_the_program_got() {
+    const LOOKUPS: usize = 3000;
+    let path = temp_path("concurrent.rrd");
+    let options = RecorderOptions {
+        queue_capacity: 1 << 16,
+        ..RecorderOptions::default()
+    };
+    let recorder = Recorder::to_file(&path, options).unwrap();
+    let tree = Arc::new(FrameTree::new());
+    tree.attach(&recorder);
+    tree.set_static_transform(
+        &Transform::builder("base_link", "camera_link")
+            .translation_m([0.2, 0.0, 0.5])
+            .build()
+            .unwrap(),
+    )
+    .unwrap();
+    // Each sample moves the base 1 mm and turns it 1 mrad: any two answers differ.
+    let sample = |k: i64| {
+        Transform::builder("odom", "base_link")
+            .rpy(0.0, 0.0, 1e-3 * k as f64)
+            .translation_m([1e-3 * k as f64, 0.0, 0.0])
+            .stamp(Stamp::from_nanos(k * 500_000))
+            .build()
+            .unwrap()
+    };
+    tree.set_transform(&sample(0)).unwrap();
+    let running = Arc::new(std::sync::atomic::AtomicBool::new(true));
+    let publisher = {
+        let (tree, running) = (Arc::clone(&tree), Arc::clone(&running));
+        std::thread::spawn(move || {
+            let started = std::time::Instant::now();
+            let mut k = 1;
+            while running.load(Ordering::Relaxed) {
+                tree.set_transform(&sample(k)).unwrap();
+                k += 1;
+                // 2 kHz, catching up when the thread was descheduled.
+                let due = Duration::from_micros(500 * k as u64);
+                if let Some(wait) = due.checked_sub(started.elapsed()) {
+                    std::thread::sleep(wait);
+                }
+            }
+            k
+        })
+    };
+    let mut answers = Vec::with_capacity(LOOKUPS);
+    for i in 0..LOOKUPS {
+        answers.push(
+            tree.lookup("odom", "camera_link", LookupTime::Latest)
+                .unwrap(),
+        );
+        if i % 4 == 0 {
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+    running.store(false, Ordering::Relaxed);
+    let published = publisher.join().unwrap();
+    assert!(published > 200, "the publisher ran: {published} samples");
+    recorder.close().unwrap();
+    assert_eq!(recorder.stats().dropped_records, 0);
+
+    let evidence = frame_audit::inspect::read_evidence(&path).unwrap();
+    let recorded: Vec<_> = evidence
+        .lookups
+        .iter()
+        .filter(|l| l.query.target == "odom" && l.query.source == "camera_link")
+        .collect();
+    assert_eq!(recorded.len(), LOOKUPS);
+    let mut moved_between_lookups = 0;
+    for (i, (answer, lookup)) in answers.iter().zip(&recorded).enumerate() {
+        let output = lookup
+            .output
+            .as_ref()
+            .expect("an answered lookup has its output");
+        let origin = answer.apply_point([0.0; 3]);
+        assert_eq!(
+            output.transform.translation_m, origin,
+            "lookup {i}: the recording says {:?}, the program got {origin:?}",
+            output.transform.translation_m
+        );
+        // The hop the answer used is the sample at the answer's stamp.
+        let odom_hop = lookup
+            .edges
+            .iter()
+            .find(|e| e.child == "base_link")
+            .expect("the odom hop");
+        let expected = sample(answer.stamp().nanos() / 500_000);
+        assert_eq!(
+            odom_hop.parent_from_child.translation_m,
+            expected.apply_point([0.0; 3]),
+            "lookup {i}"
+        );
+        if i > 0 && answers[i - 1].stamp() != answer.stamp() {
+            moved_between_lookups += 1;
+        }
+    }
+    // The publisher really did change the tree under the loop, many times.
+    assert!(moved_between_lookups > 100, "{moved_between_lookups}");
+    let _ = std::fs::remove_file(&path);
+}
+
+/// The child half of the process-default completeness test: `observe::set_global` and the
+/// guard, as the docs say, or (`GUARD=none`) only the exit hook. Does nothing outside a
+/// child process.
+#[test]
+fn process_default_child_records_and_exits() {
+    if std::env::var("FRAME_AUDIT_TEST_CHILD").is_err() {
+        return;
+    }
+    let path = std::env::var("CHILD_RRD").unwrap();
+    observe::set_global(&Recorder::to_file(&path, RecorderOptions::default()).unwrap()).unwrap();
+    let _finish = (std::env::var("GUARD").as_deref() != Ok("none")).then(record::flush_on_exit);
+    let tree = FrameTree::new();
+    tree.set_transform(&odom(1)).unwrap();
+    tree.lookup("odom", "base_link", at_ms(100)).unwrap();
+    println!("child done");
+}
+
+#[test]
+fn a_recording_through_the_process_default_is_a_complete_file() {
+    for guard in ["guard", "none"] {
+        let path = temp_path(&format!("default-{guard}.rrd"));
+        let output = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([
+                "process_default_child_records_and_exits",
+                "--exact",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env("FRAME_AUDIT_TEST_CHILD", "1")
+            .env("CHILD_RRD", &path)
+            .env("GUARD", guard)
+            .output()
+            .unwrap();
+        assert!(
+            output.status.success()
+                && String::from_utf8_lossy(&output.stdout).contains("child done"),
+            "{}",
+            String::from_utf8_lossy(&output.stderr)
+        );
+        let recording = frame_audit::inspect::read_recording(&path).unwrap();
+        assert!(
+            recording.truncation.is_none(),
+            "{guard}: {:?}",
+            recording.truncation
+        );
+        let evidence = frame_audit::inspect::read_evidence(&path).unwrap();
+        assert_eq!(evidence.lookups.len(), 1, "{guard}");
+        let _ = std::fs::remove_file(&path);
+    }
 }

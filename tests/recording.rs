@@ -622,6 +622,9 @@ fn the_environment_variable_turns_recording_on_and_rerun_off_wins() {
         String::from_utf8_lossy(&output.stderr)
     );
     assert!(String::from_utf8_lossy(&output.stdout).contains("child enabled=true"));
+    // Finished when main returned, though the recorder lives in a static.
+    let recording = frame_audit::inspect::read_recording(&path).unwrap();
+    assert!(recording.truncation.is_none(), "{:?}", recording.truncation);
     let decoded = decode(&path);
     assert_eq!(decoded.strings("/lookups", "target"), ["odom"]);
     let _ = std::fs::remove_file(&path);

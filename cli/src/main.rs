@@ -14,6 +14,8 @@ use output::Report as _;
 
 mod answer;
 mod commands;
+#[cfg(feature = "rerun")]
+mod demo;
 mod input;
 mod output;
 mod recording;
@@ -45,7 +47,7 @@ enum Command {
     Demo {
         /// The mistake to inject: none, mm, optical, inverted, wxyz or stale.
         #[arg(long, default_value = "mm")]
-        mistake: frame_audit::demo::Mistake,
+        mistake: demo::Mistake,
         /// Where to write the recording.
         #[arg(long, default_value = "recordings/demo.rrd")]
         out: std::path::PathBuf,
@@ -87,7 +89,7 @@ fn run_builtin(command: Command) -> anyhow::Result<()> {
     match command {
         #[cfg(feature = "rerun")]
         Command::Demo { mistake, out } => {
-            let outcome = frame_audit::demo::run(mistake, &out)?;
+            let outcome = demo::run(mistake, &out)?;
             println!(
                 "demo: injected mistake {mistake}; the gripper misses the cup by up to {:.3} m",
                 outcome.worst_miss_m

@@ -40,6 +40,7 @@ mod options;
 pub mod recording;
 mod report;
 mod sample_checks;
+#[cfg(feature = "bag-sqlite")]
 mod sqlite_reader;
 mod static_checks;
 mod structure_checks;
@@ -89,7 +90,7 @@ fn storage_of(path: &Path) -> Result<(&'static str, std::fs::File, u64), BagErro
     let file = std::fs::File::open(path).map_err(io)?;
     if head.starts_with(mcap_reader::MAGIC) {
         Ok(("mcap", file, len))
-    } else if head.starts_with(sqlite_reader::MAGIC) {
+    } else if head.starts_with(SQLITE_MAGIC) {
         Ok(("sqlite3", file, len))
     } else {
         Err(BagError::UnknownFormat {
@@ -103,10 +104,24 @@ fn read_file(path: &Path, auditor: &mut Auditor) -> Result<&'static str, BagErro
     let (storage, file, len) = storage_of(path)?;
     match storage {
         "mcap" => mcap_reader::read(path, file, len, auditor)?,
+        #[cfg(feature = "bag-sqlite")]
         _ => sqlite_reader::read(path, auditor)?,
+        #[cfg(not(feature = "bag-sqlite"))]
+        _ => {
+            let _ = auditor;
+            return Err(BagError::Sqlite {
+                path: path.to_owned(),
+                reason: "a ROS 2 .db3 bag: frame-audit was built without its bag-sqlite feature"
+                    .to_owned(),
+            });
+        }
     }
     Ok(storage)
 }
+
+/// The first bytes of an SQLite database (a `.db3` bag), known with or without the
+/// `bag-sqlite` feature so such a bag is named, not called unknown.
+const SQLITE_MAGIC: &[u8] = b"SQLite format 3\0";
 
 /// Audits one bag: an `.mcap` file, a `.db3` file, or a rosbag2 directory.
 ///

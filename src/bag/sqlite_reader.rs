@@ -10,7 +10,6 @@ use super::audit::Auditor;
 use super::error::BagError;
 
 /// The 16 bytes every SQLite 3 database starts with.
-pub(crate) const MAGIC: &[u8] = b"SQLite format 3\0";
 
 fn sqlite_error(path: &Path, e: rusqlite::Error) -> BagError {
     BagError::Sqlite {

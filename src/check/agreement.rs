@@ -22,6 +22,13 @@ pub struct AgreementReport {
     pub findings: Vec<Finding>,
 }
 
+// What the observation spine reports of this check: its findings.
+impl AsRef<[Finding]> for AgreementReport {
+    fn as_ref(&self) -> &[Finding] {
+        &self.findings
+    }
+}
+
 fn hand_built_product(chain: &[Transform]) -> [[f64; 4]; 4] {
     let mut acc = [[0.0; 4]; 4];
     for (i, row) in acc.iter_mut().enumerate() {
@@ -47,58 +54,53 @@ fn rows_of_daffine3(a: &glam::DAffine3) -> [[f64; 4]; 4] {
 
 /// Composes `chain` (composition order) three ways and reports the largest difference.
 pub fn agreement(chain: &[Transform], tol: &Tolerances) -> Result<AgreementReport, TransformError> {
-    crate::observe::check("agreement", &[chain], || agreement_unobserved(chain, tol))
-}
-
-fn agreement_unobserved(
-    chain: &[Transform],
-    tol: &Tolerances,
-) -> Result<AgreementReport, TransformError> {
-    let composed = compose_chain(chain)?;
-    let hand_built = hand_built_product(chain);
-    let nalgebra_product = chain
-        .iter()
-        .fold(nalgebra::Matrix4::identity(), |acc, edge| {
-            acc * edge.to_matrix4()
+    crate::observe::check("agreement", &[chain], || {
+        let composed = compose_chain(chain)?;
+        let hand_built = hand_built_product(chain);
+        let nalgebra_product = chain
+            .iter()
+            .fold(nalgebra::Matrix4::identity(), |acc, edge| {
+                acc * edge.to_matrix4()
+            });
+        let nalgebra: [[f64; 4]; 4] =
+            std::array::from_fn(|r| std::array::from_fn(|c| nalgebra_product[(r, c)]));
+        let glam_product = chain.iter().fold(glam::DAffine3::IDENTITY, |acc, edge| {
+            acc * edge.to_daffine3()
         });
-    let nalgebra: [[f64; 4]; 4] =
-        std::array::from_fn(|r| std::array::from_fn(|c| nalgebra_product[(r, c)]));
-    let glam_product = chain.iter().fold(glam::DAffine3::IDENTITY, |acc, edge| {
-        acc * edge.to_daffine3()
-    });
-    let glam = rows_of_daffine3(&glam_product);
-    let mut max_difference = 0.0f64;
-    for r in 0..4 {
-        for c in 0..4 {
-            let values = [hand_built[r][c], nalgebra[r][c], glam[r][c]];
-            let spread = values.iter().cloned().fold(f64::MIN, f64::max)
-                - values.iter().cloned().fold(f64::MAX, f64::min);
-            max_difference = max_difference.max(spread);
+        let glam = rows_of_daffine3(&glam_product);
+        let mut max_difference = 0.0f64;
+        for r in 0..4 {
+            for c in 0..4 {
+                let values = [hand_built[r][c], nalgebra[r][c], glam[r][c]];
+                let spread = values.iter().cloned().fold(f64::MIN, f64::max)
+                    - values.iter().cloned().fold(f64::MAX, f64::min);
+                max_difference = max_difference.max(spread);
+            }
         }
-    }
-    let mut findings = Vec::new();
-    if max_difference.is_nan() || max_difference > tol.agreement {
-        findings.push(Finding::new(
-            CheckKind::Agreement,
-            Severity::Error,
-            &composed,
+        let mut findings = Vec::new();
+        if max_difference.is_nan() || max_difference > tol.agreement {
+            findings.push(Finding::new(
+                CheckKind::Agreement,
+                Severity::Error,
+                &composed,
+                max_difference,
+                tol.agreement,
+                format!(
+                    "{} differs by up to {max_difference:.3e} between the hand-built 4x4 product, \
+                     nalgebra and glam (> {:.0e}); the chain is numerically ill-conditioned or \
+                     holds extreme values",
+                    composed.label().name(),
+                    tol.agreement
+                ),
+            ));
+        }
+        Ok(AgreementReport {
+            hand_built,
+            nalgebra,
+            glam,
             max_difference,
-            tol.agreement,
-            format!(
-                "{} differs by up to {max_difference:.3e} between the hand-built 4x4 product, \
-                 nalgebra and glam (> {:.0e}); the chain is numerically ill-conditioned or \
-                 holds extreme values",
-                composed.label().name(),
-                tol.agreement
-            ),
-        ));
-    }
-    Ok(AgreementReport {
-        hand_built,
-        nalgebra,
-        glam,
-        max_difference,
-        findings,
+            findings,
+        })
     })
 }
 

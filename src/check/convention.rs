@@ -17,44 +17,41 @@ use crate::transform::Transform;
 /// (optical +z) ends up above the robot.
 pub fn optical_convention(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("optical_convention", &[std::slice::from_ref(t)], || {
-        optical_convention_unobserved(t, tol)
+        let into = t.into_frame().as_str();
+        let from = t.from_frame().as_str();
+        let body_from_optical = Matrix3::from_fn(|r, c| body_from_optical()[r][c]);
+        let expected = match (optical_stem(from), optical_stem(into)) {
+            (Some(stem), _) if is_body_frame_of(into, stem) => body_from_optical,
+            (_, Some(stem)) if is_body_frame_of(from, stem) => body_from_optical.transpose(),
+            _ => return Vec::new(),
+        };
+        let left_over = expected.transpose() * t.linear();
+        let angle = rotation_angle_rad(&left_over);
+        if angle <= tol.convention_rad {
+            return Vec::new();
+        }
+        let identity_angle = rotation_angle_rad(t.linear());
+        let diagnosis = if identity_angle <= tol.convention_rad {
+            " The edge is (nearly) the identity: the optical frame was read as a body frame."
+                .to_owned()
+        } else {
+            String::new()
+        };
+        vec![Finding::new(
+            CheckKind::OpticalConvention,
+            Severity::Error,
+            t,
+            angle,
+            tol.convention_rad,
+            format!(
+                "{} is {:.2} deg away from the REP 103 optical rotation (optical x right, y down, z \
+                 forward into body x forward, y left, z up).{diagnosis} Insert the fixed \
+                 body_from_optical rotation instead of reinterpreting the numbers",
+                t.label().name(),
+                angle.to_degrees()
+            ),
+        )]
     })
-}
-
-fn optical_convention_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    let into = t.into_frame().as_str();
-    let from = t.from_frame().as_str();
-    let body_from_optical = Matrix3::from_fn(|r, c| body_from_optical()[r][c]);
-    let expected = match (optical_stem(from), optical_stem(into)) {
-        (Some(stem), _) if is_body_frame_of(into, stem) => body_from_optical,
-        (_, Some(stem)) if is_body_frame_of(from, stem) => body_from_optical.transpose(),
-        _ => return Vec::new(),
-    };
-    let left_over = expected.transpose() * t.linear();
-    let angle = rotation_angle_rad(&left_over);
-    if angle <= tol.convention_rad {
-        return Vec::new();
-    }
-    let identity_angle = rotation_angle_rad(t.linear());
-    let diagnosis = if identity_angle <= tol.convention_rad {
-        " The edge is (nearly) the identity: the optical frame was read as a body frame.".to_owned()
-    } else {
-        String::new()
-    };
-    vec![Finding::new(
-        CheckKind::OpticalConvention,
-        Severity::Error,
-        t,
-        angle,
-        tol.convention_rad,
-        format!(
-            "{} is {:.2} deg away from the REP 103 optical rotation (optical x right, y down, z \
-             forward into body x forward, y left, z up).{diagnosis} Insert the fixed \
-             body_from_optical rotation instead of reinterpreting the numbers",
-            t.label().name(),
-            angle.to_degrees()
-        ),
-    )]
 }
 
 #[cfg(test)]

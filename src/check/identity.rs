@@ -50,19 +50,15 @@ fn identity_findings(
 /// that should cancel out), residual in metres and radians.
 pub fn identity(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("identity", &[std::slice::from_ref(t)], || {
-        identity_unobserved(t, tol)
+        identity_findings(
+            CheckKind::Identity,
+            t,
+            t,
+            tol.identity_m,
+            tol.identity_rad,
+            &format!("{} should be the identity", t.label().name()),
+        )
     })
-}
-
-fn identity_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    identity_findings(
-        CheckKind::Identity,
-        t,
-        t,
-        tol.identity_m,
-        tol.identity_rad,
-        &format!("{} should be the identity", t.label().name()),
-    )
 }
 
 /// A published pair `a_from_b` and `b_from_a`: their product must be the identity. If it
@@ -79,37 +75,31 @@ pub fn published_pair(
             std::slice::from_ref(a_from_b),
             std::slice::from_ref(b_from_a),
         ],
-        || published_pair_unobserved(a_from_b, b_from_a, tol),
+        || {
+            if a_from_b.into_frame() != b_from_a.from_frame() {
+                return Err(TransformError::FrameMismatch {
+                    left_into: a_from_b.into_frame(),
+                    left_from: a_from_b.from_frame(),
+                    right_into: b_from_a.into_frame(),
+                    right_from: b_from_a.from_frame(),
+                });
+            }
+            let a_from_a = a_from_b.compose(b_from_a)?;
+            Ok(identity_findings(
+                CheckKind::Identity,
+                a_from_b,
+                &a_from_a,
+                tol.identity_m,
+                tol.identity_rad,
+                &format!(
+                    "{} and {} are published as a pair but are not inverses (one of them is \
+                 probably inverted twice, or not at all)",
+                    a_from_b.label().name(),
+                    b_from_a.label().name()
+                ),
+            ))
+        },
     )
-}
-
-fn published_pair_unobserved(
-    a_from_b: &Transform,
-    b_from_a: &Transform,
-    tol: &Tolerances,
-) -> Result<Vec<Finding>, TransformError> {
-    if a_from_b.into_frame() != b_from_a.from_frame() {
-        return Err(TransformError::FrameMismatch {
-            left_into: a_from_b.into_frame(),
-            left_from: a_from_b.from_frame(),
-            right_into: b_from_a.into_frame(),
-            right_from: b_from_a.from_frame(),
-        });
-    }
-    let a_from_a = a_from_b.compose(b_from_a)?;
-    Ok(identity_findings(
-        CheckKind::Identity,
-        a_from_b,
-        &a_from_a,
-        tol.identity_m,
-        tol.identity_rad,
-        &format!(
-            "{} and {} are published as a pair but are not inverses (one of them is \
-             probably inverted twice, or not at all)",
-            a_from_b.label().name(),
-            b_from_a.label().name()
-        ),
-    ))
 }
 
 /// Two paths between the same frames (each in composition order) must agree.
@@ -119,44 +109,36 @@ pub fn two_paths(
     tol: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
     crate::observe::check("two_paths", &[path_1, path_2], || {
-        two_paths_unobserved(path_1, path_2, tol)
+        let first = compose_chain(path_1)?;
+        let second = compose_chain(path_2)?;
+        if first.into_frame() != second.into_frame() || first.from_frame() != second.from_frame() {
+            return Err(TransformError::FrameMismatch {
+                left_into: first.into_frame(),
+                left_from: first.from_frame(),
+                right_into: second.into_frame(),
+                right_from: second.from_frame(),
+            });
+        }
+        let residual = first.inverse()?.compose(&second)?;
+        let describe = |path: &[Transform]| {
+            let mut names: Vec<&str> = path.iter().map(|t| t.into_frame().as_str()).collect();
+            names.push(first.from_frame().as_str());
+            names.join(" <- ")
+        };
+        Ok(identity_findings(
+            CheckKind::Identity,
+            &first,
+            &residual,
+            tol.identity_m,
+            tol.identity_rad,
+            &format!(
+                "two paths for {} disagree ({} vs {})",
+                first.label().name(),
+                describe(path_1),
+                describe(path_2)
+            ),
+        ))
     })
-}
-
-fn two_paths_unobserved(
-    path_1: &[Transform],
-    path_2: &[Transform],
-    tol: &Tolerances,
-) -> Result<Vec<Finding>, TransformError> {
-    let first = compose_chain(path_1)?;
-    let second = compose_chain(path_2)?;
-    if first.into_frame() != second.into_frame() || first.from_frame() != second.from_frame() {
-        return Err(TransformError::FrameMismatch {
-            left_into: first.into_frame(),
-            left_from: first.from_frame(),
-            right_into: second.into_frame(),
-            right_from: second.from_frame(),
-        });
-    }
-    let residual = first.inverse()?.compose(&second)?;
-    let describe = |path: &[Transform]| {
-        let mut names: Vec<&str> = path.iter().map(|t| t.into_frame().as_str()).collect();
-        names.push(first.from_frame().as_str());
-        names.join(" <- ")
-    };
-    Ok(identity_findings(
-        CheckKind::Identity,
-        &first,
-        &residual,
-        tol.identity_m,
-        tol.identity_rad,
-        &format!(
-            "two paths for {} disagree ({} vs {})",
-            first.label().name(),
-            describe(path_1),
-            describe(path_2)
-        ),
-    ))
 }
 
 /// A transform against its nominal value (URDF, CAD, last calibration): the difference
@@ -174,34 +156,28 @@ pub fn nominal(
             std::slice::from_ref(measured),
             std::slice::from_ref(nominal),
         ],
-        || nominal_unobserved(measured, nominal, tol),
+        || {
+            if measured.into_frame() != nominal.into_frame()
+                || measured.from_frame() != nominal.from_frame()
+            {
+                return Err(TransformError::FrameMismatch {
+                    left_into: measured.into_frame(),
+                    left_from: measured.from_frame(),
+                    right_into: nominal.into_frame(),
+                    right_from: nominal.from_frame(),
+                });
+            }
+            let difference = nominal.inverse()?.compose(measured)?;
+            Ok(identity_findings(
+                CheckKind::Nominal,
+                measured,
+                &difference,
+                tol.nominal_m,
+                tol.nominal_rad,
+                &format!("{} differs from its nominal value", measured.label().name()),
+            ))
+        },
     )
-}
-
-fn nominal_unobserved(
-    measured: &Transform,
-    nominal: &Transform,
-    tol: &Tolerances,
-) -> Result<Vec<Finding>, TransformError> {
-    if measured.into_frame() != nominal.into_frame()
-        || measured.from_frame() != nominal.from_frame()
-    {
-        return Err(TransformError::FrameMismatch {
-            left_into: measured.into_frame(),
-            left_from: measured.from_frame(),
-            right_into: nominal.into_frame(),
-            right_from: nominal.from_frame(),
-        });
-    }
-    let difference = nominal.inverse()?.compose(measured)?;
-    Ok(identity_findings(
-        CheckKind::Nominal,
-        measured,
-        &difference,
-        tol.nominal_m,
-        tol.nominal_rad,
-        &format!("{} differs from its nominal value", measured.label().name()),
-    ))
 }
 
 /// [`nominal`] edge by edge: `measured[i]` against `nominal[i]`, findings tagged with the
@@ -212,26 +188,18 @@ pub fn nominal_chain(
     tol: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
     crate::observe::check("nominal_chain", &[measured], || {
-        nominal_chain_unobserved(measured, nominal_values, tol)
-    })
-}
-
-fn nominal_chain_unobserved(
-    measured: &[Transform],
-    nominal_values: &[Option<Transform>],
-    tol: &Tolerances,
-) -> Result<Vec<Finding>, TransformError> {
-    let mut findings = Vec::new();
-    for (hop, (edge, expected)) in measured.iter().zip(nominal_values).enumerate() {
-        if let Some(expected) = expected {
-            findings.extend(
-                nominal(edge, expected, tol)?
-                    .into_iter()
-                    .map(|f| f.at_hop(hop)),
-            );
+        let mut findings = Vec::new();
+        for (hop, (edge, expected)) in measured.iter().zip(nominal_values).enumerate() {
+            if let Some(expected) = expected {
+                findings.extend(
+                    nominal(edge, expected, tol)?
+                        .into_iter()
+                        .map(|f| f.at_hop(hop)),
+                );
+            }
         }
-    }
-    Ok(findings)
+        Ok(findings)
+    })
 }
 
 #[cfg(test)]

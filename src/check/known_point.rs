@@ -43,6 +43,13 @@ pub struct KnownPointReport {
     pub findings: Vec<Finding>,
 }
 
+// What the observation spine reports of this check: its findings.
+impl AsRef<[Finding]> for KnownPointReport {
+    fn as_ref(&self) -> &[Finding] {
+        &self.findings
+    }
+}
+
 fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
     a.iter()
         .zip(b)
@@ -82,135 +89,118 @@ pub fn known_point(
     tol: &Tolerances,
 ) -> Result<KnownPointReport, TransformError> {
     crate::observe::check("known_point", &[chain], || {
-        known_point_unobserved(
-            chain,
-            point_in_source_m,
-            expected_in_target_m,
-            reference,
-            tol,
-        )
-    })
-}
-
-fn known_point_unobserved(
-    chain: &[Transform],
-    point_in_source_m: [f64; 3],
-    expected_in_target_m: [f64; 3],
-    reference: Option<&[Transform]>,
-    tol: &Tolerances,
-) -> Result<KnownPointReport, TransformError> {
-    let composed = compose_chain(chain)?;
-    if let Some(reference) = reference {
-        compose_chain(reference)?;
-        let same_frames = reference.len() == chain.len()
-            && reference
-                .iter()
-                .zip(chain)
-                .all(|(r, c)| r.into_frame() == c.into_frame() && r.from_frame() == c.from_frame());
-        if !same_frames {
-            let reference = compose_chain(reference)?;
-            return Err(TransformError::FrameMismatch {
-                left_into: composed.into_frame(),
-                left_from: composed.from_frame(),
-                right_into: reference.into_frame(),
-                right_from: reference.from_frame(),
+        let composed = compose_chain(chain)?;
+        if let Some(reference) = reference {
+            compose_chain(reference)?;
+            let same_frames = reference.len() == chain.len()
+                && reference.iter().zip(chain).all(|(r, c)| {
+                    r.into_frame() == c.into_frame() && r.from_frame() == c.from_frame()
+                });
+            if !same_frames {
+                let reference = compose_chain(reference)?;
+                return Err(TransformError::FrameMismatch {
+                    left_into: composed.into_frame(),
+                    left_from: composed.from_frame(),
+                    right_into: reference.into_frame(),
+                    right_from: reference.from_frame(),
+                });
+            }
+        }
+        let mut point = point_in_source_m;
+        let mut reference_point = reference.map(|_| point_in_source_m);
+        let mut hops = Vec::with_capacity(chain.len());
+        let mut first_divergent_hop = None;
+        for hop in (0..chain.len()).rev() {
+            let edge = &chain[hop];
+            point = edge.apply_point(point);
+            if let (Some(r), Some(reference)) = (reference_point.as_mut(), reference) {
+                *r = reference[hop].apply_point(*r);
+            }
+            let residual_m = reference_point.map(|r| distance(point, r));
+            if first_divergent_hop.is_none() && residual_m.is_some_and(|d| d > tol.known_point_m) {
+                first_divergent_hop = Some(hop);
+            }
+            hops.push(HopPoint {
+                hop,
+                edge: edge.label(),
+                frame: edge.into_frame(),
+                point_m: point,
+                reference_m: reference_point,
+                residual_m,
             });
         }
-    }
-    let mut point = point_in_source_m;
-    let mut reference_point = reference.map(|_| point_in_source_m);
-    let mut hops = Vec::with_capacity(chain.len());
-    let mut first_divergent_hop = None;
-    for hop in (0..chain.len()).rev() {
-        let edge = &chain[hop];
-        point = edge.apply_point(point);
-        if let (Some(r), Some(reference)) = (reference_point.as_mut(), reference) {
-            *r = reference[hop].apply_point(*r);
-        }
-        let residual_m = reference_point.map(|r| distance(point, r));
-        if first_divergent_hop.is_none() && residual_m.is_some_and(|d| d > tol.known_point_m) {
-            first_divergent_hop = Some(hop);
-        }
-        hops.push(HopPoint {
-            hop,
-            edge: edge.label(),
-            frame: edge.into_frame(),
-            point_m: point,
-            reference_m: reference_point,
-            residual_m,
-        });
-    }
-    let residual_m = distance(point, expected_in_target_m);
-    let mut findings = Vec::new();
-    let lands_wrong = residual_m.is_nan() || residual_m > tol.known_point_m;
-    if lands_wrong || first_divergent_hop.is_some() {
-        let trail: Vec<String> = hops
-            .iter()
-            .map(|h| {
-                format!(
-                    "{}: [{:.4}, {:.4}, {:.4}]",
-                    h.frame, h.point_m[0], h.point_m[1], h.point_m[2]
-                )
-            })
-            .collect();
-        let landing = format!(
-            "the known point [{:.4}, {:.4}, {:.4}] m in {} lands at [{:.4}, {:.4}, {:.4}] m in \
-             {}, {residual_m:.4} m from where it is known to be ([{:.4}, {:.4}, {:.4}])",
-            point_in_source_m[0],
-            point_in_source_m[1],
-            point_in_source_m[2],
-            composed.from_frame(),
-            point[0],
-            point[1],
-            point[2],
-            composed.into_frame(),
-            expected_in_target_m[0],
-            expected_in_target_m[1],
-            expected_in_target_m[2],
-        );
-        let finding = match first_divergent_hop {
-            Some(hop) => {
-                let departed = hops
-                    .iter()
-                    .find(|h| h.hop == hop)
-                    .and_then(|h| h.residual_m)
-                    .unwrap_or(f64::NAN);
-                let mut f = Finding::new(
+        let residual_m = distance(point, expected_in_target_m);
+        let mut findings = Vec::new();
+        let lands_wrong = residual_m.is_nan() || residual_m > tol.known_point_m;
+        if lands_wrong || first_divergent_hop.is_some() {
+            let trail: Vec<String> = hops
+                .iter()
+                .map(|h| {
+                    format!(
+                        "{}: [{:.4}, {:.4}, {:.4}]",
+                        h.frame, h.point_m[0], h.point_m[1], h.point_m[2]
+                    )
+                })
+                .collect();
+            let landing = format!(
+                "the known point [{:.4}, {:.4}, {:.4}] m in {} lands at [{:.4}, {:.4}, {:.4}] m in \
+                 {}, {residual_m:.4} m from where it is known to be ([{:.4}, {:.4}, {:.4}])",
+                point_in_source_m[0],
+                point_in_source_m[1],
+                point_in_source_m[2],
+                composed.from_frame(),
+                point[0],
+                point[1],
+                point[2],
+                composed.into_frame(),
+                expected_in_target_m[0],
+                expected_in_target_m[1],
+                expected_in_target_m[2],
+            );
+            let finding = match first_divergent_hop {
+                Some(hop) => {
+                    let departed = hops
+                        .iter()
+                        .find(|h| h.hop == hop)
+                        .and_then(|h| h.residual_m)
+                        .unwrap_or(f64::NAN);
+                    let mut f = Finding::new(
+                        CheckKind::KnownPoint,
+                        Severity::Error,
+                        &chain[hop],
+                        departed,
+                        tol.known_point_m,
+                        format!(
+                            "{landing}; it parts from the reference at edge {} by {departed:.4} m. \
+                             Trail: {}",
+                            chain[hop].label().name(),
+                            trail.join(" -> ")
+                        ),
+                    )
+                    .at_hop(hop);
+                    f.stamp = chain[hop].stamp();
+                    f
+                }
+                None => Finding::new(
                     CheckKind::KnownPoint,
                     Severity::Error,
-                    &chain[hop],
-                    departed,
+                    &composed,
+                    residual_m,
                     tol.known_point_m,
-                    format!(
-                        "{landing}; it parts from the reference at edge {} by {departed:.4} m. \
-                         Trail: {}",
-                        chain[hop].label().name(),
-                        trail.join(" -> ")
-                    ),
-                )
-                .at_hop(hop);
-                f.stamp = chain[hop].stamp();
-                f
-            }
-            None => Finding::new(
-                CheckKind::KnownPoint,
-                Severity::Error,
-                &composed,
-                residual_m,
-                tol.known_point_m,
-                format!("{landing}. Trail: {}", trail.join(" -> ")),
-            ),
-        };
-        findings.push(finding);
-    }
-    Ok(KnownPointReport {
-        start_m: point_in_source_m,
-        hops,
-        landed_m: point,
-        expected_m: expected_in_target_m,
-        residual_m,
-        first_divergent_hop,
-        findings,
+                    format!("{landing}. Trail: {}", trail.join(" -> ")),
+                ),
+            };
+            findings.push(finding);
+        }
+        Ok(KnownPointReport {
+            start_m: point_in_source_m,
+            hops,
+            landed_m: point,
+            expected_m: expected_in_target_m,
+            residual_m,
+            first_divergent_hop,
+            findings,
+        })
     })
 }
 

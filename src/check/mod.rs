@@ -325,24 +325,22 @@ pub fn audit_transform(transform: &Transform, tolerances: &Tolerances) -> Vec<Fi
     crate::observe::check(
         "audit_transform",
         &[std::slice::from_ref(transform)],
-        || audit_transform_unobserved(transform, tolerances),
+        || {
+            let mut findings = finite(transform);
+            if !findings.is_empty() {
+                // Nothing else means anything once a value is NaN.
+                return findings;
+            }
+            findings.extend(quaternion_norm(transform, tolerances));
+            findings.extend(determinant(transform, tolerances));
+            findings.extend(orthonormality(transform, tolerances));
+            findings.extend(inverse_round_trip(transform, tolerances));
+            findings.extend(distance_preservation(transform, tolerances));
+            findings.extend(unit_plausibility(transform, tolerances));
+            findings.extend(optical_convention(transform, tolerances));
+            findings
+        },
     )
-}
-
-fn audit_transform_unobserved(transform: &Transform, tolerances: &Tolerances) -> Vec<Finding> {
-    let mut findings = finite(transform);
-    if !findings.is_empty() {
-        // Nothing else means anything once a value is NaN.
-        return findings;
-    }
-    findings.extend(quaternion_norm(transform, tolerances));
-    findings.extend(determinant(transform, tolerances));
-    findings.extend(orthonormality(transform, tolerances));
-    findings.extend(inverse_round_trip(transform, tolerances));
-    findings.extend(distance_preservation(transform, tolerances));
-    findings.extend(unit_plausibility(transform, tolerances));
-    findings.extend(optical_convention(transform, tolerances));
-    findings
 }
 
 /// [`audit_transform`] on every edge of a chain (findings carry the edge's index), plus
@@ -354,46 +352,41 @@ pub fn audit_chain(
     tolerances: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
     crate::observe::check("audit_chain", &[chain], || {
-        audit_chain_unobserved(chain, query, tolerances)
+        compose_chain(chain)?;
+        let mut findings = Vec::new();
+        for (hop, edge) in chain.iter().enumerate() {
+            findings.extend(
+                audit_transform(edge, tolerances)
+                    .into_iter()
+                    .map(|f| f.at_hop(hop)),
+            );
+        }
+        findings.extend(mixed_units(chain)?);
+        if let Some(query) = query {
+            findings.extend(timestamps(chain, query, tolerances)?);
+        }
+        Ok(findings)
     })
-}
-
-fn audit_chain_unobserved(
-    chain: &[Transform],
-    query: Option<Stamp>,
-    tolerances: &Tolerances,
-) -> Result<Vec<Finding>, TransformError> {
-    compose_chain(chain)?;
-    let mut findings = Vec::new();
-    for (hop, edge) in chain.iter().enumerate() {
-        findings.extend(
-            audit_transform(edge, tolerances)
-                .into_iter()
-                .map(|f| f.at_hop(hop)),
-        );
-    }
-    findings.extend(mixed_units(chain)?);
-    if let Some(query) = query {
-        findings.extend(timestamps(chain, query, tolerances)?);
-    }
-    Ok(findings)
 }
 
 /// Composes a chain given in composition order (`chain[0] * chain[1] * ...`), checking
 /// that each pair of inner frames matches.
 pub fn compose_chain(chain: &[Transform]) -> Result<Transform, TransformError> {
-    if !crate::observe::listening() {
-        return compose_chain_unobserved(chain);
+    // One report for the chain, not one per pair: while it is heard, the pairs compose
+    // quiet.
+    let listening = crate::observe::listening();
+    let quiet = listening.then(crate::observe::Quiet::enter);
+    let composed = chain
+        .split_first()
+        .ok_or(TransformError::EmptyChain)
+        .and_then(|(first, rest)| {
+            rest.iter()
+                .try_fold(first.clone(), |acc, next| acc.compose(next))
+        });
+    drop(quiet);
+    if listening {
+        let factors: Vec<&Transform> = chain.iter().collect();
+        crate::observe::composed(&factors, &composed);
     }
-    // One report for the chain, not one per pair.
-    let composed = crate::observe::quiet(|| compose_chain_unobserved(chain));
-    let factors: Vec<&Transform> = chain.iter().collect();
-    crate::observe::composed(&factors, &composed);
     composed
-}
-
-fn compose_chain_unobserved(chain: &[Transform]) -> Result<Transform, TransformError> {
-    let (first, rest) = chain.split_first().ok_or(TransformError::EmptyChain)?;
-    rest.iter()
-        .try_fold(first.clone(), |acc, next| acc.compose(next))
 }

@@ -25,30 +25,26 @@ pub fn rotation_angle_rad(r: &Matrix3<f64>) -> f64 {
 /// (The builder refuses them; this catches values produced later, such as an overflow.)
 pub fn finite(t: &Transform) -> Vec<Finding> {
     crate::observe::check("finite", &[std::slice::from_ref(t)], || {
-        finite_unobserved(t)
+        let all_finite = t.linear().iter().all(|v| v.is_finite())
+            && t.translation_given().iter().all(|v| v.is_finite());
+        if all_finite {
+            return Vec::new();
+        }
+        vec![Finding::new(
+            CheckKind::Finite,
+            Severity::Error,
+            t,
+            f64::NAN,
+            0.0,
+            format!(
+                "{} holds a NaN or infinite value (linear {:?}, translation {:?}); \
+                 find where it was produced before using it",
+                t.label().name(),
+                t.linear().transpose().as_slice(),
+                t.translation_given()
+            ),
+        )]
     })
-}
-
-fn finite_unobserved(t: &Transform) -> Vec<Finding> {
-    let all_finite = t.linear().iter().all(|v| v.is_finite())
-        && t.translation_given().iter().all(|v| v.is_finite());
-    if all_finite {
-        return Vec::new();
-    }
-    vec![Finding::new(
-        CheckKind::Finite,
-        Severity::Error,
-        t,
-        f64::NAN,
-        0.0,
-        format!(
-            "{} holds a NaN or infinite value (linear {:?}, translation {:?}); \
-             find where it was produced before using it",
-            t.label().name(),
-            t.linear().transpose().as_slice(),
-            t.translation_given()
-        ),
-    )]
 }
 
 /// The quaternion norm at construction: how far from 1 the quaternion a transform was
@@ -56,101 +52,89 @@ fn finite_unobserved(t: &Transform) -> Vec<Finding> {
 /// bug: a dropped component, a mixed order, or degrees where radians belong).
 pub fn quaternion_norm(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("quaternion_norm", &[std::slice::from_ref(t)], || {
-        quaternion_norm_unobserved(t, tol)
+        let Some(norm) = t.quaternion_norm() else {
+            return Vec::new();
+        };
+        let off = (norm - 1.0).abs();
+        if off <= tol.quaternion_norm {
+            return Vec::new();
+        }
+        vec![Finding::new(
+            CheckKind::QuaternionNorm,
+            graded(off, tol.quaternion_norm),
+            t,
+            off,
+            tol.quaternion_norm,
+            format!(
+                "the quaternion given for {} had norm {norm:.6} ({off:.2e} from 1); it was \
+                 normalised, but whatever produced it is not emitting unit quaternions",
+                t.label().name()
+            ),
+        )]
     })
-}
-
-fn quaternion_norm_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    let Some(norm) = t.quaternion_norm() else {
-        return Vec::new();
-    };
-    let off = (norm - 1.0).abs();
-    if off <= tol.quaternion_norm {
-        return Vec::new();
-    }
-    vec![Finding::new(
-        CheckKind::QuaternionNorm,
-        graded(off, tol.quaternion_norm),
-        t,
-        off,
-        tol.quaternion_norm,
-        format!(
-            "the quaternion given for {} had norm {norm:.6} ({off:.2e} from 1); it was \
-             normalised, but whatever produced it is not emitting unit quaternions",
-            t.label().name()
-        ),
-    )]
 }
 
 /// Determinant and handedness: `det(R)` must be +1. A negative determinant is a
 /// reflection (a left-handed frame, one axis flipped); any other value is a scale.
 pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("determinant", &[std::slice::from_ref(t)], || {
-        determinant_unobserved(t, tol)
-    })
-}
-
-fn determinant_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    let det = t.linear().determinant();
-    if det < 0.0 {
+        let det = t.linear().determinant();
+        if det < 0.0 {
+            let name = t.label().name();
+            return vec![Finding::new(
+                CheckKind::Determinant,
+                Severity::Error,
+                t,
+                det,
+                tol.determinant,
+                format!(
+                    "{name} has det(R) = {det:.6}: a reflection, so one frame is left-handed. \
+                     Look for a negated axis (y or z flipped) or a mirrored calibration"
+                ),
+            )];
+        }
+        let off = (det - 1.0).abs();
+        if off <= tol.determinant {
+            return Vec::new();
+        }
         let name = t.label().name();
-        return vec![Finding::new(
+        vec![Finding::new(
             CheckKind::Determinant,
-            Severity::Error,
+            graded(off, tol.determinant),
             t,
             det,
             tol.determinant,
             format!(
-                "{name} has det(R) = {det:.6}: a reflection, so one frame is left-handed. \
-                 Look for a negated axis (y or z flipped) or a mirrored calibration"
+                "{name} has det(R) = {det:.6} (|det - 1| = {off:.2e} > {:.0e}): the linear part \
+                 scales volume by {det:.6}, so it is not a rotation",
+                tol.determinant
             ),
-        )];
-    }
-    let off = (det - 1.0).abs();
-    if off <= tol.determinant {
-        return Vec::new();
-    }
-    let name = t.label().name();
-    vec![Finding::new(
-        CheckKind::Determinant,
-        graded(off, tol.determinant),
-        t,
-        det,
-        tol.determinant,
-        format!(
-            "{name} has det(R) = {det:.6} (|det - 1| = {off:.2e} > {:.0e}): the linear part \
-             scales volume by {det:.6}, so it is not a rotation",
-            tol.determinant
-        ),
-    )]
+        )]
+    })
 }
 
 /// Orthonormality: the Frobenius norm of `R^T R - I` (a scale or a shear).
 pub fn orthonormality(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("orthonormality", &[std::slice::from_ref(t)], || {
-        orthonormality_unobserved(t, tol)
+        let r = t.linear();
+        let error = (r.transpose() * r - Matrix3::identity()).norm();
+        if error <= tol.orthonormality {
+            return Vec::new();
+        }
+        vec![Finding::new(
+            CheckKind::Orthonormality,
+            graded(error, tol.orthonormality),
+            t,
+            error,
+            tol.orthonormality,
+            format!(
+                "{} is not orthonormal: |R^T R - I| = {error:.2e} > {:.0e}. Its axes are not unit \
+                 length or not perpendicular (a scale, a shear, or rows mixed up)",
+                t.label().name(),
+                tol.orthonormality
+            ),
+        )]
     })
-}
-
-fn orthonormality_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    let r = t.linear();
-    let error = (r.transpose() * r - Matrix3::identity()).norm();
-    if error <= tol.orthonormality {
-        return Vec::new();
-    }
-    vec![Finding::new(
-        CheckKind::Orthonormality,
-        graded(error, tol.orthonormality),
-        t,
-        error,
-        tol.orthonormality,
-        format!(
-            "{} is not orthonormal: |R^T R - I| = {error:.2e} > {:.0e}. Its axes are not unit \
-             length or not perpendicular (a scale, a shear, or rows mixed up)",
-            t.label().name(),
-            tol.orthonormality
-        ),
-    )]
 }
 
 /// Inverse round trip: `T * rigid_inverse(T)` against the identity, as a 4x4 Frobenius
@@ -158,29 +142,25 @@ fn orthonormality_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// when its determinant is exactly 1 (a shear).
 pub fn inverse_round_trip(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("inverse_round_trip", &[std::slice::from_ref(t)], || {
-        inverse_round_trip_unobserved(t, tol)
+        let round_trip = t.to_matrix4() * t.rigid_inverse().to_matrix4();
+        let residual = (round_trip - Matrix4::identity()).norm();
+        if residual <= tol.inverse_round_trip {
+            return Vec::new();
+        }
+        let name = t.label().name();
+        vec![Finding::new(
+            CheckKind::InverseRoundTrip,
+            graded(residual, tol.inverse_round_trip),
+            t,
+            residual,
+            tol.inverse_round_trip,
+            format!(
+                "{name} times its rigid inverse is not the identity: residual {residual:.2e} > \
+                 {:.0e}. R^T does not undo R, so the linear part is not a rotation",
+                tol.inverse_round_trip
+            ),
+        )]
     })
-}
-
-fn inverse_round_trip_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    let round_trip = t.to_matrix4() * t.rigid_inverse().to_matrix4();
-    let residual = (round_trip - Matrix4::identity()).norm();
-    if residual <= tol.inverse_round_trip {
-        return Vec::new();
-    }
-    let name = t.label().name();
-    vec![Finding::new(
-        CheckKind::InverseRoundTrip,
-        graded(residual, tol.inverse_round_trip),
-        t,
-        residual,
-        tol.inverse_round_trip,
-        format!(
-            "{name} times its rigid inverse is not the identity: residual {residual:.2e} > \
-             {:.0e}. R^T does not undo R, so the linear part is not a rotation",
-            tol.inverse_round_trip
-        ),
-    )]
 }
 
 /// Distance preservation: the distances between probe points (the origin, the three axes
@@ -188,46 +168,42 @@ fn inverse_round_trip_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding
 /// change. A rigid transform, even a reflected one, preserves them; a scale does not.
 pub fn distance_preservation(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("distance_preservation", &[std::slice::from_ref(t)], || {
-        distance_preservation_unobserved(t, tol)
-    })
-}
-
-fn distance_preservation_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    let s = tol.robot_extent_m.max(1e-3);
-    let probes = [
-        [0.0, 0.0, 0.0],
-        [s, 0.0, 0.0],
-        [0.0, s, 0.0],
-        [0.0, 0.0, s],
-        [s, s, s],
-    ];
-    let mapped = probes.map(|p| Vector3::from(t.apply_point(p)));
-    let probes = probes.map(Vector3::from);
-    let mut worst = 0.0f64;
-    for i in 0..probes.len() {
-        for j in i + 1..probes.len() {
-            let before = (probes[i] - probes[j]).norm();
-            let after = (mapped[i] - mapped[j]).norm();
-            worst = worst.max((after - before).abs() / before);
+        let s = tol.robot_extent_m.max(1e-3);
+        let probes = [
+            [0.0, 0.0, 0.0],
+            [s, 0.0, 0.0],
+            [0.0, s, 0.0],
+            [0.0, 0.0, s],
+            [s, s, s],
+        ];
+        let mapped = probes.map(|p| Vector3::from(t.apply_point(p)));
+        let probes = probes.map(Vector3::from);
+        let mut worst = 0.0f64;
+        for i in 0..probes.len() {
+            for j in i + 1..probes.len() {
+                let before = (probes[i] - probes[j]).norm();
+                let after = (mapped[i] - mapped[j]).norm();
+                worst = worst.max((after - before).abs() / before);
+            }
         }
-    }
-    if worst <= tol.distance_relative {
-        return Vec::new();
-    }
-    vec![Finding::new(
-        CheckKind::DistancePreservation,
-        graded(worst, tol.distance_relative),
-        t,
-        worst,
-        tol.distance_relative,
-        format!(
-            "{} changes distances between probe points by up to {:.4}% (> {:.0e} relative): \
-             it is not rigid. Check for a scale folded into the rotation",
-            t.label().name(),
-            worst * 100.0,
-            tol.distance_relative
-        ),
-    )]
+        if worst <= tol.distance_relative {
+            return Vec::new();
+        }
+        vec![Finding::new(
+            CheckKind::DistancePreservation,
+            graded(worst, tol.distance_relative),
+            t,
+            worst,
+            tol.distance_relative,
+            format!(
+                "{} changes distances between probe points by up to {:.4}% (> {:.0e} relative): \
+                 it is not rigid. Check for a scale folded into the rotation",
+                t.label().name(),
+                worst * 100.0,
+                tol.distance_relative
+            ),
+        )]
+    })
 }
 
 #[cfg(test)]

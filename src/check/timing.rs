@@ -24,114 +24,107 @@ pub fn timestamps(
     tol: &Tolerances,
 ) -> Result<Vec<Finding>, TransformError> {
     crate::observe::check("timestamps", &[chain], || {
-        timestamps_unobserved(chain, query, tol)
-    })
-}
-
-fn timestamps_unobserved(
-    chain: &[Transform],
-    query: Stamp,
-    tol: &Tolerances,
-) -> Result<Vec<Finding>, TransformError> {
-    let composed = compose_chain(chain)?;
-    let mut findings = Vec::new();
-    let dynamic: Vec<(usize, &Transform)> = chain
-        .iter()
-        .enumerate()
-        .filter(|(_, t)| !t.is_static())
-        .collect();
-    for &(hop, edge) in &dynamic {
-        let name = edge.label().name();
-        let age_ns = query.nanos_since(edge.stamp());
-        // Saturated at i64::MIN for a stamp far in the future: negate without overflow.
-        let ahead_ns = age_ns.saturating_neg();
-        if age_ns.unsigned_abs() > tol.clock_domain_gap_ns.unsigned_abs() {
-            let mut finding = Finding::new(
-                CheckKind::ClockDomain,
-                Severity::Error,
-                edge,
-                secs(age_ns),
-                secs(tol.clock_domain_gap_ns),
-                format!(
-                    "{name} is stamped {} but the query is at {query}, {:.3e} s apart: they \
-                     come from different clocks (simulation time against wall-clock time?)",
-                    edge.stamp(),
-                    secs(age_ns)
-                ),
-            );
-            finding.stamp = query;
-            findings.push(finding.at_hop(hop));
-        } else if age_ns > tol.max_age_ns {
-            findings.push(
-                Finding::new(
-                    CheckKind::StampAge,
-                    Severity::Warn,
+        let composed = compose_chain(chain)?;
+        let mut findings = Vec::new();
+        let dynamic: Vec<(usize, &Transform)> = chain
+            .iter()
+            .enumerate()
+            .filter(|(_, t)| !t.is_static())
+            .collect();
+        for &(hop, edge) in &dynamic {
+            let name = edge.label().name();
+            let age_ns = query.nanos_since(edge.stamp());
+            // Saturated at i64::MIN for a stamp far in the future: negate without overflow.
+            let ahead_ns = age_ns.saturating_neg();
+            if age_ns.unsigned_abs() > tol.clock_domain_gap_ns.unsigned_abs() {
+                let mut finding = Finding::new(
+                    CheckKind::ClockDomain,
+                    Severity::Error,
                     edge,
                     secs(age_ns),
-                    secs(tol.max_age_ns),
+                    secs(tol.clock_domain_gap_ns),
                     format!(
-                        "{name} is {:.3} s old at the query time {query} (stamped {}, limit \
-                         {:.3} s): it is stale; is its publisher still running?",
+                        "{name} is stamped {} but the query is at {query}, {:.3e} s apart: they \
+                         come from different clocks (simulation time against wall-clock time?)",
+                        edge.stamp(),
+                        secs(age_ns)
+                    ),
+                );
+                finding.stamp = query;
+                findings.push(finding.at_hop(hop));
+            } else if age_ns > tol.max_age_ns {
+                findings.push(
+                    Finding::new(
+                        CheckKind::StampAge,
+                        Severity::Warn,
+                        edge,
                         secs(age_ns),
-                        edge.stamp(),
-                        secs(tol.max_age_ns)
-                    ),
-                )
-                .at_hop(hop),
-            );
-        } else if ahead_ns > tol.max_future_ns {
-            findings.push(
-                Finding::new(
-                    CheckKind::StampFuture,
+                        secs(tol.max_age_ns),
+                        format!(
+                            "{name} is {:.3} s old at the query time {query} (stamped {}, limit \
+                             {:.3} s): it is stale; is its publisher still running?",
+                            secs(age_ns),
+                            edge.stamp(),
+                            secs(tol.max_age_ns)
+                        ),
+                    )
+                    .at_hop(hop),
+                );
+            } else if ahead_ns > tol.max_future_ns {
+                findings.push(
+                    Finding::new(
+                        CheckKind::StampFuture,
+                        Severity::Warn,
+                        edge,
+                        secs(ahead_ns),
+                        secs(tol.max_future_ns),
+                        format!(
+                            "{name} is stamped {}, {:.3} s after the query time {query}: data \
+                             from the future was used for an earlier event",
+                            edge.stamp(),
+                            secs(ahead_ns)
+                        ),
+                    )
+                    .at_hop(hop),
+                );
+            }
+        }
+        let same_clock: Vec<&(usize, &Transform)> = dynamic
+            .iter()
+            .filter(|(_, t)| {
+                query.nanos_since(t.stamp()).unsigned_abs()
+                    <= tol.clock_domain_gap_ns.unsigned_abs()
+            })
+            .collect();
+        let oldest = same_clock.iter().min_by_key(|(_, t)| t.stamp());
+        let newest = same_clock.iter().max_by_key(|(_, t)| t.stamp());
+        if let (Some(&&(oldest_hop, oldest)), Some(&&(_, newest))) = (oldest, newest) {
+            let skew_ns = newest.stamp().nanos_since(oldest.stamp());
+            if skew_ns > tol.max_skew_ns {
+                let mut finding = Finding::new(
+                    CheckKind::StampSkew,
                     Severity::Warn,
-                    edge,
-                    secs(ahead_ns),
-                    secs(tol.max_future_ns),
-                    format!(
-                        "{name} is stamped {}, {:.3} s after the query time {query}: data \
-                         from the future was used for an earlier event",
-                        edge.stamp(),
-                        secs(ahead_ns)
-                    ),
-                )
-                .at_hop(hop),
-            );
-        }
-    }
-    let same_clock: Vec<&(usize, &Transform)> = dynamic
-        .iter()
-        .filter(|(_, t)| {
-            query.nanos_since(t.stamp()).unsigned_abs() <= tol.clock_domain_gap_ns.unsigned_abs()
-        })
-        .collect();
-    let oldest = same_clock.iter().min_by_key(|(_, t)| t.stamp());
-    let newest = same_clock.iter().max_by_key(|(_, t)| t.stamp());
-    if let (Some(&&(oldest_hop, oldest)), Some(&&(_, newest))) = (oldest, newest) {
-        let skew_ns = newest.stamp().nanos_since(oldest.stamp());
-        if skew_ns > tol.max_skew_ns {
-            let mut finding = Finding::new(
-                CheckKind::StampSkew,
-                Severity::Warn,
-                &composed,
-                secs(skew_ns),
-                secs(tol.max_skew_ns),
-                format!(
-                    "the edges of {} were stamped {:.3} s apart (oldest {} at {}, newest {} \
-                     at {}); they do not describe one instant",
-                    composed.label().name(),
+                    &composed,
                     secs(skew_ns),
-                    oldest.label().name(),
-                    oldest.stamp(),
-                    newest.label().name(),
-                    newest.stamp()
-                ),
-            );
-            finding.hop = Some(oldest_hop);
-            finding.stamp = query;
-            findings.push(finding);
+                    secs(tol.max_skew_ns),
+                    format!(
+                        "the edges of {} were stamped {:.3} s apart (oldest {} at {}, newest {} \
+                         at {}); they do not describe one instant",
+                        composed.label().name(),
+                        secs(skew_ns),
+                        oldest.label().name(),
+                        oldest.stamp(),
+                        newest.label().name(),
+                        newest.stamp()
+                    ),
+                );
+                finding.hop = Some(oldest_hop);
+                finding.stamp = query;
+                findings.push(finding);
+            }
         }
-    }
-    Ok(findings)
+        Ok(findings)
+    })
 }
 
 #[cfg(test)]

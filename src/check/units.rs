@@ -15,99 +15,95 @@ use crate::transform::{Transform, TransformError};
 /// a real small offset without a nominal value (see [`super::nominal`]).
 pub fn unit_plausibility(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("unit_plausibility", &[std::slice::from_ref(t)], || {
-        unit_plausibility_unobserved(t, tol)
-    })
-}
-
-fn unit_plausibility_unobserved(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
-    if tol.is_world_frame(t.into_frame().as_str()) || tol.is_world_frame(t.from_frame().as_str()) {
-        return Vec::new();
-    }
-    let length_m = t.translation_m().norm();
-    if length_m <= tol.robot_extent_m {
-        return Vec::new();
-    }
-    let given = nalgebra::Vector3::from(t.translation_given()).norm();
-    let mut candidates: Vec<(LengthUnit, f64)> = LengthUnit::ALL
-        .into_iter()
-        .filter(|u| u.meters_per_unit() < t.unit().meters_per_unit())
-        .map(|u| (u, given * u.meters_per_unit()))
-        .filter(|&(_, reinterpreted_m)| reinterpreted_m <= tol.robot_extent_m)
-        .collect();
-    let typical = tol.typical_offset_m.max(1e-6);
-    candidates.sort_by(|a, b| {
-        let distance = |m: f64| (m / typical).ln().abs();
-        distance(a.1).total_cmp(&distance(b.1))
-    });
-    let name = t.label().name();
-    let message = if candidates.is_empty() {
-        format!(
-            "{name} is {length_m:.4} m long, more than the robot's extent of {} m, and no \
-             smaller unit makes it fit. If this edge leaves the robot, add its parent to the \
-             world frames; otherwise check the value",
-            tol.robot_extent_m
-        )
-    } else {
-        let options: Vec<String> = candidates
-            .iter()
-            .map(|(u, m)| format!("{u} ({given:.4} {u} = {m:.5} m)"))
+        if tol.is_world_frame(t.into_frame().as_str())
+            || tol.is_world_frame(t.from_frame().as_str())
+        {
+            return Vec::new();
+        }
+        let length_m = t.translation_m().norm();
+        if length_m <= tol.robot_extent_m {
+            return Vec::new();
+        }
+        let given = nalgebra::Vector3::from(t.translation_given()).norm();
+        let mut candidates: Vec<(LengthUnit, f64)> = LengthUnit::ALL
+            .into_iter()
+            .filter(|u| u.meters_per_unit() < t.unit().meters_per_unit())
+            .map(|u| (u, given * u.meters_per_unit()))
+            .filter(|&(_, reinterpreted_m)| reinterpreted_m <= tol.robot_extent_m)
             .collect();
-        format!(
-            "{name} is {length_m:.4} m long, declared in {}, but the robot is at most {} m \
-             across. The numbers fit {}; the unit is probably wrong",
-            t.unit(),
+        let typical = tol.typical_offset_m.max(1e-6);
+        candidates.sort_by(|a, b| {
+            let distance = |m: f64| (m / typical).ln().abs();
+            distance(a.1).total_cmp(&distance(b.1))
+        });
+        let name = t.label().name();
+        let message = if candidates.is_empty() {
+            format!(
+                "{name} is {length_m:.4} m long, more than the robot's extent of {} m, and no \
+                 smaller unit makes it fit. If this edge leaves the robot, add its parent to the \
+                 world frames; otherwise check the value",
+                tol.robot_extent_m
+            )
+        } else {
+            let options: Vec<String> = candidates
+                .iter()
+                .map(|(u, m)| format!("{u} ({given:.4} {u} = {m:.5} m)"))
+                .collect();
+            format!(
+                "{name} is {length_m:.4} m long, declared in {}, but the robot is at most {} m \
+                 across. The numbers fit {}; the unit is probably wrong",
+                t.unit(),
+                tol.robot_extent_m,
+                options.join(" or ")
+            )
+        };
+        let mut finding = Finding::new(
+            CheckKind::UnitPlausibility,
+            Severity::Warn,
+            t,
+            length_m,
             tol.robot_extent_m,
-            options.join(" or ")
-        )
-    };
-    let mut finding = Finding::new(
-        CheckKind::UnitPlausibility,
-        Severity::Warn,
-        t,
-        length_m,
-        tol.robot_extent_m,
-        message,
-    );
-    finding.hint = Some(Hint::CandidateUnits(
-        candidates.into_iter().map(|(u, _)| u).collect(),
-    ));
-    vec![finding]
+            message,
+        );
+        finding.hint = Some(Hint::CandidateUnits(
+            candidates.into_iter().map(|(u, _)| u).collect(),
+        ));
+        vec![finding]
+    })
 }
 
 /// A chain whose edges were declared in different units. Correct (every translation is
 /// converted to metres with the exact factor) but worth knowing, so info level only.
 pub fn mixed_units(chain: &[Transform]) -> Result<Vec<Finding>, TransformError> {
-    crate::observe::check("mixed_units", &[chain], || mixed_units_unobserved(chain))
-}
-
-fn mixed_units_unobserved(chain: &[Transform]) -> Result<Vec<Finding>, TransformError> {
-    let composed = compose_chain(chain)?;
-    let mut units: Vec<LengthUnit> = Vec::new();
-    for edge in chain {
-        if !units.contains(&edge.unit()) {
-            units.push(edge.unit());
+    crate::observe::check("mixed_units", &[chain], || {
+        let composed = compose_chain(chain)?;
+        let mut units: Vec<LengthUnit> = Vec::new();
+        for edge in chain {
+            if !units.contains(&edge.unit()) {
+                units.push(edge.unit());
+            }
         }
-    }
-    if units.len() < 2 {
-        return Ok(Vec::new());
-    }
-    let per_edge: Vec<String> = chain
-        .iter()
-        .map(|e| format!("{} in {}", e.label().name(), e.unit()))
-        .collect();
-    Ok(vec![Finding::new(
-        CheckKind::MixedUnits,
-        Severity::Info,
-        &composed,
-        units.len() as f64,
-        1.0,
-        format!(
-            "the chain {} mixes {} declared units ({}); each was converted to metres exactly",
-            composed.label().name(),
-            units.len(),
-            per_edge.join(", ")
-        ),
-    )])
+        if units.len() < 2 {
+            return Ok(Vec::new());
+        }
+        let per_edge: Vec<String> = chain
+            .iter()
+            .map(|e| format!("{} in {}", e.label().name(), e.unit()))
+            .collect();
+        Ok(vec![Finding::new(
+            CheckKind::MixedUnits,
+            Severity::Info,
+            &composed,
+            units.len() as f64,
+            1.0,
+            format!(
+                "the chain {} mixes {} declared units ({}); each was converted to metres exactly",
+                composed.label().name(),
+                units.len(),
+                per_edge.join(", ")
+            ),
+        )])
+    })
 }
 
 #[cfg(test)]

@@ -2,10 +2,6 @@
 
 use thiserror::Error;
 
-use super::ENV_RRD;
-#[cfg(doc)]
-use super::set_global;
-
 /// Why a recorder could not be opened or flushed.
 #[derive(Debug, Clone, PartialEq, Eq, Error)]
 #[non_exhaustive]
@@ -33,10 +29,4 @@ pub enum RecordError {
         /// How long the flush waited.
         waited_ms: u64,
     },
-    /// [`set_global`] was called after the global recorder was installed or first used.
-    #[error(
-        "the global recorder is already set (by an earlier set_global, or by the first use of \
-         record::global() from {ENV_RRD}); set it once, at the start of main"
-    )]
-    GlobalAlreadySet,
 }

@@ -139,11 +139,11 @@ impl EvidenceRows {
                     kept.push((crate::evidence::rows::ENTITY_RUN, json.clone()));
                 }
                 if let Err(reason) = send_json(rec, layout::EVIDENCE_RUN, [], vec![json]) {
-                    eprintln!("frame-audit: the recording has no evidence header ({reason})");
+                    log::warn!("frame-audit: the recording has no evidence header ({reason})");
                 }
             }
             Err(reason) => {
-                eprintln!("frame-audit: the evidence header cannot be written ({reason})");
+                log::warn!("frame-audit: the evidence header cannot be written ({reason})");
             }
         }
     }
@@ -203,10 +203,10 @@ impl EvidenceRows {
         let written = assemble(kept.iter().map(|(entity, json)| (*entity, json.as_str())))
             .and_then(|record| record.write_file(path));
         if let Err(reason) = written {
-            eprintln!("frame-audit: the evidence JSON was not written: {reason}");
+            log::warn!("frame-audit: the evidence JSON was not written: {reason}");
         }
         if self.unwritable > 0 {
-            eprintln!(
+            log::warn!(
                 "frame-audit: {} lookups held a number that is not finite and are not in the \
                  evidence",
                 self.unwritable

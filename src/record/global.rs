@@ -1,119 +1,59 @@
-//! The process-wide recorder and the scoped default: how code deep in the stack records
-//! into the application's recording without being handed a recorder.
+//! The process-wide recorder: the one [`crate::observe::set_global`] installed, or the one
+//! [`ENV_RRD`] names, for code that wants to be auditable without passing a recorder
+//! around.
 
-use std::sync::{Arc, OnceLock};
+use std::sync::OnceLock;
 
-use super::{ENV_RRD, RecordError, Recorder, RecorderOptions};
-use crate::{observe, tree};
+use super::{ENV_RRD, Recorder, RecorderOptions};
+use crate::observe;
 
-static GLOBAL: OnceLock<Recorder> = OnceLock::new();
-
-/// Makes `recorder` the default for every tree with nothing attached, and for
-/// compositions and check functions anywhere in the process.
-fn install(recorder: &Recorder) {
-    if recorder.is_enabled() {
-        observe::set_global(Arc::new(recorder.clone()));
-        tree::observer::set_global(Arc::new(recorder.clone()));
-    }
-}
-
-/// Installs `recorder` as the process-wide recorder, once, at the start of `main`: from
-/// then on every [`crate::tree::FrameTree`] with nothing attached, every
-/// [`crate::Transform::compose`] and [`crate::Transform::inverse`], and every free check
-/// function records into it, and [`global`] returns it. Threads inside [`with_default`]
-/// record to their scoped recorder instead.
-///
-/// # Errors
-///
-/// [`RecordError::GlobalAlreadySet`] when a global recorder is already in place (an earlier
-/// call, or a first use of [`global`], which opens the one of [`ENV_RRD`]).
-///
-/// # Examples
-///
-/// ```no_run
-/// use frame_audit::record::{self, Recorder, RecorderOptions};
-///
-/// fn main() -> Result<(), Box<dyn std::error::Error>> {
-///     record::set_global(Recorder::to_file("audit.rrd", RecorderOptions::default())?)?;
-///     let _flush = record::flush_on_exit();
-///     // ... the program, unchanged: its trees, compositions and checks are recorded.
-///     Ok(())
-/// }
-/// ```
-pub fn set_global(recorder: Recorder) -> Result<(), RecordError> {
-    let mut installed = false;
-    GLOBAL.get_or_init(|| {
-        installed = true;
-        recorder.clone()
-    });
-    if !installed {
-        return Err(RecordError::GlobalAlreadySet);
-    }
-    install(&recorder);
-    Ok(())
-}
-
-/// Runs `f` with `recorder` as this thread's default (it wins over [`set_global`]'s):
-/// trees with nothing attached, compositions and checks called inside `f` record into it.
-/// The previous default is back afterwards, even if `f` panics.
+/// The process-wide recorder: the recorder given to [`crate::observe::set_global`], else
+/// one that records to the path in [`ENV_RRD`] (`FRAME_AUDIT_RRD=audit.rrd`), opened on
+/// first use and then installed as the process default. It is disabled when the variable
+/// is unset or empty, or when Rerun's own `RERUN=off` is set (which wins: no file is
+/// created); a path that cannot be opened is logged once and leaves recording off. Either
+/// way the file is finished when the process exits (and earlier, when
+/// [`flush_on_exit`]'s guard is dropped).
 ///
 /// # Examples
 ///
 /// ```
-/// use frame_audit::record::{self, Recorder, RecorderOptions};
-/// use frame_audit::tree::{FrameTree, LookupTime};
-/// use frame_audit::Transform;
-///
-/// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
-/// let tree = FrameTree::new(); // made by a library that knows nothing of the recorder
-/// record::with_default(&recorder, || -> Result<(), Box<dyn std::error::Error>> {
-///     tree.set_static_transform(&Transform::builder("base_link", "laser").build()?)?;
-///     tree.lookup("base_link", "laser", LookupTime::Latest)?;
-///     Ok(())
-/// })?;
-/// recorder.flush()?;
-/// assert_eq!(recorder.stats().written_records, 2); // the insert and the lookup
-/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// // Without FRAME_AUDIT_RRD and without a process default, recording is off.
+/// let recorder = frame_audit::record::global();
+/// assert_eq!(recorder.is_enabled(), std::env::var_os("FRAME_AUDIT_RRD").is_some());
 /// ```
-pub fn with_default<R>(recorder: &Recorder, f: impl FnOnce() -> R) -> R {
-    if !recorder.is_enabled() {
-        return f();
-    }
-    let as_observer = Arc::new(recorder.clone());
-    let as_tree_observer = Arc::new(recorder.clone());
-    observe::with_default(as_observer, || {
-        tree::observer::with_default(as_tree_observer, f)
-    })
-}
-
-/// The process-wide recorder, for code that wants to be auditable without passing a
-/// recorder around: the one given to [`set_global`], else one that records to the path in
-/// [`ENV_RRD`] (`FRAME_AUDIT_RRD=audit.rrd`), opened on first use and then installed as
-/// the default like [`set_global`]'s. It is disabled when the variable is unset or empty,
-/// or when Rerun's own `RERUN=off` is set (which wins: no file is created); a path that
-/// cannot be opened is reported once on stderr and leaves recording off. Hold
-/// [`flush_on_exit`]'s guard in `main` so the end of the run is written; without it the
-/// recording is still flushed every 100 ms.
 pub fn global() -> &'static Recorder {
-    GLOBAL.get_or_init(|| {
+    static FROM_ENV: OnceLock<Recorder> = OnceLock::new();
+    if let Some(installed) = observe::global_as::<Recorder>() {
+        return installed;
+    }
+    let opened = FROM_ENV.get_or_init(|| {
         let recorder = match std::env::var(ENV_RRD) {
             Ok(path) if !path.trim().is_empty() => {
                 match Recorder::to_file(path.trim(), RecorderOptions::default()) {
                     Ok(recorder) => recorder,
                     Err(error) => {
-                        eprintln!("frame-audit: {ENV_RRD} is set but recording is off: {error}");
+                        log::error!("frame-audit: {ENV_RRD} is set but recording is off: {error}");
                         Recorder::disabled()
                     }
                 }
             }
             _ => Recorder::disabled(),
         };
-        install(&recorder);
+        if recorder.is_enabled() && observe::set_global(&recorder).is_err() {
+            log::warn!(
+                "frame-audit: {ENV_RRD} is set but another process default is in place; \
+                 {ENV_RRD} records only what is given to it directly"
+            );
+        }
         recorder
-    })
+    });
+    // The process default may be the one just installed: return the installed clone, so
+    // there is one recorder either way.
+    observe::global_as::<Recorder>().unwrap_or(opened)
 }
 
-/// Flushes the [`global`] recorder when dropped.
+/// Finishes the process default when dropped ([`flush_on_exit`]).
 #[derive(Debug)]
 #[must_use = "hold the guard until the end of main"]
 pub struct FlushGuard {
@@ -122,14 +62,29 @@ pub struct FlushGuard {
 
 impl Drop for FlushGuard {
     fn drop(&mut self) {
-        if let Err(error) = global().flush() {
-            eprintln!("frame-audit: final flush of the recording failed: {error}");
-        }
+        observe::finish_global();
     }
 }
 
-/// Opens the [`global`] recorder from the environment now (unless [`set_global`] set
-/// one), and returns a guard that flushes it when `main` returns.
+/// Opens the [`global`] recorder from the environment now (unless a process default is
+/// set), and returns a guard that finishes the process default's recording when `main`
+/// returns. The process exit finishes it as well; the guard makes the moment explicit
+/// (before other statics' teardown, and in programs that leave through
+/// `std::process::exit` after dropping it).
+///
+/// # Examples
+///
+/// ```no_run
+/// use frame_audit::observe;
+/// use frame_audit::record::{self, Recorder, RecorderOptions};
+///
+/// fn main() -> Result<(), Box<dyn std::error::Error>> {
+///     observe::set_global(&Recorder::to_file("audit.rrd", RecorderOptions::default())?)?;
+///     let _finish = record::flush_on_exit();
+///     // ... the program, unchanged: its trees, compositions and checks are recorded.
+///     Ok(())
+/// }
+/// ```
 pub fn flush_on_exit() -> FlushGuard {
     let _ = global();
     FlushGuard { _private: () }

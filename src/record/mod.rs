@@ -3,12 +3,13 @@
 //!
 //! [`Recorder`] is a facade in the spirit of `tracing`: cheap to clone, and
 //! [`Recorder::disabled`] costs one branch per call, allocates nothing and runs no checks.
-//! Instrument code by attaching a recorder to its tree once ([`FrameTree::attach`]): the
-//! tree's own calls are recorded from then on. Code that never sees the recorder records
-//! into it through [`set_global`] or [`with_default`] (trees with nothing attached,
-//! [`Transform::compose`], [`Transform::inverse`], the free check functions). The explicit
-//! wrappers remain: `recorder.lookup(&tree, ..)`, [`Recorder::audit_chain`],
-//! [`Recorder::compose`], [`Recorder::check`].
+//! A recorder is an [`crate::observe::Observer`]. Instrument code by attaching it to its
+//! tree once ([`FrameTree::attach`]): the tree's own calls are recorded from then on. Code
+//! that never sees the recorder records into it through the spine's defaults,
+//! [`crate::observe::set_global`] or [`crate::observe::with_default`] (trees with nothing
+//! attached, [`Transform::compose`], [`Transform::inverse`], the free check functions). The
+//! explicit calls remain: `recorder.lookup(&tree, ..)` (the same observed lookup),
+//! [`Recorder::audit_chain`], [`Recorder::compose`], [`Recorder::check`].
 //!
 //! ```
 //! use frame_audit::record::{Recorder, RecorderOptions};
@@ -59,10 +60,9 @@ use crate::{transform::Transform, tree::FrameTree};
 use recorder::Inner;
 
 pub use error::RecordError;
-pub use global::{FlushGuard, flush_on_exit, global, set_global, with_default};
+pub use global::{FlushGuard, flush_on_exit, global};
 pub use layout::{TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint};
 pub use options::RecorderOptions;
-pub use program::EventLevel;
 pub use recorder::Recorder;
 pub use stats::RecorderStats;
 pub use writer::Trigger;

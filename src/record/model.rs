@@ -9,8 +9,8 @@ use nalgebra::{Matrix3, Vector3};
 use crate::check::{self, Finding, Severity, Tolerances};
 use crate::evidence::FailureCategory;
 use crate::frame::{FrameId, LengthUnit, Stamp};
+use crate::observe::TimeTravel;
 use crate::transform::{Authority, Transform};
-use crate::tree::observer::TimeTravel;
 use crate::tree::{FrameTree, HopDirection, HopSamples, LookupTime, LookupTrace, Pose};
 
 /// What the evidence needs of a tree hop: the exact samples and values, in f64.
@@ -677,7 +677,7 @@ pub(crate) fn check_record(
 }
 
 /// The record of an insert into a tree, from the tree's observer event.
-pub(crate) fn insert_record(insert: &crate::tree::observer::InsertEvent<'_>) -> InsertRecord {
+pub(crate) fn insert_record(insert: &crate::observe::InsertEvent<'_>) -> InsertRecord {
     let refused = insert.outcome.err().map(|e| {
         let finding = match e {
             crate::tree::TreeError::NotRigid { finding, .. } => Some((**finding).clone()),

@@ -1,15 +1,14 @@
-//! The recorder as an observer: what a tree, a composition or a check function reports
-//! becomes the same records as the recorder's own wrappers make.
-
-use std::sync::Arc;
+//! The recorder as an observer: what a tree, a composition, a check function or the
+//! program reports becomes a record on the writer's queue.
 
 use super::{Inner, Recorder, model};
 use crate::check::Finding;
 use crate::frame::Stamp;
-use crate::observe::Observer;
+use crate::observe::{
+    ClearEvent, InsertEvent, LookupEvent, LookupForm, Observer, ProgramEvent, TreeId,
+};
 use crate::transform::{Transform, TransformError};
-use crate::tree::observer::{ClearEvent, InsertEvent, LookupEvent, LookupForm, TreeObserver};
-use crate::tree::{FrameTree, LookupTime};
+use crate::tree::LookupTime;
 
 impl Recorder {
     /// Notes a stamp the program used.
@@ -38,24 +37,69 @@ impl Recorder {
 
     /// The writer, unless recording is off or the event comes from the recorder's own
     /// nominal tree (its reference lookups are not the program's).
-    fn hears(&self, tree: &FrameTree) -> Option<&Inner> {
+    fn hears(&self, tree: TreeId) -> Option<&Inner> {
         let inner = self.inner.as_deref()?;
         let own_nominal = inner
             .options
             .nominal
             .as_ref()
-            .is_some_and(|nominal| std::ptr::eq(Arc::as_ptr(nominal), tree));
+            .is_some_and(|nominal| nominal.id() == tree);
         (!own_nominal).then_some(inner)
     }
 }
 
-impl TreeObserver for Recorder {
+impl Recorder {
+    fn record_composition(
+        inner: &Inner,
+        factors: &[&Transform],
+        composed: Result<&Transform, &TransformError>,
+    ) {
+        let kind = if factors.len() == 2 {
+            "compose"
+        } else {
+            "compose_chain"
+        };
+        let record = match composed {
+            Ok(composed) => {
+                let chain: Vec<Transform> = factors.iter().map(|t| (*t).clone()).collect();
+                model::chain_record(
+                    model::OwnChain {
+                        kind,
+                        composed,
+                        chain: &chain,
+                        reference: None,
+                        query: None,
+                        probe_m: inner.options.probe_m,
+                    },
+                    Vec::new(),
+                    &inner.options.tolerances,
+                )
+            }
+            Err(error) => {
+                let (Some(first), Some(last)) = (factors.first(), factors.last()) else {
+                    return;
+                };
+                let stamp = factors.iter().map(|t| t.stamp()).max().unwrap_or_default();
+                model::failure_record(
+                    kind,
+                    first.into_frame(),
+                    last.from_frame(),
+                    stamp,
+                    error.to_string(),
+                )
+            }
+        };
+        Recorder::push_chain(inner, record);
+    }
+}
+
+impl Observer for Recorder {
     fn is_enabled(&self) -> bool {
         Recorder::is_enabled(self)
     }
 
-    fn inserted(&self, tree: &FrameTree, insert: &InsertEvent<'_>) {
-        if let Some(inner) = self.hears(tree) {
+    fn inserted(&self, insert: &InsertEvent<'_>) {
+        if let Some(inner) = self.hears(insert.tree) {
             if insert.outcome.is_ok() && !insert.is_static {
                 Recorder::saw_stamp(inner, insert.stamp);
             }
@@ -63,8 +107,8 @@ impl TreeObserver for Recorder {
         }
     }
 
-    fn looked_up(&self, tree: &FrameTree, lookup: &LookupEvent<'_>) {
-        let Some(inner) = self.hears(tree) else {
+    fn looked_up(&self, lookup: &LookupEvent<'_>) {
+        let Some(inner) = self.hears(lookup.tree) else {
             return;
         };
         // Time travel mixes two times on purpose: its stamps are not checked for age.
@@ -77,7 +121,9 @@ impl TreeObserver for Recorder {
                 trace,
                 lookup.target,
                 lookup.source,
-                Recorder::check_time(inner, lookup.at, trace.stamp),
+                lookup
+                    .data_time
+                    .unwrap_or_else(|| Recorder::check_time(inner, lookup.at, trace.stamp)),
                 &inner.options,
                 check_stamps,
             ),
@@ -85,9 +131,9 @@ impl TreeObserver for Recorder {
                 lookup.form.name(),
                 lookup.target,
                 lookup.source,
-                match lookup.at {
-                    LookupTime::At(stamp) => stamp,
-                    LookupTime::Latest => Stamp::ZERO,
+                match (lookup.data_time, lookup.at) {
+                    (Some(stamp), _) | (None, LookupTime::At(stamp)) => stamp,
+                    (None, LookupTime::Latest) => Stamp::ZERO,
                 },
                 error.to_string(),
             ),
@@ -102,8 +148,8 @@ impl TreeObserver for Recorder {
         Recorder::push_chain(inner, record);
     }
 
-    fn cleared(&self, tree: &FrameTree, cleared: &ClearEvent) {
-        let Some(inner) = self.hears(tree) else {
+    fn cleared(&self, cleared: &ClearEvent) {
+        let Some(inner) = self.hears(cleared.tree) else {
             return;
         };
         let text = format!(
@@ -112,9 +158,7 @@ impl TreeObserver for Recorder {
         );
         Recorder::push_event(inner, rerun::TextLogLevel::INFO, text, None, Some("clear"));
     }
-}
 
-impl Observer for Recorder {
     fn composed(&self, factors: &[&Transform], result: &Result<Transform, TransformError>) {
         if let Some(inner) = &self.inner {
             Recorder::record_composition(inner, factors, result.as_ref());
@@ -163,6 +207,18 @@ impl Observer for Recorder {
             model::check_record(check, subjects, findings.map_err(ToString::to_string))
         {
             Recorder::push_chain(inner, record);
+        }
+    }
+
+    fn program_event(&self, event: &ProgramEvent<'_>) {
+        if let Some(inner) = &self.inner {
+            Recorder::push_program_event(inner, event);
+        }
+    }
+
+    fn finish(&self) {
+        if let Err(error) = self.close() {
+            log::warn!("frame-audit: the recording could not be finished: {error}");
         }
     }
 }

@@ -5,31 +5,16 @@
 use super::{Inner, Recorder, model};
 use crate::check::Finding;
 use crate::frame::{FrameError, FrameRef, Stamp};
+use crate::observe::{EventLevel, ProgramEvent};
 
-/// The level of a program event, as Rerun's text log shows it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum EventLevel {
-    /// Fine-grained tracing.
-    Trace,
-    /// Debugging detail.
-    Debug,
-    /// Something the program did.
-    Info,
-    /// Something that looks wrong.
-    Warn,
-    /// Something that went wrong.
-    Error,
-}
-
-impl EventLevel {
-    fn rerun_level(self) -> &'static str {
-        match self {
-            EventLevel::Trace => rerun::TextLogLevel::TRACE,
-            EventLevel::Debug => rerun::TextLogLevel::DEBUG,
-            EventLevel::Info => rerun::TextLogLevel::INFO,
-            EventLevel::Warn => rerun::TextLogLevel::WARN,
-            EventLevel::Error => rerun::TextLogLevel::ERROR,
-        }
+/// The Rerun text-log level of a program event's level.
+fn rerun_level(level: EventLevel) -> &'static str {
+    match level {
+        EventLevel::Trace => rerun::TextLogLevel::TRACE,
+        EventLevel::Debug => rerun::TextLogLevel::DEBUG,
+        EventLevel::Info => rerun::TextLogLevel::INFO,
+        EventLevel::Warn => rerun::TextLogLevel::WARN,
+        EventLevel::Error => rerun::TextLogLevel::ERROR,
     }
 }
 
@@ -64,31 +49,71 @@ impl Recorder {
         )
     }
 
-    fn push_point(
-        &self,
-        kind: model::PointKind,
-        label: &str,
-        frame: impl FrameRef,
-        position_m: [f64; 3],
-        stamp: Stamp,
-    ) -> Result<(), FrameError> {
-        let frame = frame.to_frame_id()?;
-        let Some(inner) = &self.inner else {
-            return Ok(());
-        };
-        Recorder::saw_stamp(inner, stamp);
+    /// Queues a program event as its record (the one road for [`Recorder::log_target`]
+    /// and the others, and for [`crate::observe::program_event`]).
+    pub(super) fn push_program_event(inner: &Inner, event: &ProgramEvent<'_>) {
         let (lookup_seq, step) = Recorder::now(inner);
-        let record = model::PointRecord {
-            kind,
-            label: label.to_owned(),
-            frame,
-            position_m,
-            stamp,
-            lookup_seq,
-            step,
+        let point = |kind, label: &str, frame, position_m, stamp| {
+            model::Record::Point(Box::new(model::PointRecord {
+                kind,
+                label: label.to_owned(),
+                frame,
+                position_m,
+                stamp,
+                lookup_seq,
+                step,
+            }))
         };
-        Recorder::push(inner, model::Record::Point(Box::new(record)));
-        Ok(())
+        let record = match *event {
+            ProgramEvent::Target {
+                label,
+                frame,
+                position_m,
+                stamp,
+            } => {
+                Recorder::saw_stamp(inner, stamp);
+                point(model::PointKind::Target, label, frame, position_m, stamp)
+            }
+            ProgramEvent::Observed {
+                label,
+                frame,
+                position_m,
+                stamp,
+            } => {
+                Recorder::saw_stamp(inner, stamp);
+                point(model::PointKind::Observed, label, frame, position_m, stamp)
+            }
+            ProgramEvent::Line { level, text, stamp } => {
+                Recorder::saw_stamp(inner, stamp);
+                return Recorder::push_event(
+                    inner,
+                    rerun_level(level),
+                    text.to_owned(),
+                    Some(stamp),
+                    None,
+                );
+            }
+            ProgramEvent::Findings(findings) => {
+                if findings.is_empty() {
+                    return;
+                }
+                model::Record::Findings(Box::new(model::FindingsRecord {
+                    findings: findings.to_vec(),
+                    lookup_seq,
+                    step,
+                    category: super::category::decode(
+                        inner.category.load(std::sync::atomic::Ordering::Relaxed),
+                    ),
+                }))
+            }
+        };
+        Recorder::push(inner, record);
+    }
+
+    fn program(&self, event: &ProgramEvent<'_>) {
+        if let Some(inner) = &self.inner {
+            Recorder::push_program_event(inner, event);
+        }
     }
 
     /// Logs where the program sent something (the gripper's goal), in `frame`, metres, at
@@ -101,7 +126,8 @@ impl Recorder {
     /// # Examples
     ///
     /// ```
-    /// use frame_audit::record::{EventLevel, Recorder, RecorderOptions};
+    /// use frame_audit::observe::EventLevel;
+    /// use frame_audit::record::{Recorder, RecorderOptions};
     /// use frame_audit::Stamp;
     ///
     /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
@@ -118,7 +144,14 @@ impl Recorder {
         position_m: [f64; 3],
         stamp: Stamp,
     ) -> Result<(), FrameError> {
-        self.push_point(model::PointKind::Target, label, frame, position_m, stamp)
+        let frame = frame.to_frame_id()?;
+        self.program(&ProgramEvent::Target {
+            label,
+            frame,
+            position_m,
+            stamp,
+        });
+        Ok(())
     }
 
     /// Logs where it ended up (the gripper's measured position): a magenta labelled point
@@ -134,37 +167,33 @@ impl Recorder {
         position_m: [f64; 3],
         stamp: Stamp,
     ) -> Result<(), FrameError> {
-        self.push_point(model::PointKind::Observed, label, frame, position_m, stamp)
+        let frame = frame.to_frame_id()?;
+        self.program(&ProgramEvent::Observed {
+            label,
+            frame,
+            position_m,
+            stamp,
+        });
+        Ok(())
     }
 
     /// Logs a line of the program's own, with a level, in the findings log
     /// (`findings/program`); warnings and errors count as problems for
     /// [`super::RecorderOptions::trigger`].
     pub fn log_event(&self, level: EventLevel, text: impl Into<String>, stamp: Stamp) {
-        if let Some(inner) = &self.inner {
-            Recorder::saw_stamp(inner, stamp);
-            Recorder::push_event(inner, level.rerun_level(), text.into(), Some(stamp), None);
+        if self.is_enabled() {
+            let text = text.into();
+            self.program(&ProgramEvent::Line {
+                level,
+                text: &text,
+                stamp,
+            });
         }
     }
 
     /// Logs findings computed elsewhere (a check the program ran itself, a diagnosis) as
     /// rows and lines like the recorder's own, each at its finding's stamp.
     pub fn log_findings(&self, findings: &[Finding]) {
-        let Some(inner) = &self.inner else {
-            return;
-        };
-        if findings.is_empty() {
-            return;
-        }
-        let (lookup_seq, step) = Recorder::now(inner);
-        let record = model::FindingsRecord {
-            findings: findings.to_vec(),
-            lookup_seq,
-            step,
-            category: super::category::decode(
-                inner.category.load(std::sync::atomic::Ordering::Relaxed),
-            ),
-        };
-        Recorder::push(inner, model::Record::Findings(Box::new(record)));
+        self.program(&ProgramEvent::Findings(findings));
     }
 }

@@ -7,11 +7,11 @@ use std::sync::{Arc, Mutex, OnceLock};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
+#[cfg(doc)]
+use super::TIMELINE_STAMP;
 use super::model::{self, Record};
 use super::writer::{Message, Shared, Writer, WriterOptions};
 use super::{RecordError, RecorderOptions, RecorderStats};
-#[cfg(doc)]
-use super::{TIMELINE_STAMP, set_global, with_default};
 #[cfg(doc)]
 use crate::tree::FrameTree;
 
@@ -52,7 +52,7 @@ impl Drop for Inner {
                     let _ = writer.join();
                 }
             }
-            Err(RecvTimeoutError::Timeout) => eprintln!(
+            Err(RecvTimeoutError::Timeout) => log::warn!(
                 "frame-audit: the recording sink did not finish within {:.1} s; the last \
                  rows may be missing",
                 timeout.as_secs_f64()
@@ -63,10 +63,10 @@ impl Drop for Inner {
 
 /// The recording facade. Clones share one writer; the last clone to go flushes it.
 ///
-/// A recorder is a [`crate::tree::observer::TreeObserver`] and an
-/// [`crate::observe::Observer`]: attach it to a tree once ([`FrameTree::attach`]), or make
-/// it the default ([`set_global`], [`with_default`]), and the tree's calls, compositions
-/// and checks are recorded with no change at the call sites.
+/// A recorder is an [`crate::observe::Observer`]: attach it to a tree once
+/// ([`FrameTree::attach`]), or make it a default ([`crate::observe::set_global`],
+/// [`crate::observe::with_default`]), and the tree's calls, compositions and checks are
+/// recorded with no change at the call sites.
 #[derive(Clone, Default)]
 pub struct Recorder {
     pub(super) inner: Option<Arc<Inner>>,
@@ -275,7 +275,7 @@ impl Recorder {
                 })),
             },
             Err(error) => {
-                eprintln!(
+                log::error!(
                     "frame-audit: cannot start the recorder thread ({error}); recording is off"
                 );
                 Recorder {
@@ -333,7 +333,57 @@ impl Recorder {
     /// Sends everything queued to Rerun and waits until the sink has it, or until the
     /// flush timeout (default 30 s). Done automatically at least every 100 ms and when the
     /// last clone is dropped.
+    ///
+    /// # Errors
+    ///
+    /// [`RecordError::SinkFailed`] when the sink reported a failure,
+    /// [`RecordError::Timeout`] past the flush timeout, [`RecordError::WriterGone`] when the
+    /// writer thread ended.
+    ///
+    /// # Examples
+    ///
+    /// See [the module](super).
     pub fn flush(&self) -> Result<(), RecordError> {
+        self.ask_writer(Message::Flush)
+    }
+
+    /// Finishes the recording now: sends everything queued, writes the end of the stream
+    /// (a file then reads as complete, whoever still holds a clone), and stops recording;
+    /// later records are counted as dropped. What the process default's exit hook and
+    /// [`super::flush_on_exit`]'s guard call; closing twice is harmless.
+    ///
+    /// # Errors
+    ///
+    /// As [`Recorder::flush`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::Transform;
+    ///
+    /// let path = std::env::temp_dir().join("frame-audit-close.rrd");
+    /// let recorder = Recorder::to_file(&path, RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// tree.attach(&recorder);
+    /// tree.set_static_transform(&Transform::builder("base_link", "laser").build()?)?;
+    /// recorder.close()?; // the file is complete, though `recorder` and `tree` live on
+    /// tree.set_static_transform(&Transform::builder("base_link", "camera").build()?)?;
+    /// recorder.flush()?;
+    /// assert_eq!(recorder.stats().written_records, 1);
+    /// assert_eq!(recorder.stats().dropped_records, 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn close(&self) -> Result<(), RecordError> {
+        self.ask_writer(Message::Close)
+    }
+
+    /// Sends the writer a request and waits for its answer, up to the flush timeout.
+    fn ask_writer(
+        &self,
+        request: fn(mpsc::SyncSender<Result<(), String>>) -> Message,
+    ) -> Result<(), RecordError> {
         let Some(inner) = &self.inner else {
             return Ok(());
         };
@@ -346,7 +396,7 @@ impl Recorder {
         };
         let started = Instant::now();
         let (reply, answer) = mpsc::sync_channel(1);
-        let mut message = Message::Flush(reply);
+        let mut message = request(reply);
         // The queue may be full of records a stalled sink cannot take: wait, but not
         // forever.
         loop {

@@ -8,8 +8,8 @@ use super::{Recorder, RecorderOptions, evidence_rows};
 use crate::check::Finding;
 use crate::evidence::{EvidenceRecord, FailureCategory, LookupEvidence};
 use crate::frame::{FrameId, Stamp};
+use crate::observe::TimeTravel;
 use crate::transform::Transform;
-use crate::tree::observer::TimeTravel;
 use crate::tree::{LookupTime, LookupTrace};
 
 /// A traced lookup to record as a live one would be.

@@ -1,22 +1,22 @@
-//! The recorder's explicit wrappers: `recorder.lookup(&tree, ..)`, inserts, compositions,
-//! chains, single checks and known points, each audited and recorded.
+//! The recorder's explicit calls: `recorder.lookup(&tree, ..)`, inserts and compositions
+//! recorded into this recorder (the same observed calls as an attached tree or a default
+//! makes), and the recorder's own audits of chains, single transforms and known points.
 
-use std::sync::atomic::Ordering;
+use std::sync::Arc;
 
-use super::recorder::Inner;
 use super::{Recorder, model};
 use crate::check::{self, Finding, KnownPointReport};
-use crate::frame::{FrameId, FrameRef, Stamp};
-use crate::observe::Quiet;
+use crate::frame::{FrameRef, Stamp};
+use crate::observe::{Observer, Quiet, quiet};
 use crate::transform::{Transform, TransformError};
-use crate::tree::observer::{InsertEvent, InsertForm};
 use crate::tree::{FrameTree, LookupTime, TreeError};
 
 impl Recorder {
-    /// [`FrameTree::lookup`], audited: the chain hop by hop, the probe point after each
-    /// hop, the residual per hop against the nominal tree, every check, and the findings.
-    /// The answer is the tree's, recorded or not. (With the recorder attached to the tree,
-    /// a plain `tree.lookup(..)` records the same.)
+    /// [`FrameTree::lookup`], recorded into this recorder whatever is attached to the
+    /// tree: the chain hop by hop, the probe point after each hop, the residual per hop
+    /// against the nominal tree, every check, and the findings. It is the observed lookup
+    /// an attached tree makes (one traced walk, the same record); the answer is the
+    /// tree's, recorded or not.
     ///
     /// # Errors
     ///
@@ -28,12 +28,7 @@ impl Recorder {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
-        let _quiet = Quiet::enter();
-        let Some(inner) = &self.inner else {
-            return tree.lookup(target, source, at);
-        };
-        let (target, source, at) = (target.to_frame_id()?, source.to_frame_id()?, at.into());
-        Recorder::audited_lookup(inner, tree, target, source, at, None)
+        self.observed_lookup(tree, target, source, at.into(), None)
     }
 
     /// A lookup at [`LookupTime::Latest`] used for data stamped `data_time` (an image, a
@@ -51,82 +46,27 @@ impl Recorder {
         source: impl FrameRef,
         data_time: Stamp,
     ) -> Result<Transform, TreeError> {
-        let _quiet = Quiet::enter();
-        let Some(inner) = &self.inner else {
-            return tree.lookup(target, source, LookupTime::Latest);
-        };
-        let (target, source) = (target.to_frame_id()?, source.to_frame_id()?);
-        Recorder::audited_lookup(
-            inner,
-            tree,
-            target,
-            source,
-            LookupTime::Latest,
-            Some(data_time),
-        )
+        self.observed_lookup(tree, target, source, LookupTime::Latest, Some(data_time))
     }
 
-    fn audited_lookup(
-        inner: &Inner,
+    fn observed_lookup(
+        &self,
         tree: &FrameTree,
-        target: FrameId,
-        source: FrameId,
+        target: impl FrameRef,
+        source: impl FrameRef,
         at: LookupTime,
         data_time: Option<Stamp>,
     ) -> Result<Transform, TreeError> {
-        let answer = tree.lookup_traced(target, source, at);
-        Recorder::record_trace(
-            inner,
-            "lookup",
-            (target, source, at),
-            answer.as_ref(),
-            data_time,
-            true,
-        );
-        answer.map(|trace| trace.transform)
+        if !self.is_enabled() {
+            return quiet(|| tree.lookup(target, source, at));
+        }
+        tree.observed_by(Arc::new(self.clone()))
+            .lookup(tree, target, source, at, data_time)
     }
 
-    /// Records a traced lookup or its failure; stamps are checked against `data_time`
-    /// (default: the lookup's own time) when `check_stamps`.
-    fn record_trace(
-        inner: &Inner,
-        kind: &'static str,
-        (target, source, at): (FrameId, FrameId, LookupTime),
-        outcome: Result<&crate::tree::LookupTrace, &TreeError>,
-        data_time: Option<Stamp>,
-        check_stamps: bool,
-    ) -> i64 {
-        let mut record = match outcome {
-            Ok(trace) => model::lookup_record(
-                trace,
-                target,
-                source,
-                data_time.unwrap_or(trace.stamp),
-                &inner.options,
-                check_stamps,
-            ),
-            Err(error) => {
-                let query = match (data_time, at) {
-                    (Some(stamp), _) | (None, LookupTime::At(stamp)) => stamp,
-                    (None, LookupTime::Latest) => Stamp::ZERO,
-                };
-                model::failure_record(kind, target, source, query, error.to_string())
-            }
-        };
-        record.kind = kind;
-        record.asked(at, None);
-        Recorder::push_chain_returning(inner, record)
-    }
-
-    fn push_chain_returning(inner: &Inner, chain: model::ChainRecord) -> i64 {
-        let seq = inner.lookups.load(Ordering::Relaxed) + 1;
-        Recorder::push_chain(inner, chain);
-        seq
-    }
-
-    /// [`FrameTree::set_transform`], recorded: the edge as a `Transform3D` with its
-    /// parent and child frames, or the refusal with its reason and finding. (With the
-    /// recorder attached to the tree, a plain `tree.set_transform(..)` records the same.)
+    /// [`FrameTree::set_transform`], recorded into this recorder whatever is attached to
+    /// the tree: the edge as a `Transform3D` with its parent and child frames, or the
+    /// refusal with its reason and finding.
     ///
     /// # Errors
     ///
@@ -153,22 +93,17 @@ impl Recorder {
     }
 
     fn insert(&self, tree: &FrameTree, t: &Transform, is_static: bool) -> Result<(), TreeError> {
-        let _quiet = Quiet::enter();
-        let result = if is_static {
-            tree.set_static_transform(t)
-        } else {
-            tree.set_transform(t)
-        };
-        if let Some(inner) = &self.inner {
-            let form = if is_static {
-                InsertForm::SetStaticTransform
-            } else {
-                InsertForm::SetTransform
-            };
-            let event = InsertEvent::of_transform(form, t, is_static, result.as_ref().map(|_| ()));
-            Recorder::push_insert(inner, model::insert_record(&event));
+        if !self.is_enabled() {
+            return quiet(|| {
+                if is_static {
+                    tree.set_static_transform(t)
+                } else {
+                    tree.set_transform(t)
+                }
+            });
         }
-        result
+        tree.observed_by(Arc::new(self.clone()))
+            .set_transform(tree, t, is_static)
     }
 
     /// Audits a chain of your own transforms (composition order: `chain[0] * chain[1] *
@@ -230,53 +165,8 @@ impl Recorder {
     ) -> Result<Transform, TransformError> {
         let _quiet = Quiet::enter();
         let composed = a_from_b.compose(b_from_c);
-        if let Some(inner) = &self.inner {
-            Recorder::record_composition(inner, &[a_from_b, b_from_c], composed.as_ref());
-        }
+        Observer::composed(self, &[a_from_b, b_from_c], &composed);
         composed
-    }
-
-    pub(super) fn record_composition(
-        inner: &Inner,
-        factors: &[&Transform],
-        composed: Result<&Transform, &TransformError>,
-    ) {
-        let kind = if factors.len() == 2 {
-            "compose"
-        } else {
-            "compose_chain"
-        };
-        let record = match composed {
-            Ok(composed) => {
-                let chain: Vec<Transform> = factors.iter().map(|t| (*t).clone()).collect();
-                model::chain_record(
-                    model::OwnChain {
-                        kind,
-                        composed,
-                        chain: &chain,
-                        reference: None,
-                        query: None,
-                        probe_m: inner.options.probe_m,
-                    },
-                    Vec::new(),
-                    &inner.options.tolerances,
-                )
-            }
-            Err(error) => {
-                let (Some(first), Some(last)) = (factors.first(), factors.last()) else {
-                    return;
-                };
-                let stamp = factors.iter().map(|t| t.stamp()).max().unwrap_or_default();
-                model::failure_record(
-                    kind,
-                    first.into_frame(),
-                    last.from_frame(),
-                    stamp,
-                    error.to_string(),
-                )
-            }
-        };
-        Recorder::push_chain(inner, record);
     }
 
     /// Every single-transform check on one transform, recorded as a one-hop chain. The

@@ -41,7 +41,7 @@ impl Shared {
     pub(crate) fn report_failure(&self, message: String) {
         let mut error = self.sink_error.lock().unwrap_or_else(|e| e.into_inner());
         if error.is_none() {
-            eprintln!(
+            log::error!(
                 "frame-audit: the recording sink failed ({message}); recording stops, the \
                  program goes on"
             );
@@ -62,6 +62,9 @@ pub(crate) enum Message {
     Record(Record),
     /// Send everything buffered, flush Rerun, and answer.
     Flush(SyncSender<Result<(), String>>),
+    /// Finish the recording (what the end of the run writes, the end-of-stream marker
+    /// included), answer, and stop: later records are counted as dropped.
+    Close(SyncSender<Result<(), String>>),
 }
 
 /// Keep the last `before` records in memory and write them, with the next `after`, when
@@ -221,11 +224,12 @@ impl Writer {
             self.options.view_eye,
             self.options.has_reference,
         ) {
-            eprintln!("frame-audit: the recording has no layout ({reason}); the data is complete");
+            log::warn!("frame-audit: the recording has no layout ({reason}); the data is complete");
         }
         self.evidence.send_header(&self.rec);
         let mut next_send = Instant::now() + self.options.flush_interval;
         let mut next_health = Instant::now() + self.options.health_interval;
+        let mut closing = None;
         loop {
             let wait = next_send.saturating_duration_since(Instant::now());
             match messages.recv_timeout(wait) {
@@ -236,6 +240,10 @@ impl Writer {
                     // Before the answer, so the caller finds the file once flush returns.
                     self.evidence.write_json();
                     let _ = reply.send(flushed);
+                }
+                Ok(Message::Close(reply)) => {
+                    closing = Some(reply);
+                    break;
                 }
                 Err(RecvTimeoutError::Timeout) => {}
                 Err(RecvTimeoutError::Disconnected) => break,
@@ -254,8 +262,26 @@ impl Writer {
         self.log_still_present();
         self.flush_views();
         self.send_batch();
-        let _ = self.flush_rerun(Duration::from_secs(30));
+        let flushed = self.flush_rerun(Duration::from_secs(30));
+        // Other clones of the stream may live on (`Recorder::recording_stream`, a static
+        // process default): finishing the file sink now writes the end-of-stream marker
+        // without waiting for the last of them to drop.
+        self.rec.finalize_deferred_sinks();
         self.evidence.write_json();
+        if let Some(reply) = closing {
+            let _ = reply.send(flushed);
+        }
+        // Nothing more is written: what is queued until the queue closes is counted as
+        // dropped, and flushes are answered at once.
+        drop(self.rec);
+        for message in messages {
+            match message {
+                Message::Record(record) => self.shared.drop_record(record.row_count()),
+                Message::Flush(reply) | Message::Close(reply) => {
+                    let _ = reply.send(Ok(()));
+                }
+            }
+        }
     }
 
     /// The findings still present when the recording ends, each with its count.

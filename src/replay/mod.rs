@@ -53,7 +53,7 @@
 mod rebuild;
 mod tolerances;
 
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 
 use thiserror::Error;
 
@@ -61,10 +61,10 @@ use crate::check::Tolerances;
 use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
 use crate::evidence::{EdgeEvidence, HopSource, PoseEvidence, SampleEvidence};
 use crate::frame::{FrameId, LengthUnit, Stamp};
+use crate::observe::TimeTravel;
 use crate::record::replayed::{self, ReplayedChain, ReplayedLookup};
 use crate::record::{RecordError, Recorder, RecorderOptions};
 use crate::transform::Transform;
-use crate::tree::observer::{LookupEvent, TimeTravel, TreeObserver};
 use crate::tree::{FrameTree, LookupTime, LookupTrace, TreeError};
 
 pub use tolerances::{read_tolerances, tolerances_from_str};
@@ -350,18 +350,6 @@ fn replay_own(
     ))
 }
 
-/// Catches the trace of a time-travel lookup, which only an observer sees.
-#[derive(Default)]
-struct CatchTrace(Mutex<Option<LookupTrace>>);
-
-impl TreeObserver for CatchTrace {
-    fn looked_up(&self, _tree: &FrameTree, lookup: &LookupEvent<'_>) {
-        if let Ok(trace) = lookup.outcome {
-            *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(trace.clone());
-        }
-    }
-}
-
 /// Why a lookup cannot be replayed, as text for [`Skipped::reason`].
 fn frame(name: &str) -> Result<FrameId, String> {
     FrameId::new(name).map_err(|e| e.to_string())
@@ -375,19 +363,14 @@ fn traced(tree: &FrameTree, lookup: &LookupEvidence) -> Result<LookupTrace, Stri
             .lookup_traced(query.target.as_str(), query.source.as_str(), at)
             .map_err(|e| e.to_string());
     };
-    let catch = Arc::new(CatchTrace::default());
-    tree.attach_shared(Arc::clone(&catch) as Arc<dyn TreeObserver>);
-    let answer = tree.lookup_at_times(
+    tree.lookup_at_times_traced(
         query.target.as_str(),
         at,
         query.source.as_str(),
         LookupTime::from(travel.source_time),
         travel.fixed.as_str(),
-    );
-    tree.detach();
-    answer.map_err(|e| e.to_string())?;
-    let caught = catch.0.lock().unwrap_or_else(|e| e.into_inner()).take();
-    caught.ok_or_else(|| "the time-travel lookup left no trace".to_owned())
+    )
+    .map_err(|e| e.to_string())
 }
 
 fn why_not(e: TreeError) -> String {

@@ -20,12 +20,13 @@ impl Transform {
     /// # Ok::<(), frame_audit::TransformError>(())
     /// ```
     pub fn compose(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
-        let a_from_c = self.compose_unobserved(b_from_c);
+        let a_from_c = self.product(b_from_c);
         crate::observe::composed(&[self, b_from_c], &a_from_c);
         a_from_c
     }
 
-    fn compose_unobserved(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
+    /// The product behind [`Transform::compose`], which reports it.
+    fn product(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
         if self.from != b_from_c.into {
             return Err(TransformError::FrameMismatch {
                 left_into: self.into,
@@ -60,12 +61,13 @@ impl Transform {
     /// The inverse `b_from_a` of `a_from_b` (the exact affine inverse, so a scaled or
     /// reflected linear part stays scaled or reflected). The translation keeps its unit.
     pub fn inverse(&self) -> Result<Transform, TransformError> {
-        let b_from_a = self.inverse_unobserved();
+        let b_from_a = self.affine_inverse();
         crate::observe::inverted(self, &b_from_a);
         b_from_a
     }
 
-    pub(super) fn inverse_unobserved(&self) -> Result<Transform, TransformError> {
+    /// The inverse behind [`Transform::inverse`], which reports it.
+    fn affine_inverse(&self) -> Result<Transform, TransformError> {
         let determinant = self.linear.determinant();
         if !determinant.is_finite() {
             return Err(TransformError::Overflow {

@@ -6,9 +6,10 @@ use std::sync::{RwLock, RwLockReadGuard, RwLockWriteGuard};
 
 #[cfg(doc)]
 use super::LookupTime;
+use super::attach::ObserverSlot;
 use super::storage::Inner;
 use super::waiters::{Change, Waiters};
-use super::{TreeConfig, TreeError, observer};
+use super::{TreeConfig, TreeError};
 
 /// The frame tree. `Send + Sync`: share it behind an `Arc`; lookups take a read lock and
 /// proceed in parallel, inserts take the write lock briefly.
@@ -38,7 +39,7 @@ pub struct FrameTree {
     config_error: Option<TreeError>,
     inner: RwLock<Inner>,
     pub(super) waiters: Waiters,
-    pub(super) observer: observer::ObserverSlot,
+    pub(super) observer: ObserverSlot,
 }
 
 impl Default for FrameTree {
@@ -69,7 +70,7 @@ impl FrameTree {
             config,
             inner: RwLock::new(Inner::default()),
             waiters: Waiters::default(),
-            observer: observer::ObserverSlot::default(),
+            observer: ObserverSlot::default(),
         }
     }
 

@@ -37,7 +37,7 @@ impl FrameTree {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn set_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
-        if let Some(observed) = self.observed_checking() {
+        if let Some(observed) = self.observed() {
             return observed.set_transform(self, parent_from_child, false);
         }
         self.set_from_transform(parent_from_child, false)
@@ -50,7 +50,7 @@ impl FrameTree {
     /// As [`FrameTree::set_transform`] (a dynamic edge of the same frames is a
     /// [`TreeError::StaticDynamicConflict`]).
     pub fn set_static_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
-        if let Some(observed) = self.observed_checking() {
+        if let Some(observed) = self.observed() {
             return observed.set_transform(self, parent_from_child, true);
         }
         self.set_from_transform(parent_from_child, true)
@@ -236,7 +236,7 @@ impl FrameTree {
     /// [`TreeError::Cycle`], [`TreeError::SelfParent`], or the sample's refusal (the tree
     /// is unchanged for a refused sample).
     pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
-        if let Some(observed) = self.observed_checking() {
+        if let Some(observed) = self.observed() {
             return observed.reparent(self, new_parent_from_child);
         }
         let t = new_parent_from_child;

@@ -6,7 +6,7 @@ use std::time::Duration;
 use super::names::rank_suggestions;
 use super::pose::Pose;
 use super::walk::result_transform;
-use super::{FrameTree, HopDirection, LookupTrace, TreeError};
+use super::{FrameTree, LookupTrace, TreeError};
 use crate::frame::{FrameId, FrameName, FrameRef, Stamp};
 use crate::transform::Transform;
 
@@ -66,12 +66,12 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<Transform, TreeError> {
-        if let Some(observed) = self.observed() {
-            return observed.lookup(self, target, source, at);
-        }
         // Every argument is converted before the lock is taken: a conversion that touches
         // the tree must not deadlock.
         let at = at.into();
+        if let Some(observed) = self.observed() {
+            return observed.lookup(self, target, source, at, None);
+        }
         let (target, source) = (target.frame_name()?, source.frame_name()?);
         self.lookup_names(target, source, at)
             .map_err(|e| self.suggest(e))
@@ -151,10 +151,10 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> Result<LookupTrace, TreeError> {
+        let at = at.into();
         if let Some(observed) = self.observed() {
             return observed.lookup_traced(self, target, source, at);
         }
-        let at = at.into();
         let (target, source) = (target.frame_name()?, source.frame_name()?);
         self.lookup_traced_names(target, source, at)
             .map_err(|e| self.suggest(e))
@@ -166,25 +166,21 @@ impl FrameTree {
         source: FrameName<'_>,
         at: LookupTime,
     ) -> Result<LookupTrace, TreeError> {
+        self.traced_names(target, source, at)
+            .map(|(_, trace)| trace)
+    }
+
+    /// The traced walk behind every observed lookup: the pose and its trace from one read
+    /// of the tree, so what an observer hears is exactly what the caller gets.
+    pub(super) fn traced_names(
+        &self,
+        target: FrameName<'_>,
+        source: FrameName<'_>,
+        at: LookupTime,
+    ) -> Result<(Pose, LookupTrace), TreeError> {
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
-        let mut up = Vec::new();
-        let mut down = Vec::new();
-        let (pose, stamp, is_static) = inner.evaluate(t, s, at, |step| match step.direction {
-            HopDirection::Up => up.push(step),
-            HopDirection::Down => down.push(step),
-        })?;
-        let hops = up
-            .iter()
-            .chain(down.iter().rev())
-            .filter_map(|step| inner.hop(step, stamp))
-            .collect();
-        let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
-        Ok(LookupTrace {
-            transform: result_transform(target, source, stamp, &pose, is_static),
-            stamp,
-            hops,
-        })
+        inner.traced(t, s, at)
     }
 
     /// Time travel, as tf2's advanced `lookupTransform`: `fixed_from_source` at
@@ -203,16 +199,12 @@ impl FrameTree {
         source_time: impl Into<LookupTime>,
         fixed: impl FrameRef,
     ) -> Result<Transform, TreeError> {
-        if let Some(observed) = self.observed() {
-            let (target_time, source_time) = (target_time.into(), source_time.into());
-            return observed.lookup_at_times(
-                self,
-                (target, target_time),
-                (source, source_time),
-                fixed,
-            );
-        }
         let (target_time, source_time) = (target_time.into(), source_time.into());
+        if let Some(observed) = self.observed() {
+            return observed
+                .lookup_at_times(self, (target, target_time), (source, source_time), fixed)
+                .map(|trace| trace.transform);
+        }
         let (target, source, fixed) = (
             target.frame_name()?,
             source.frame_name()?,
@@ -250,6 +242,95 @@ impl FrameTree {
         ))
     }
 
+    /// [`FrameTree::lookup_at_times`] with every hop: the source side's hops (to the fixed
+    /// frame, at `source_time`), then the target side's (at `target_time`). The trace's
+    /// stamp is the target side's.
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameTree::lookup`], for either side.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 1.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)?).build()?,
+    ///     )?;
+    /// }
+    /// // Where the base was at 1 s, seen from the base at 2 s: one metre behind.
+    /// let trace = tree.lookup_at_times_traced("base_link", at(2.0)?, "base_link", at(1.0)?, "odom")?;
+    /// assert_eq!(trace.transform.apply_point([0.0; 3]), [-1.0, 0.0, 0.0]);
+    /// assert_eq!(trace.hops.len(), 2); // up to odom at 1 s, down from odom at 2 s
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn lookup_at_times_traced(
+        &self,
+        target: impl FrameRef,
+        target_time: impl Into<LookupTime>,
+        source: impl FrameRef,
+        source_time: impl Into<LookupTime>,
+        fixed: impl FrameRef,
+    ) -> Result<LookupTrace, TreeError> {
+        let (target_time, source_time) = (target_time.into(), source_time.into());
+        if let Some(observed) = self.observed() {
+            return observed.lookup_at_times(
+                self,
+                (target, target_time),
+                (source, source_time),
+                fixed,
+            );
+        }
+        let (target, source, fixed) = (
+            target.frame_name()?,
+            source.frame_name()?,
+            fixed.frame_name()?,
+        );
+        self.at_times_traced_names(target, target_time, source, source_time, fixed)
+            .map_err(|e| self.suggest(e))
+    }
+
+    /// Both sides of a time-travel lookup, traced under one read of the tree.
+    pub(super) fn at_times_traced_names(
+        &self,
+        target: FrameName<'_>,
+        target_time: LookupTime,
+        source: FrameName<'_>,
+        source_time: LookupTime,
+        fixed: FrameName<'_>,
+    ) -> Result<LookupTrace, TreeError> {
+        let inner = self.read();
+        let (t, s, f) = (
+            inner.resolve(target)?,
+            inner.resolve(source)?,
+            inner.resolve(fixed)?,
+        );
+        let (fixed_from_source, source_side) = inner.traced(f, s, source_time)?;
+        let (target_from_fixed, target_side) = inner.traced(t, f, target_time)?;
+        let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
+        drop(inner);
+        Ok(LookupTrace {
+            transform: result_transform(
+                target,
+                source,
+                target_side.stamp,
+                &target_from_fixed.compose(&fixed_from_source),
+                source_side.transform.is_static() && target_side.transform.is_static(),
+            ),
+            stamp: target_side.stamp,
+            hops: source_side
+                .hops
+                .into_iter()
+                .chain(target_side.hops)
+                .collect(),
+        })
+    }
+
     /// Whether [`FrameTree::lookup`] would succeed now.
     pub fn can_transform(
         &self,
@@ -257,10 +338,10 @@ impl FrameTree {
         source: impl FrameRef,
         at: impl Into<LookupTime>,
     ) -> bool {
+        let at = at.into();
         if let Some(observed) = self.observed() {
             return observed.can_transform(self, target, source, at);
         }
-        let at = at.into();
         let (Ok(target), Ok(source)) = (target.frame_name(), source.frame_name()) else {
             return false;
         };
@@ -290,10 +371,10 @@ impl FrameTree {
         at: impl Into<LookupTime>,
         timeout: Duration,
     ) -> Result<Transform, TreeError> {
+        let at = at.into();
         if let Some(observed) = self.observed() {
             return observed.lookup_wait(self, target, source, at, timeout);
         }
-        let at = at.into();
         let (target, source) = (target.frame_name()?, source.frame_name()?);
         let result = self
             .waiters

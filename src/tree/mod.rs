@@ -31,7 +31,9 @@
 //! Policies where frame-audit deliberately differs from tf2 are listed in the README and
 //! on [`FrameTree`].
 
+mod attach;
 mod buffer;
+mod clear;
 mod config;
 mod error;
 pub mod export;
@@ -40,7 +42,7 @@ mod handle;
 mod insert;
 mod lookup;
 mod names;
-pub mod observer;
+mod observed;
 mod pose;
 mod storage;
 mod summary;

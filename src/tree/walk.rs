@@ -3,7 +3,7 @@
 
 use super::buffer::{Bracket, Miss};
 use super::pose::Pose;
-use super::{Hop, HopDirection, HopSamples, Inner, LookupTime, NONE, Side, TreeError};
+use super::{Hop, HopDirection, HopSamples, Inner, LookupTime, LookupTrace, NONE, Side, TreeError};
 use crate::frame::{FrameId, FrameName, LengthUnit, Stamp};
 use crate::transform::{EdgeLabel, Transform};
 
@@ -297,7 +297,39 @@ impl Inner {
         Ok((pose, eval.stamp(), all_static))
     }
 
-    pub(super) fn hop(&self, step: &WalkStep, stamp: Stamp) -> Option<Hop> {
+    /// [`Inner::evaluate`] with every hop, in the order they are applied (source side up,
+    /// then target side down), and the answer built from the same pose.
+    pub(super) fn traced(
+        &self,
+        target: u32,
+        source: u32,
+        at: LookupTime,
+    ) -> Result<(Pose, LookupTrace), TreeError> {
+        let mut up = Vec::new();
+        let mut down = Vec::new();
+        let (pose, stamp, is_static) =
+            self.evaluate(target, source, at, |step| match step.direction {
+                HopDirection::Up => up.push(step),
+                HopDirection::Down => down.push(step),
+            })?;
+        let hops = up
+            .iter()
+            .chain(down.iter().rev())
+            .filter_map(|step| self.hop(step, stamp))
+            .collect();
+        let (target, source) = (
+            self.nodes[target as usize].frame,
+            self.nodes[source as usize].frame,
+        );
+        let trace = LookupTrace {
+            transform: result_transform(target, source, stamp, &pose, is_static),
+            stamp,
+            hops,
+        };
+        Ok((pose, trace))
+    }
+
+    fn hop(&self, step: &WalkStep, stamp: Stamp) -> Option<Hop> {
         let n = &self.nodes[step.node as usize];
         let edge = n.edge.as_ref()?;
         let stored = edge.buffer.samples();

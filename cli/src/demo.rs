@@ -2,26 +2,20 @@
 //! ahead) with one injected frame mistake, and its reach loop written as ordinary tf-style
 //! code (`tree.set_transform`, `tree.lookup`). The loop knows nothing of recording: [`run`]
 //! attaches a recorder to the tree with one line and every insert and lookup is recorded.
-//! `frame-audit demo` and `examples/robot_loop.rs` run it.
-//!
-//! ```no_run
-//! use frame_audit::demo::{self, Mistake};
-//!
-//! let outcome = demo::run(Mistake::Mm, "recordings/demo.rrd".as_ref())?;
-//! println!("the gripper misses the cup by up to {:.3} m", outcome.worst_miss_m);
-//! # Ok::<(), frame_audit::demo::DemoError>(())
-//! ```
+//! `frame-audit demo` and `examples/robot_loop.rs` (which includes this file) run it: the
+//! demo robot is the command line's, not the library's API.
 
 use std::path::Path;
 use std::sync::Arc;
 
 use thiserror::Error;
 
-use crate::convention;
-use crate::frame::{FrameError, FrameId, LengthUnit, Stamp};
-use crate::record::{EventLevel, RecordError, Recorder, RecorderOptions, ViewEye};
-use crate::transform::{Transform, TransformError};
-use crate::tree::{FrameTree, LookupTime, TreeError};
+use frame_audit::convention;
+use frame_audit::observe::EventLevel;
+use frame_audit::record::{RecordError, Recorder, RecorderOptions, ViewEye};
+use frame_audit::tree::{FrameTree, LookupTime, TreeError};
+use frame_audit::{FrameError, FrameId, LengthUnit, Stamp};
+use frame_audit::{Transform, TransformError};
 
 /// The frame mistakes the demo can inject.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -249,7 +243,7 @@ impl SimulatedRobot {
     /// A composition error (none for this geometry).
     pub fn detect(&self, tick: i64) -> Result<[f64; 3], TransformError> {
         let truth = SimulatedRobot::new(Mistake::None);
-        let odom_from_optical = crate::observe::quiet(|| {
+        let odom_from_optical = frame_audit::observe::quiet(|| {
             self.odom_from_base(tick)?
                 .compose(&SimulatedRobot::correct_mount()?)?
                 .compose(&truth.optical()?)
