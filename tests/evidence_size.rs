@@ -2,7 +2,7 @@
 //! lookup per cycle (one new odometry sample each, four static edges). The test checks that
 //! samples are written once and lookups name them; the figure for a minute is printed by
 //! the ignored test (run it with `--ignored --nocapture`, then filter the evidence out with
-//! the official Rerun CLI to see its share, as the README describes).
+//! the official Rerun CLI to see its share, as `docs/performance.md` describes).
 
 #![cfg(feature = "rerun")]
 

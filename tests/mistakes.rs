@@ -1,6 +1,6 @@
 //! The table of frame mistakes: each is injected into an otherwise correct robot, and the
 //! check that can catch it fires on the right edge. The correct robot yields no finding at
-//! all. The README's table of mistakes is this table.
+//! all. The table of mistakes in `docs/checks.md` is this table.
 //!
 //! The robot: `odom -> base_link` (odometry, dynamic), `base_link -> camera_link` (the
 //! camera mount, static, 0.12075 m forward and 0.31 m up, pitched down 0.2 rad and yawed

@@ -666,7 +666,7 @@ fn defect_11_a_refused_insert_leaves_no_frame_behind() {
 // allocator's bytes, so it runs alone in its own binary.
 
 // ---------------------------------------------------------------------------------------
-// Decided and documented (README, "Differences from tf2").
+// Decided and documented (`docs/tf2-differences.md`).
 
 #[test]
 fn names_with_surrounding_whitespace_are_refused() {

@@ -3,7 +3,7 @@
 //! Debian's tf2 0.7.6) is replayed, and every query must agree to 1e-9 in translation and
 //! rotation (quaternions up to sign), in stamp, and in error kind.
 //!
-//! Where frame-audit deliberately differs from tf2 (README, "Differences from tf2"), the
+//! Where frame-audit deliberately differs from tf2 (`docs/tf2-differences.md`), the
 //! query is classified and our documented behaviour is asserted instead.
 
 use std::collections::HashMap;
