@@ -83,10 +83,40 @@ pub mod spec;
 mod transform;
 pub mod tree;
 
-// Every Rust block of the README runs as a doctest, so the README cannot rot.
-#[cfg(all(doctest, feature = "rerun"))]
+// Every Rust block of the README and of docs/ runs as a doctest, so none of them can rot.
+#[cfg(all(doctest, feature = "rerun", feature = "spec", feature = "bag"))]
 #[doc = include_str!("../README.md")]
 mod readme_doctests {}
+
+#[cfg(all(doctest, feature = "rerun", feature = "spec", feature = "bag"))]
+mod docs_doctests {
+    #[doc = include_str!("../docs/bag-audit.md")]
+    mod bag_audit {}
+    #[doc = include_str!("../docs/checks.md")]
+    mod checks {}
+    #[doc = include_str!("../docs/cli.md")]
+    mod cli {}
+    #[doc = include_str!("../docs/conventions.md")]
+    mod conventions {}
+    #[doc = include_str!("../docs/diagnosis.md")]
+    mod diagnosis {}
+    #[doc = include_str!("../docs/instrumenting.md")]
+    mod instrumenting {}
+    #[doc = include_str!("../docs/json.md")]
+    mod json {}
+    #[doc = include_str!("../docs/layout.md")]
+    mod layout {}
+    #[doc = include_str!("../docs/performance.md")]
+    mod performance {}
+    #[doc = include_str!("../docs/recordings.md")]
+    mod recordings {}
+    #[doc = include_str!("../docs/tf2-differences.md")]
+    mod tf2_differences {}
+    #[doc = include_str!("../docs/tree-file-format.md")]
+    mod tree_file_format {}
+    #[doc = include_str!("../docs/tree.md")]
+    mod tree {}
+}
 
 // One public path per item: the vocabulary every module speaks in (frames, units, stamps,
 // transforms) lives at the root, from private modules; everything else lives at its
