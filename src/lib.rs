@@ -15,18 +15,17 @@
 //!
 //! ## A guide to the crate, layer by layer
 //!
-//! Each layer uses only the ones above it in this list.
+//! Each layer names only the ones above it in this table (`tests/layering.rs` checks it
+//! from the sources, so the module graph has no cycle).
 //!
 //! | layer | where | what it holds |
 //! |---|---|---|
-//! | vocabulary | the root, [`convention`] | [`FrameId`], [`LengthUnit`], [`Stamp`]; the typed transform `a_from_b` ([`Transform`], built with [`TransformBuilder`]); REP 103, FRD, ENU, NED |
+//! | vocabulary | the root, [`convention`], and, at their public paths, [`check::Finding`] and a tree's answers ([`tree::LookupTime`], [`tree::LookupTrace`], [`tree::Pose`], [`tree::TreeError`]) | [`FrameId`], [`LengthUnit`], [`Stamp`]; the typed transform `a_from_b` ([`Transform`], built with [`TransformBuilder`]) and its arithmetic; REP 103, FRD, ENU, NED; the words the spine carries |
 //! | the spine | [`observe`] | one [`observe::Observer`] trait for every event, one registry: a tree's attachment, the thread's scoped default, the process default |
-//! | checks | [`check`] | each check a function returning [`check::Finding`]s; [`check::Tolerances`] |
-//! | the tree | [`tree`] | the time buffer with tf2's semantics; one traced walk behind every lookup form |
-//! | reasoning | [`diagnose`] | which edge and which mistake explain where a known point landed |
-//! | evidence | [`evidence`] | the serde record of a case: exact edges, query, outputs, tolerances |
-//! | inputs | `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | tree files and URDF; ROS 2 bags audited offline |
-//! | Rerun | `record`, `inspect`, `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
+//! | operations that report | [`Transform::compose`], [`Transform::inverse`], [`check`] | each check a function returning [`check::Finding`]s; [`check::Tolerances`] |
+//! | the tree | [`tree`] | the time buffer with tf2's semantics; one traced walk behind every observed lookup form |
+//! | reasoning and inputs | [`diagnose`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
+//! | Rerun | `record`, then `inspect`, then `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
 //!
 //! A `Transform` keeps the raw 3x3 linear part and the translation exactly as given, so a
 //! reflection or a scale stays detectable by the checks: a unit quaternion or an isometry
@@ -67,9 +66,11 @@
 #[cfg(feature = "bag")]
 pub mod bag;
 pub mod check;
+mod composition;
 pub mod convention;
 pub mod diagnose;
 pub mod evidence;
+mod finding;
 mod frame;
 #[cfg(feature = "rerun")]
 pub mod inspect;
@@ -82,6 +83,7 @@ pub mod replay;
 pub mod spec;
 mod transform;
 pub mod tree;
+mod tree_vocab;
 
 // Every Rust block of the README and of docs/ runs as a doctest, so none of them can rot.
 #[cfg(all(doctest, feature = "rerun", feature = "spec", feature = "bag"))]

@@ -3,10 +3,10 @@
 
 use std::time::Duration;
 
-use crate::check::Finding;
+use crate::finding::Finding;
 use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::transform::{Authority, Transform};
-use crate::tree::{LookupTime, LookupTrace, TreeError};
+use crate::tree_vocab::{LookupTime, LookupTrace, TreeError};
 
 /// Which tree an event came from ([`crate::tree::FrameTree::id`]): unique in the process.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]

@@ -3,7 +3,7 @@
 use std::any::Any;
 
 use super::{ClearEvent, InsertEvent, LookupEvent, ProgramEvent};
-use crate::check::Finding;
+use crate::finding::Finding;
 use crate::transform::{Transform, TransformError};
 
 /// Hears what the library reports. Every method has an empty default, so a listener

@@ -2,7 +2,7 @@
 //! the program's own events. Each is one relaxed load when nothing listens.
 
 use super::{ProgramEvent, Quiet, current};
-use crate::check::Finding;
+use crate::finding::Finding;
 use crate::transform::{Transform, TransformError};
 
 /// Reports a composition (called by [`Transform::compose`] and

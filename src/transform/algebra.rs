@@ -1,4 +1,5 @@
-//! Composition, inverse and application of a [`Transform`] to points and vectors.
+//! The arithmetic of a [`Transform`]: the product and inverse behind `compose` and
+//! `inverse` (which report, in `crate::composition`), and application to points and vectors.
 
 use nalgebra::Vector3;
 
@@ -6,27 +7,8 @@ use super::{SINGULAR_DETERMINANT, Transform, TransformError};
 use crate::frame::LengthUnit;
 
 impl Transform {
-    /// `a_from_c = a_from_b * b_from_c`. Fails, naming all four frames, when the inner
-    /// frames differ. The result's translation is in metres; its stamp is the later of the
-    /// two, and it is static only if both are.
-    ///
-    /// ```
-    /// use frame_audit::Transform;
-    /// let a_from_b = Transform::builder("a", "b").translation_m([1.0, 0.0, 0.0]).build()?;
-    /// let b_from_c = Transform::builder("b", "c").translation_m([0.0, 2.0, 0.0]).build()?;
-    /// let a_from_c = a_from_b.compose(&b_from_c)?;
-    /// assert_eq!(a_from_c.apply_point([0.0; 3]), [1.0, 2.0, 0.0]);
-    /// assert!(b_from_c.compose(&a_from_b).is_err()); // c != a
-    /// # Ok::<(), frame_audit::TransformError>(())
-    /// ```
-    pub fn compose(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
-        let a_from_c = self.product(b_from_c);
-        crate::observe::composed(&[self, b_from_c], &a_from_c);
-        a_from_c
-    }
-
-    /// The product behind [`Transform::compose`], which reports it.
-    fn product(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
+    /// The product behind [`Transform::compose`] (which reports it to the spine).
+    pub(crate) fn product(&self, b_from_c: &Transform) -> Result<Transform, TransformError> {
         if self.from != b_from_c.into {
             return Err(TransformError::FrameMismatch {
                 left_into: self.into,
@@ -58,16 +40,8 @@ impl Transform {
         })
     }
 
-    /// The inverse `b_from_a` of `a_from_b` (the exact affine inverse, so a scaled or
-    /// reflected linear part stays scaled or reflected). The translation keeps its unit.
-    pub fn inverse(&self) -> Result<Transform, TransformError> {
-        let b_from_a = self.affine_inverse();
-        crate::observe::inverted(self, &b_from_a);
-        b_from_a
-    }
-
-    /// The inverse behind [`Transform::inverse`], which reports it.
-    fn affine_inverse(&self) -> Result<Transform, TransformError> {
+    /// The inverse behind [`Transform::inverse`] (which reports it to the spine).
+    pub(crate) fn affine_inverse(&self) -> Result<Transform, TransformError> {
         let determinant = self.linear.determinant();
         if !determinant.is_finite() {
             return Err(TransformError::Overflow {

@@ -218,7 +218,7 @@ impl TransformBuilder {
                     ..as_given
                 };
                 // Part of building, not a composition the caller made: not reported.
-                crate::observe::quiet(|| numbers.inverse())
+                numbers.affine_inverse()
             }
         }
     }

@@ -1,7 +1,7 @@
 //! One edge's samples: sorted by stamp in contiguous storage, found by binary search,
 //! bounded by a time window (the newest sample defines it) and an optional count.
 
-use super::pose::Pose;
+use super::Pose;
 
 /// Where a query time falls among an edge's samples.
 #[derive(Debug, Clone, Copy, PartialEq)]

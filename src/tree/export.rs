@@ -2,7 +2,7 @@
 //! tree file) without losing anything.
 
 use super::FrameTree;
-use super::pose::Pose;
+use super::Pose;
 use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::transform::Authority;
 

@@ -2,8 +2,8 @@
 //! sample validated before the tree is touched, every edge checked for cycles, second
 //! parents and conflicting declarations.
 
+use super::Pose;
 use super::buffer::{EdgeBuffer, Refusal};
-use super::pose::Pose;
 use super::storage::{Edge, Inner};
 use super::validate::{rigid_sample, validated_pose};
 use super::waiters::Change;

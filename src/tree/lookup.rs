@@ -4,27 +4,11 @@
 use std::time::Duration;
 
 use super::names::rank_suggestions;
-use super::pose::Pose;
 use super::walk::result_transform;
 use super::{FrameTree, LookupTrace, TreeError};
+use super::{LookupTime, Pose};
 use crate::frame::{FrameId, FrameName, FrameRef, Stamp};
 use crate::transform::Transform;
-
-/// When a lookup is evaluated.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LookupTime {
-    /// tf2's latest common time: the earliest of the newest stamps of the dynamic edges on
-    /// the path (static edges hold at every time). tf2 spells this as time 0.
-    Latest,
-    /// At this stamp. Zero is an ordinary time here, not "latest".
-    At(Stamp),
-}
-
-impl From<Stamp> for LookupTime {
-    fn from(stamp: Stamp) -> Self {
-        LookupTime::At(stamp)
-    }
-}
 
 impl FrameTree {
     /// `target_from_source` at `at`: maps points in `source` into `target`, as tf2's

@@ -35,7 +35,6 @@ mod attach;
 mod buffer;
 mod clear;
 mod config;
-mod error;
 pub mod export;
 mod frame_tree;
 mod handle;
@@ -43,10 +42,8 @@ mod insert;
 mod lookup;
 mod names;
 mod observed;
-mod pose;
 mod storage;
 mod summary;
-mod trace;
 mod validate;
 mod waiters;
 mod walk;
@@ -54,13 +51,14 @@ mod walk;
 pub(crate) use storage::Inner;
 
 pub use config::TreeConfig;
-pub use error::{Side, TreeError};
+// The words the tree answers in live below the observation spine (`crate::tree_vocab`);
+// this is their one public path.
+pub use crate::tree_vocab::{
+    Hop, HopDirection, HopSamples, LookupTime, LookupTrace, Pose, Side, TreeError, slerp,
+};
 pub use frame_tree::FrameTree;
 pub use handle::{BatchReport, EdgeHandle, EdgeSample, EdgeSpec};
-pub use lookup::LookupTime;
-pub use pose::{Pose, slerp};
 pub use summary::{EdgeSummary, TEXT_TREE_DRAWN_LEVELS};
-pub use trace::{Hop, HopDirection, HopSamples, LookupTrace};
 pub use validate::MAX_TRANSLATION_M;
 
 const NONE: u32 = u32::MAX;

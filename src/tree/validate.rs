@@ -3,7 +3,7 @@
 
 use std::sync::OnceLock;
 
-use super::pose::Pose;
+use super::Pose;
 use super::{EdgeSample, TreeError};
 use crate::check::{self, Tolerances};
 use crate::frame::{FrameId, LengthUnit, Stamp};

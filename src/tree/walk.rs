@@ -1,8 +1,8 @@
 //! The walk behind every lookup: names resolved to nodes, the lowest common ancestor,
 //! latest common time, and each hop evaluated at its time.
 
+use super::Pose;
 use super::buffer::{Bracket, Miss};
-use super::pose::Pose;
 use super::{Hop, HopDirection, HopSamples, Inner, LookupTime, LookupTrace, NONE, Side, TreeError};
 use crate::frame::{FrameId, FrameName, LengthUnit, Stamp};
 use crate::transform::{EdgeLabel, Transform};

@@ -3,9 +3,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::pose::Pose;
 #[cfg(doc)]
-use super::{FrameTree, LookupTime};
+use super::LookupTime;
+use super::Pose;
 use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::transform::{Authority, EdgeLabel, Transform};
 
@@ -109,7 +109,7 @@ impl Hop {
 /// A lookup's answer with the chain that produced it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LookupTrace {
-    /// `target_from_source`, as [`FrameTree::lookup`] returns it.
+    /// `target_from_source`, as [`crate::tree::FrameTree::lookup`] returns it.
     pub transform: Transform,
     /// The time the chain was evaluated at (the latest common time for
     /// [`LookupTime::Latest`]).

@@ -3,8 +3,8 @@
 
 use thiserror::Error;
 
-use super::pose::Pose;
-use crate::check::Finding;
+use super::Pose;
+use crate::finding::Finding;
 use crate::frame::{FrameError, FrameId, LengthUnit, Stamp};
 
 /// Which side of the buffered range a lookup fell on.
