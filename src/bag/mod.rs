@@ -119,8 +119,8 @@ fn read_file(path: &Path, auditor: &mut Auditor) -> Result<&'static str, BagErro
     Ok(storage)
 }
 
-/// The first bytes of an SQLite database (a `.db3` bag), known with or without the
-/// `bag-sqlite` feature so such a bag is named, not called unknown.
+/// The 16 bytes every SQLite 3 database (a `.db3` bag) starts with, known with or without
+/// the `bag-sqlite` feature so such a bag is named, not called unknown.
 const SQLITE_MAGIC: &[u8] = b"SQLite format 3\0";
 
 /// Audits one bag: an `.mcap` file, a `.db3` file, or a rosbag2 directory.
