@@ -1,7 +1,6 @@
 //! The registry: the process default, the scoped defaults, the count of listeners that
 //! keeps the fast path at one atomic load, and the quiet flag.
 
-use std::any::Any;
 use std::cell::{Cell, RefCell};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
@@ -171,9 +170,10 @@ pub fn global() -> Option<&'static Arc<dyn Observer>> {
 
 /// The process default as the concrete type it was installed as (the recorder reads its
 /// own back this way).
+#[cfg(feature = "rerun")]
 pub(crate) fn global_as<T: Observer>() -> Option<&'static T> {
     let observer: &'static dyn Observer = GLOBAL.get()?.as_ref();
-    (observer as &dyn Any).downcast_ref::<T>()
+    (observer as &dyn std::any::Any).downcast_ref::<T>()
 }
 
 /// Finishes the process default once: from the exit hook or a guard's drop, whichever

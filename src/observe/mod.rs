@@ -67,7 +67,9 @@ pub use observer::Observer;
 pub use report::program_event;
 
 pub(crate) use dispatch::{
-    Quiet, current, current_default, finish_global, global_as, is_quiet, listener_added,
-    listener_gone,
+    Quiet, current, current_default, is_quiet, listener_added, listener_gone,
 };
+// The recorder reads its own process default back, and finishes it with its guard.
+#[cfg(feature = "rerun")]
+pub(crate) use dispatch::{finish_global, global_as};
 pub(crate) use report::{check, composed, inverted};

@@ -136,6 +136,7 @@ impl FrameTree {
 
     /// The observed path with `observer` given (the recorder's explicit calls), whatever
     /// is attached or in force.
+    #[cfg(feature = "rerun")]
     pub(crate) fn observed_by(&self, observer: Arc<dyn Observer>) -> Observed {
         Observed::new(observer)
     }
