@@ -1,18 +1,9 @@
-//! Any bytes after the MCAP magic: the bag reader and the whole audit must return a report
-//! or a typed error, never panic, and never allocate more than the input allows.
+//! The body is shared with the seed replay on stable (`tests/fuzz_seeds.rs`).
 #![no_main]
 
-use frame_audit::bag::{BagOptions, audit_mcap_bytes};
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| {
-    let options = BagOptions::default();
-    // As given (the seed corpus holds real bags), and behind the magic so random bytes get
-    // past the first check.
-    let _ = audit_mcap_bytes("fuzz.mcap", data, &options);
-    let mut with_magic = b"\x89MCAP0\r\n".to_vec();
-    with_magic.extend_from_slice(data);
-    if let Ok(report) = audit_mcap_bytes("fuzz.mcap", &with_magic, &options) {
-        let _ = report.to_string();
-    }
-});
+#[path = "../../tests/fuzz/bag_reader.rs"]
+mod body;
+
+fuzz_target!(|data: &[u8]| body::run(data));

@@ -1,15 +1,9 @@
-//! Any bytes as a CDR TFMessage or header: a decoded message or a typed error, never a
-//! panic; a decoded message re-read through the audit's own checks stays panic-free.
+//! The body is shared with the seed replay on stable (`tests/fuzz_seeds.rs`).
 #![no_main]
 
-use frame_audit::bag::{decode_header, decode_tf_message};
 use libfuzzer_sys::fuzz_target;
 
-fuzz_target!(|data: &[u8]| {
-    if let Ok(samples) = decode_tf_message(data) {
-        for sample in samples {
-            let _ = (sample.parent.len(), sample.child.len(), sample.stamp_ns);
-        }
-    }
-    let _ = decode_header(data);
-});
+#[path = "../../tests/fuzz/cdr.rs"]
+mod body;
+
+fuzz_target!(|data: &[u8]| body::run(data));
