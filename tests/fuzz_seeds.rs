@@ -7,8 +7,10 @@
 use std::panic;
 use std::path::{Path, PathBuf};
 
+#[cfg(feature = "bag")]
 #[path = "fuzz/bag_reader.rs"]
 mod bag_reader;
+#[cfg(feature = "bag")]
 #[path = "fuzz/cdr.rs"]
 mod cdr;
 #[path = "fuzz/evidence_json.rs"]
@@ -16,10 +18,12 @@ mod evidence_json;
 #[cfg(feature = "rerun")]
 #[path = "fuzz/rrd_reader.rs"]
 mod rrd_reader;
+#[cfg(feature = "spec")]
 #[path = "fuzz/tree_file.rs"]
 mod tree_file;
 #[path = "fuzz/tree_ops.rs"]
 mod tree_ops;
+#[cfg(feature = "spec")]
 #[path = "fuzz/urdf.rs"]
 mod urdf;
 
@@ -132,11 +136,13 @@ fn seed_table_names_every_target_once() {
     assert_eq!(sources, TARGETS, "fuzz/fuzz_targets, one file per target");
 }
 
+#[cfg(feature = "bag")]
 #[test]
 fn bag_reader_seeds() {
     replay("bag_reader", bag_reader::run);
 }
 
+#[cfg(feature = "bag")]
 #[test]
 fn cdr_seeds() {
     replay("cdr", cdr::run);
@@ -153,6 +159,7 @@ fn rrd_reader_seeds() {
     replay("rrd_reader", rrd_reader::run);
 }
 
+#[cfg(feature = "spec")]
 #[test]
 fn tree_file_seeds() {
     replay("tree_file", tree_file::run);
@@ -163,6 +170,7 @@ fn tree_ops_seeds() {
     replay("tree_ops", tree_ops::run);
 }
 
+#[cfg(feature = "spec")]
 #[test]
 fn urdf_seeds() {
     replay("urdf", urdf::run);
