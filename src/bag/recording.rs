@@ -22,25 +22,8 @@ use super::audit::SampleObserver;
 use super::cdr::TransformSample;
 use super::{BagError, BagFinding, BagOptions, BagReport, audit_bag_observed};
 use crate::check::Severity;
-
-/// The bag's log time (when the recorder received each message). Not `log_time`: the
-/// Rerun SDK fills that one with the wall clock of the audit itself.
-pub const TIMELINE_LOG_TIME: &str = "bag_log_time";
-/// The transforms' own stamps.
-pub const TIMELINE_STAMP: &str = "stamp";
-/// The 3D view's origin: the root frame the view renders in, z up.
-pub const SCENE: &str = "scene";
-/// The edges into each child frame: `tree/<child>` (dynamic, over time) and
-/// `tree/<child>/static`.
-pub const TREE: &str = "tree";
-/// One labelled axes per frame: `frames/<frame>`.
-pub const FRAMES: &str = "frames";
-/// The findings, one text line at the first (and one at the last) occurrence.
-pub const FINDINGS: &str = "findings";
-/// Samples per second of each dynamic edge, per second of log time.
-pub const RATE: &str = "rate_hz";
-/// Mean stamp-to-log delay of each dynamic edge, per second of log time.
-pub const DELAY: &str = "delay_s";
+use crate::record::layout::bag::{DELAY, RATE, STATIC_EDGE};
+use crate::record::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 
 /// Rows buffered per edge before they are sent as one column chunk.
 const FLUSH_ROWS: usize = 32_768;
@@ -132,7 +115,7 @@ impl BagRecorder {
             let n = edge.log_ns.len();
             let times = [
                 TimeColumn::new_timestamp_nanos_since_epoch(
-                    TIMELINE_LOG_TIME,
+                    TIMELINE_BAG_LOG_TIME,
                     std::mem::take(&mut edge.log_ns),
                 ),
                 TimeColumn::new_timestamp_nanos_since_epoch(
@@ -160,7 +143,7 @@ impl BagRecorder {
             ] {
                 let entity = EntityPath::from(vec![part(root), part(&edge.label)]);
                 let times = [TimeColumn::new_timestamp_nanos_since_epoch(
-                    TIMELINE_LOG_TIME,
+                    TIMELINE_BAG_LOG_TIME,
                     time.clone(),
                 )];
                 let result = rerun::Scalars::new(values)
@@ -213,7 +196,7 @@ impl SampleObserver for BagRecorder {
             // flips parent as tf2 does) and every static one `tree/<child>/static`.
             let mut parts = vec![part(TREE), part(sample.child)];
             if is_static {
-                parts.push(part("static"));
+                parts.push(part(STATIC_EDGE));
             }
             edge.entity = Some(EntityPath::from(parts));
             edge.parent = sample.parent.to_owned();
@@ -281,7 +264,7 @@ fn blueprint(worst: Option<&BagFinding>) -> Blueprint {
 
 fn time_panel(worst: Option<&BagFinding>) -> TimePanel {
     let panel = TimePanel::new()
-        .with_timeline(TIMELINE_LOG_TIME)
+        .with_timeline(TIMELINE_BAG_LOG_TIME)
         .with_play_state(rerun::blueprint::components::PlayState::Paused);
     let Some(worst) = worst else {
         return panel;
@@ -304,7 +287,7 @@ fn level(severity: Severity) -> &'static str {
 
 fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String> {
     for finding in &report.findings {
-        rec.set_timestamp_nanos_since_epoch(TIMELINE_LOG_TIME, finding.first_log_time_ns);
+        rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, finding.first_log_time_ns);
         let edge = if finding.parent.is_empty() {
             finding.child.clone()
         } else {
@@ -320,7 +303,7 @@ fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String>
         )
         .map_err(|e| e.to_string())?;
         if finding.count > 1 && finding.last_log_time_ns > finding.first_log_time_ns {
-            rec.set_timestamp_nanos_since_epoch(TIMELINE_LOG_TIME, finding.last_log_time_ns);
+            rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, finding.last_log_time_ns);
             rec.log(
                 FINDINGS,
                 &rerun::TextLog::new(format!(

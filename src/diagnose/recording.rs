@@ -13,38 +13,11 @@ use rerun::blueprint::{
 };
 
 use super::result::{Diagnosis, StoredChain};
-
-/// The 3D scene's root (z up, in the diagnosis's target frame).
-pub const SCENE: &str = "diagnosis";
-/// Where the known points really are.
-pub const EXPECTED: &str = "diagnosis/points/true";
-/// Where the failing program put them.
-pub const OBSERVED: &str = "diagnosis/points/observed";
-/// A line from each observed point to its true position.
-pub const MISS: &str = "diagnosis/points/miss";
-/// The path's frame origins as the stored chain places them.
-pub const STORED_CHAIN: &str = "diagnosis/chain/stored";
-/// The path's frame origins as the best hypothesis's chain places them.
-pub const CORRECTED_CHAIN: &str = "diagnosis/chain/corrected";
-/// `diagnosis/hypotheses/<rank>`: where each top hypothesis puts the points.
-pub const HYPOTHESES: &str = "diagnosis/hypotheses";
-/// The findings line.
-pub const FINDINGS: &str = "findings";
-/// The whole diagnosis as text.
-pub const REPORT: &str = "report";
-
-const GREEN: [u8; 3] = [40, 200, 80];
-const RED: [u8; 3] = [230, 50, 40];
-const GREY: [u8; 3] = [150, 150, 150];
-const BLUE: [u8; 3] = [60, 140, 255];
-/// Colours of hypotheses 1, 2, 3, ... (the best is the strongest).
-const RANKS: [[u8; 3]; 5] = [
-    [60, 140, 255],
-    [250, 190, 40],
-    [200, 110, 230],
-    [120, 220, 220],
-    [240, 140, 160],
-];
+use crate::record::layout::FINDINGS;
+use crate::record::layout::colours::diagnosis::{BLUE, GREEN, GREY, RANKS, RED};
+use crate::record::layout::diagnosis::{
+    CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, OBSERVED, REPORT, SCENE, STORED_CHAIN,
+};
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
     v.map(|x| x as f32)

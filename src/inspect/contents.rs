@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::columns::Table;
-use super::entities as layout;
+use crate::record::layout::{self, is_under};
 
 /// A stream cut short: how far it could be read.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -182,17 +182,15 @@ fn entity_of(chunk: &rerun::log::Chunk) -> String {
     path.strip_prefix('/').unwrap_or(&path).to_owned()
 }
 
-use layout::EVIDENCE_PREFIX;
-
 /// `true` when `entity` (with `table`) is one frame-audit writes.
 pub(crate) fn is_frame_audit_entity(entity: &str, table: &Table<'_>) -> bool {
     entity == layout::LOOKUPS
         || entity == layout::HOPS
         || entity == layout::FINDING_TABLE
         || entity == layout::CALLS
-        || entity.starts_with(EVIDENCE_PREFIX)
-        || entity.starts_with(layout::DIAGNOSIS_PREFIX)
-        || (entity.starts_with(layout::TREE_PREFIX) && table.has("edge_stamp_ns"))
+        || is_under(entity, layout::EVIDENCE)
+        || is_under(entity, layout::diagnosis::SCENE)
+        || (is_under(entity, layout::TREE) && table.has("edge_stamp_ns"))
 }
 
 #[derive(Default)]
@@ -226,7 +224,7 @@ impl Builder {
             self.add_findings(&table);
         } else if entity == layout::CALLS {
             self.add_calls(&table);
-        } else if entity.starts_with(EVIDENCE_PREFIX) {
+        } else if is_under(&entity, layout::EVIDENCE) {
             for row in 0..table.rows() {
                 if let Some(json) = table.text("json", row) {
                     self.evidence.push(EvidenceRow {
@@ -235,9 +233,9 @@ impl Builder {
                     });
                 }
             }
-        } else if entity.starts_with(layout::TREE_PREFIX) {
+        } else if is_under(&entity, layout::TREE) {
             self.add_tree(&table);
-        } else if entity.starts_with(layout::FRAMES_PREFIX) {
+        } else if is_under(&entity, layout::FRAMES) {
             for row in 0..table.rows() {
                 if let Some(frame) = table.text("CoordinateFrame:frame", row) {
                     self.frames.insert(frame);

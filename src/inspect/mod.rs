@@ -40,7 +40,6 @@
 mod arrow_guard;
 mod columns;
 mod contents;
-mod entities;
 mod error;
 mod evidence;
 mod stream;

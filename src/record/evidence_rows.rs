@@ -136,7 +136,7 @@ impl EvidenceRows {
         match RowWriter::header(&self.header) {
             Ok(json) => {
                 if let Some(kept) = &mut self.kept {
-                    kept.push((crate::evidence::rows::ENTITY_RUN, json.clone()));
+                    kept.push((layout::EVIDENCE_RUN, json.clone()));
                 }
                 if let Err(reason) = send_json(rec, layout::EVIDENCE_RUN, [], vec![json]) {
                     log::warn!("frame-audit: the recording has no evidence header ({reason})");
@@ -180,8 +180,8 @@ impl EvidenceRows {
                 kept.push((entity, json.clone()));
             }
             let pending = match entity {
-                crate::evidence::rows::ENTITY_SAMPLES => &mut self.samples,
-                crate::evidence::rows::ENTITY_LABELS => &mut self.labels,
+                layout::EVIDENCE_SAMPLES => &mut self.samples,
+                layout::EVIDENCE_LABELS => &mut self.labels,
                 _ => &mut self.lookups,
             };
             pending.push(time, json);

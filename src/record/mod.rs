@@ -43,7 +43,7 @@ mod category;
 mod error;
 mod evidence_rows;
 mod global;
-mod layout;
+pub(crate) mod layout;
 mod model;
 mod observer;
 mod options;
@@ -61,7 +61,9 @@ use recorder::Inner;
 
 pub use error::RecordError;
 pub use global::{FlushGuard, flush_on_exit, global};
-pub use layout::{TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint};
+pub use layout::{
+    TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint,
+};
 pub use options::RecorderOptions;
 pub use recorder::Recorder;
 pub use stats::RecorderStats;

@@ -9,7 +9,7 @@ use rerun::components::{Scalar, Text};
 use rerun::external::arrow::array::Int64Array;
 use rerun::{AsComponents as _, EntityPath, RecordingStream, TimeColumn};
 
-use super::layout::{self, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};
+use super::layout::{self, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, colours};
 use crate::frame::FrameId;
 
 /// Stamps are timestamps when they look like wall-clock time, durations otherwise
@@ -127,10 +127,6 @@ pub(crate) struct ScalarRows {
     pub(crate) counts: Vec<usize>,
     pub(crate) values: Vec<f64>,
 }
-
-pub(crate) const PROBE_COLOR: [u8; 3] = [255, 200, 40];
-pub(crate) const REFERENCE_COLOR: [u8; 3] = [80, 200, 255];
-const MISS_COLOR: [u8; 3] = [240, 70, 70];
 
 /// The probe at a chain's end, the reference's, and the miss line between them.
 #[derive(Default)]
@@ -507,7 +503,7 @@ fn send_probe(
             .zip(&rows.reference)
             .flat_map(|(p, r)| [*p, *r]),
     )
-    .with_colors((0..n).flat_map(|_| [PROBE_COLOR, REFERENCE_COLOR]))
+    .with_colors((0..n).flat_map(|_| [colours::PROBE, colours::REFERENCE_PROBE]))
     .with_labels(
         rows.probe_label
             .into_iter()
@@ -527,7 +523,7 @@ fn send_probe(
                 .zip(&rows.probe)
                 .map(|(r, p)| [*r, *p]),
         )
-        .with_colors(std::iter::repeat_n(MISS_COLOR, n))
+        .with_colors(std::iter::repeat_n(colours::MISS, n))
         .with_radii(std::iter::repeat_n(
             rerun::components::Radius::new_ui_points(1.5),
             n,

@@ -11,7 +11,7 @@ use std::time::{Duration, Instant};
 
 use rerun::RecordingStream;
 
-use super::layout;
+use super::layout::{self, colours};
 use super::model::{
     ChainRecord, EventRecord, FindingsRecord, InsertRecord, PointKind, PointRecord, Record,
 };
@@ -105,9 +105,6 @@ fn column_major(rows: &[[f64; 3]; 3]) -> [f32; 9] {
     std::array::from_fn(|i| rows[i % 3][i / 3] as f32)
 }
 
-const TARGET_COLOR: [u8; 3] = [60, 220, 90];
-const OBSERVED_COLOR: [u8; 3] = [240, 60, 200];
-const LABEL_COLOR: [u8; 3] = [220, 220, 230];
 /// A static child this close to its parent shares the parent's label (an optical frame on
 /// its camera), so the two names do not print over each other (metres).
 const SAME_PLACE_M: f64 = 0.03;
@@ -386,7 +383,7 @@ impl Writer {
         }
         let name = rerun::Points3D::new([[0.0_f32; 3]])
             .with_labels([label])
-            .with_colors([LABEL_COLOR])
+            .with_colors([colours::LABEL])
             .with_radii([rerun::components::Radius::new_ui_points(2.0)])
             .with_show_labels(!self.label_hidden.contains(&frame));
         let _ = self.rec.log_static(
@@ -455,12 +452,12 @@ impl Writer {
             PointKind::Target => (
                 layout::PROGRAM_TARGET,
                 layout::PROGRAM_OBSERVED,
-                TARGET_COLOR,
+                colours::PROGRAM_TARGET,
             ),
             PointKind::Observed => (
                 layout::PROGRAM_OBSERVED,
                 layout::PROGRAM_TARGET,
-                OBSERVED_COLOR,
+                colours::PROGRAM_OBSERVED,
             ),
         };
         let position = f32s(point.position_m);
@@ -524,7 +521,7 @@ impl Writer {
             line.frame.push(point.frame.as_str());
             line.strips
                 .push(vec![[f32s(other.position_m), f32s(here.position_m)]]);
-            line.colors.push(vec![[240, 70, 70]]);
+            line.colors.push(vec![colours::MISS]);
             // Unlabelled: the two points carry labels, and a third between them would
             // print over both; the program's own line says by how much.
             line.labels.push(vec![String::new()]);

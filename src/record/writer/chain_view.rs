@@ -6,7 +6,7 @@
 
 use rerun::EntityPath;
 
-use super::super::layout;
+use super::super::layout::{self, colours};
 use super::super::model::{ChainRecord, HopRecord};
 use super::super::rows::{LineRows, PointRows, ScalarRows, TimePoint};
 use super::Writer;
@@ -24,10 +24,6 @@ const TRANSLATION_RESOLUTION_M: f64 = 0.01;
 const AGE_RESOLUTION_S: f64 = 0.01;
 /// Determinant and `|R^T R - I|`: well below their tolerances (1e-6), above float noise.
 const ROTATION_RESOLUTION: f64 = 1e-7;
-
-const MATCHES: [u8; 3] = [60, 200, 90];
-const FAULTY: [u8; 3] = [235, 60, 50];
-const UNKNOWN: [u8; 3] = [150, 160, 185];
 
 /// A chain's lookups: kind, target, source.
 pub(crate) type ChainKey = (&'static str, FrameId, FrameId);
@@ -381,9 +377,9 @@ impl Writer {
             let residual = hop.residual_m.unwrap_or(f64::NAN);
             // The segment, from the into frame's origin to the from frame's.
             let color = match faulty {
-                Some(f) if k >= f => FAULTY,
-                _ if hop.residual_m.is_some() => MATCHES,
-                _ => UNKNOWN,
+                Some(f) if k >= f => colours::HOP_FAULTY,
+                _ if hop.residual_m.is_some() => colours::HOP_MATCHES,
+                _ => colours::HOP_UNKNOWN,
             };
             let far_end = f32s(from_origin_in_into(hop));
             let mut row = LineRow {
@@ -430,7 +426,7 @@ impl Writer {
                 // frames on a short mount.
                 let tip: [f32; 3] = std::array::from_fn(|i| middle[i] + leader[i] as f32);
                 row.strips.push([middle, tip]);
-                row.colors.push(FAULTY);
+                row.colors.push(colours::HOP_FAULTY);
                 row.labels = vec![String::new(), label];
             }
             self.offer_line(

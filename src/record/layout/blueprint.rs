@@ -1,0 +1,109 @@
+//! The recorder's blueprint: the views that lay a recording out so the faulty hop is
+//! visible without clicking.
+
+use rerun::EntityPath;
+use rerun::blueprint::components::{PanelState, PlayState};
+use rerun::blueprint::{
+    Blueprint, BlueprintPanel, ContainerLike, DataframeView, Horizontal, SelectionPanel,
+    Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel, TimeSeriesView, Vertical,
+};
+
+use super::paths::{
+    CHAIN, EDGE_AGE, EDGE_DETERMINANT, EDGE_ORTHONORMALITY, EDGE_TRANSLATION, FINDINGS, FRAMES,
+    HOPS, MISS, PROBE, PROGRAM_MISS, PROGRAM_OBSERVED, PROGRAM_TARGET, REFERENCE_PROBE, RESIDUAL,
+    SCENE, SUMMARY, TREE,
+};
+use super::timelines::TIMELINE_LOOKUP;
+
+/// The blueprint of a recording with a reference: the chain in 3D, the residual per hop
+/// and the latest lookup's hops on the left; the findings, the edge checks (a plot per
+/// unit) and the hop table on the right.
+pub fn blueprint() -> Blueprint {
+    blueprint_and_3d_view(true).0
+}
+
+fn time_series(name: &str, roots: &[&str]) -> ContainerLike {
+    TimeSeriesView::new(name)
+        .with_origin("/")
+        .with_contents(roots.iter().map(|r| format!("+ /{r}/**")))
+        .into()
+}
+
+/// Without a reference the residual plot would stay empty: the edge checks take its place.
+pub(super) fn blueprint_and_3d_view(has_reference: bool) -> (Blueprint, Option<EntityPath>) {
+    let title = if has_reference {
+        "the chain, green where it matches the reference, red from the faulty hop on"
+    } else {
+        "the chain (no reference: red where a finding names the hop)"
+    };
+    let spatial: ContainerLike = Spatial3DView::new(title)
+        .with_origin(format!("/{SCENE}"))
+        .with_contents([
+            format!("+ /{TREE}/**"),
+            format!("+ /{FRAMES}/**"),
+            format!("+ /{CHAIN}/**"),
+            format!("+ /{PROBE}/**"),
+            format!("+ /{REFERENCE_PROBE}/**"),
+            format!("+ /{MISS}/**"),
+            format!("+ /{PROGRAM_TARGET}"),
+            format!("+ /{PROGRAM_OBSERVED}"),
+            format!("+ /{PROGRAM_MISS}"),
+        ])
+        .into();
+    let spatial_path = match &spatial {
+        ContainerLike::View(view) => Some(view.blueprint_path()),
+        _ => None,
+    };
+    let residual = time_series(
+        "residual per hop vs reference [m], one line per hop",
+        &[RESIDUAL],
+    );
+    let translation = time_series("edge translation length [m]", &[EDGE_TRANSLATION]);
+    let age = time_series("edge age at the lookup [s]", &[EDGE_AGE]);
+    let rotation = time_series(
+        "rotation checks (no unit): determinant, |R^T R - I|",
+        &[EDGE_DETERMINANT, EDGE_ORTHONORMALITY],
+    );
+    let summary: ContainerLike = TextDocumentView::new("the latest lookup, hop by hop")
+        .with_origin(format!("/{SUMMARY}"))
+        .into();
+    let findings = TextLogView::new("findings (a line when one appears, changes or clears)")
+        .with_origin(format!("/{FINDINGS}"));
+    let hops = DataframeView::new("hops: parent, child, unit, stamp, order (on change)")
+        .with_origin(format!("/{HOPS}"))
+        .with_contents([format!("+ /{HOPS}")]);
+    // The hop table is one click behind the latest lookup's summary.
+    let lookup_tabs: ContainerLike = Tabs::new([summary, hops.into()]).into();
+    let (bottom_left, right_plots) = if has_reference {
+        (
+            vec![residual, lookup_tabs],
+            Vertical::new([Horizontal::new([translation, age]).into(), rotation]),
+        )
+    } else {
+        (
+            vec![translation, lookup_tabs],
+            Vertical::new([age, rotation]),
+        )
+    };
+    // The viewer's notices open over the top right corner: keep the text log there, whose
+    // left half carries the meaning, and the plots on the left.
+    let left = Vertical::new([spatial, Horizontal::new(bottom_left).into()])
+        .with_row_shares(vec![1.5_f32, 1.0]);
+    let right =
+        Vertical::new([findings.into(), right_plots.into()]).with_row_shares(vec![1.0_f32, 1.2]);
+    let blueprint = Blueprint::new(
+        Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.35_f32, 1.0]),
+    )
+    // Open at the newest lookup, and keep up with a live stream.
+    // The time panel collapsed to its slider: the views need the height.
+    .with_time_panel(
+        TimePanel::new()
+            .with_state(PanelState::Collapsed)
+            .with_timeline(TIMELINE_LOOKUP)
+            .with_play_state(PlayState::Following),
+    )
+    // The views need the room more than the panels do; both open with one click.
+    .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));
+    (blueprint, spatial_path)
+}

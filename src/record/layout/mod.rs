@@ -1,0 +1,18 @@
+//! The recording layout: every entity path ([`paths`]), timeline ([`timelines`]) and
+//! colour ([`colours`]) of the recordings frame-audit writes (the recorder's, a bag
+//! audit's, a diagnosis's), defined once and read by their writers and by the reader
+//! ([`crate::inspect`]); and the recorder's blueprint that lays them out ([`blueprint`],
+//! [`eye`]). Public from here: the timelines, [`blueprint()`] and [`ViewEye`], at
+//! `record::`.
+
+pub(crate) mod blueprint;
+pub(crate) mod colours;
+pub(crate) mod eye;
+pub(crate) mod paths;
+pub(crate) mod timelines;
+
+pub use blueprint::blueprint;
+pub use eye::ViewEye;
+pub(crate) use eye::send_blueprint;
+pub(crate) use paths::*;
+pub use timelines::{TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};
