@@ -1,10 +1,35 @@
-//! The evidence record a recording carries, rebuilt from its rows.
+//! The evidence a recording carries: its rows as written, and the record rebuilt from them.
 
 use std::path::Path;
 
+use serde::Serialize;
+
+use super::columns::Table;
 use super::{InspectError, Recording, read_recording};
 use crate::evidence::EvidenceRecord;
 use crate::evidence::rows::assemble;
+
+/// One evidence row as written: the entity it is on and its JSON text.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct EvidenceRow {
+    /// The entity path, `frame_audit/evidence/...` (no leading slash).
+    pub entity: String,
+    /// The row's JSON.
+    pub json: String,
+}
+
+/// The rows of one chunk on the evidence entity `entity`.
+pub(super) fn rows<'t>(
+    entity: &'t str,
+    t: &'t Table<'_>,
+) -> impl Iterator<Item = EvidenceRow> + 't {
+    (0..t.rows()).filter_map(move |row| {
+        Some(EvidenceRow {
+            entity: entity.to_owned(),
+            json: t.text("json", row)?,
+        })
+    })
+}
 
 impl Recording {
     /// The evidence record rebuilt from the recording's evidence rows

@@ -38,18 +38,27 @@
 //! ```
 
 mod arrow_guard;
+mod builder;
 mod columns;
-mod contents;
+mod edges;
 mod error;
 mod evidence;
+mod findings;
+mod hops;
+mod lookups;
+mod recording;
 mod stream;
 mod summary;
 
 use std::path::Path;
 
-pub use contents::{EdgeRow, EvidenceRow, FindingRow, HopRow, LookupRow, Recording, Truncation};
+pub use edges::EdgeRow;
 pub use error::InspectError;
-pub use evidence::read_evidence;
+pub use evidence::{EvidenceRow, read_evidence};
+pub use findings::FindingRow;
+pub use hops::HopRow;
+pub use lookups::LookupRow;
+pub use recording::{Recording, Truncation};
 pub use summary::{
     FailingLookup, FaultBasis, FaultyHop, FindingGroup, RESIDUAL_TOLERANCE_M, Report, TimeRef,
     faulty_hop, group_findings,
@@ -105,7 +114,7 @@ pub fn read_recording_bytes(path: &Path, bytes: &[u8]) -> Result<Recording, Insp
         }),
     };
     let decoded = stream::decode(bytes, &framed);
-    let mut builder = contents::Builder::default();
+    let mut builder = builder::Builder::default();
     for chunk in &decoded.chunks {
         builder.add(chunk);
     }

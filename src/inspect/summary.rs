@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::contents::{EdgeRow, FindingRow, HopRow, LookupRow, Recording, Truncation};
+use super::{EdgeRow, FindingRow, HopRow, LookupRow, Recording, Truncation};
 
 /// A residual above this many metres counts as the chain diverging from its reference.
 /// The nominal check's default tolerance: the recording does not hold the run's own
