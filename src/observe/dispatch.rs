@@ -219,7 +219,7 @@ fn finish_at_exit() {
 ///
 /// # Examples
 ///
-/// See [the module](self).
+/// See [the spine's guide](crate::observe).
 pub fn with_default<R>(observer: &(impl Observer + Clone), f: impl FnOnce() -> R) -> R {
     let _guard = set_default(observer);
     f()

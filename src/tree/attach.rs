@@ -5,34 +5,6 @@
 //! to the process default (see [`crate::observe`]). When nothing listens anywhere in the
 //! process, each tree call pays one relaxed atomic load and a branch;
 //! [`FrameTree::detach`] returns a tree to that.
-//!
-//! ```
-//! use std::sync::{Arc, Mutex};
-//! use frame_audit::observe::{LookupEvent, Observer};
-//! use frame_audit::tree::FrameTree;
-//! use frame_audit::{Stamp, Transform};
-//!
-//! #[derive(Clone, Default)]
-//! struct Failures(Arc<Mutex<Vec<String>>>);
-//! impl Observer for Failures {
-//!     fn looked_up(&self, lookup: &LookupEvent<'_>) {
-//!         if let Err(error) = lookup.outcome {
-//!             self.0.lock().unwrap().push(error.to_string());
-//!         }
-//!     }
-//! }
-//!
-//! let tree = FrameTree::new();
-//! let failures = Failures::default();
-//! tree.attach(&failures); // the one added line; the code below is unchanged
-//! tree.set_transform(
-//!     &Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)?).build()?,
-//! )?;
-//! assert!(tree.lookup("odom", "base_link", Stamp::from_secs_f64(5.0)?).is_err());
-//! assert!(failures.0.lock().unwrap()[0].contains("extrapolat"));
-//! tree.detach();
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
 
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, RwLock};
@@ -105,7 +77,33 @@ impl FrameTree {
     ///
     /// # Examples
     ///
-    /// See [the module](self).
+    /// ```
+    /// use std::sync::{Arc, Mutex};
+    /// use frame_audit::observe::{LookupEvent, Observer};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// #[derive(Clone, Default)]
+    /// struct Failures(Arc<Mutex<Vec<String>>>);
+    /// impl Observer for Failures {
+    ///     fn looked_up(&self, lookup: &LookupEvent<'_>) {
+    ///         if let Err(error) = lookup.outcome {
+    ///             self.0.lock().unwrap().push(error.to_string());
+    ///         }
+    ///     }
+    /// }
+    ///
+    /// let tree = FrameTree::new();
+    /// let failures = Failures::default();
+    /// tree.attach(&failures); // the one added line; the code below is unchanged
+    /// tree.set_transform(
+    ///     &Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)?).build()?,
+    /// )?;
+    /// assert!(tree.lookup("odom", "base_link", Stamp::from_secs_f64(5.0)?).is_err());
+    /// assert!(failures.0.lock().unwrap()[0].contains("extrapolat"));
+    /// tree.detach();
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn attach(&self, observer: &(impl Observer + Clone)) {
         let observer: Arc<dyn Observer> = Arc::new(observer.clone());
         self.observer
