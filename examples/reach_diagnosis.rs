@@ -16,7 +16,8 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
-use frame_audit::diagnose::{self, KnownPoint, Options, Provenance, Query, recording};
+use frame_audit::diagnose::{self, KnownPoint, Options, Provenance, Query};
+use frame_audit::record::log_diagnosis;
 use frame_audit::tree::{FrameTree, LookupTime};
 use frame_audit::{Stamp, Transform, convention};
 
@@ -122,7 +123,7 @@ fn main() -> anyhow::Result<()> {
     let rec = rerun::RecordingStreamBuilder::new("frame-audit reach diagnosis")
         .save(&out)
         .with_context(|| format!("opening {}", out.display()))?;
-    recording::log_diagnosis(&rec, &diagnosis, 3)?;
+    log_diagnosis(&rec, &diagnosis, 3)?;
     rec.flush_blocking()?;
     println!("wrote {}", out.display());
     Ok(())

@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use frame_audit::bag::recording::{RecordError, record_bag};
 use frame_audit::bag::{BagOptions, audit_bag};
+use frame_audit::record::{BagRecordingError as RecordError, record_bag};
 
 fn bag(name: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

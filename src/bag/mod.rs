@@ -36,8 +36,6 @@ mod gaps;
 mod geometry_checks;
 mod mcap_reader;
 mod options;
-#[cfg(feature = "rerun")]
-pub mod recording;
 mod report;
 mod sample_checks;
 #[cfg(feature = "bag-sqlite")]
@@ -52,6 +50,9 @@ use std::path::Path;
 use rayon::prelude::*;
 
 pub use cdr::{CdrError, TransformSample, decode_header, decode_tf_message};
+// What the bag's recording (`crate::record`, above) hears while the audit streams a bag.
+#[cfg(feature = "rerun")]
+pub(crate) use audit::SampleObserver;
 pub use directory::expand_bag_paths;
 pub use edge::EdgeReport;
 pub use error::BagError;

@@ -84,8 +84,6 @@ pub mod correction;
 mod error;
 mod mistake;
 mod provenance;
-#[cfg(feature = "rerun")]
-pub mod recording;
 mod result;
 mod score;
 

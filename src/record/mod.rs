@@ -39,7 +39,10 @@
 //! flow. The environment variable [`ENV_RRD`] turns recording on without touching code
 //! (see [`global`]).
 
+#[cfg(feature = "bag")]
+mod bag;
 mod category;
+mod diagnosis;
 mod error;
 mod evidence_rows;
 mod global;
@@ -59,6 +62,9 @@ mod writer;
 use crate::{transform::Transform, tree::FrameTree};
 use recorder::Inner;
 
+#[cfg(feature = "bag")]
+pub use bag::{BagRecordingError, record_bag};
+pub use diagnosis::{diagnosis_blueprint, log_diagnosis};
 pub use error::RecordError;
 pub use global::{FlushGuard, flush_on_exit, global};
 pub use layout::{

@@ -92,7 +92,7 @@ fn record(paths: &[PathBuf], rrd: &Path, options: &BagOptions, out: &Output) -> 
     let Some(path) = paths.first() else {
         return Ok(Status::Unreadable);
     };
-    match bag::recording::record_bag(path, rrd, options) {
+    match frame_audit::record::record_bag(path, rrd, options) {
         Ok(report) => {
             print_one(&report, out)?;
             eprintln!("recording: {}", rrd.display());

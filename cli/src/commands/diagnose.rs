@@ -120,7 +120,7 @@ impl Args {
         }
         #[cfg(feature = "rerun")]
         if let Some(rec) = recorder.recording_stream() {
-            diagnose::recording::log_diagnosis(rec, &diagnosis, RECORDED_HYPOTHESES)?;
+            frame_audit::record::log_diagnosis(rec, &diagnosis, RECORDED_HYPOTHESES)?;
         }
         recording::finish(&recorder, out)?;
         Ok(if diagnosis.chain_is_correct() {

@@ -18,12 +18,13 @@ use rerun::blueprint::{
 use rerun::{EntityPath, RecordingStream, TimeColumn};
 use thiserror::Error;
 
-use super::audit::SampleObserver;
-use super::cdr::TransformSample;
-use super::{BagError, BagFinding, BagOptions, BagReport, audit_bag_observed};
+use super::layout::bag::{DELAY, RATE, STATIC_EDGE};
+use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
+use crate::bag::{
+    BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
+    audit_bag_observed,
+};
 use crate::check::Severity;
-use crate::record::layout::bag::{DELAY, RATE, STATIC_EDGE};
-use crate::record::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 
 /// Rows buffered per edge before they are sent as one column chunk.
 const FLUSH_ROWS: usize = 32_768;
@@ -33,7 +34,7 @@ const BUCKET_NS: i64 = 1_000_000_000;
 /// Why a bag recording could not be written.
 #[derive(Debug, Error)]
 #[non_exhaustive]
-pub enum RecordError {
+pub enum BagRecordingError {
     /// The bag could not be read.
     #[error(transparent)]
     Bag(#[from] BagError),
@@ -324,10 +325,14 @@ fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String>
 ///
 /// # Errors
 ///
-/// [`RecordError::Bag`] when the bag cannot be read; [`RecordError::Rerun`] when the
+/// [`BagRecordingError::Bag`] when the bag cannot be read; [`BagRecordingError::Rerun`] when the
 /// recording cannot be written.
-pub fn record_bag(path: &Path, out: &Path, options: &BagOptions) -> Result<BagReport, RecordError> {
-    let rerun_error = |reason: String| RecordError::Rerun {
+pub fn record_bag(
+    path: &Path,
+    out: &Path,
+    options: &BagOptions,
+) -> Result<BagReport, BagRecordingError> {
+    let rerun_error = |reason: String| BagRecordingError::Rerun {
         path: out.display().to_string(),
         reason,
     };

@@ -12,12 +12,12 @@ use rerun::blueprint::{
     TextDocumentView, TextLogView, TimePanel, Vertical,
 };
 
-use super::result::{Diagnosis, StoredChain};
-use crate::record::layout::FINDINGS;
-use crate::record::layout::colours::diagnosis::{BLUE, GREEN, GREY, RANKS, RED};
-use crate::record::layout::diagnosis::{
+use super::layout::FINDINGS;
+use super::layout::colours::diagnosis::{BLUE, GREEN, GREY, RANKS, RED};
+use super::layout::diagnosis::{
     CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, OBSERVED, REPORT, SCENE, STORED_CHAIN,
 };
+use crate::diagnose::{Diagnosis, StoredChain};
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
     v.map(|x| x as f32)
@@ -29,7 +29,7 @@ fn rgb(c: [u8; 3]) -> rerun::Color {
 
 /// The blueprint: the 3D scene on top; the findings line and the report below it, full
 /// width (the viewer's notices open over the top right corner, where no text is).
-pub fn blueprint() -> Blueprint {
+pub fn diagnosis_blueprint() -> Blueprint {
     let scene = Spatial3DView::new(
         "red: observed, green: true point, grey: frames as stored, blue: as corrected by #1",
     )
@@ -114,7 +114,7 @@ pub fn log_diagnosis(
 ) -> Result<(), rerun::RecordingStreamError> {
     // Rerun's blueprint sender panics when RERUN=off disables the stream.
     if rec.is_enabled() && rerun::decide_logging_enabled(true) {
-        blueprint().send(
+        diagnosis_blueprint().send(
             rec,
             BlueprintActivation {
                 make_active: true,
