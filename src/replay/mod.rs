@@ -50,117 +50,26 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod error;
+mod outcome;
+mod own_chain;
 mod rebuild;
+mod recorder_options;
 mod tolerances;
+mod tree_lookup;
 
-use std::sync::Arc;
+use crate::evidence::EvidenceRecord;
+use crate::record::Recorder;
+use crate::record::replayed;
+#[cfg(doc)]
+use crate::{check::Tolerances, tree::FrameTree};
+use own_chain::{log_known_point, replay_own};
+use tree_lookup::replay_one;
 
-use thiserror::Error;
-
-use crate::check::Tolerances;
-use crate::evidence::{Comparison, EvidenceRecord, LookupEvidence};
-use crate::evidence::{EdgeEvidence, HopSource, PoseEvidence, SampleEvidence};
-use crate::frame::{FrameId, LengthUnit, Stamp};
-use crate::observe::TimeTravel;
-use crate::record::replayed::{self, ReplayedChain, ReplayedLookup};
-use crate::record::{RecordError, Recorder, RecorderOptions};
-use crate::transform::Transform;
-use crate::tree::{FrameTree, LookupTime, LookupTrace, TreeError};
-
+pub use error::ReplayError;
+pub use outcome::{Replayed, Skipped};
+pub use recorder_options::recorder_options;
 pub use tolerances::{read_tolerances, tolerances_from_str};
-
-/// Why a replay could not run.
-#[derive(Debug, Error)]
-#[non_exhaustive]
-pub enum ReplayError {
-    /// The tolerances file could not be read.
-    #[error("{file}: {reason}")]
-    ToleranceFile {
-        /// The file.
-        file: String,
-        /// The operating system's reason.
-        reason: String,
-    },
-    /// The tolerances file is not a YAML/JSON map.
-    #[error("{file}: not a tolerances file: {reason}")]
-    ToleranceSyntax {
-        /// The file.
-        file: String,
-        /// What the parser expected.
-        reason: String,
-    },
-    /// The tolerances file names a field `Tolerances` does not have.
-    #[error("{file}: unknown tolerance `{field}`; the tolerances are: {known}")]
-    UnknownTolerance {
-        /// The file.
-        file: String,
-        /// The field it names.
-        field: String,
-        /// The fields there are.
-        known: String,
-    },
-    /// A tolerance has a value of the wrong type.
-    #[error("{file}: tolerance `{field}`: {reason}")]
-    ToleranceValue {
-        /// The file.
-        file: String,
-        /// The field.
-        field: String,
-        /// What was expected.
-        reason: String,
-    },
-    /// The new recording could not be flushed.
-    #[error("the replay's recording failed: {0}")]
-    Recording(#[from] RecordError),
-}
-
-/// A recorded lookup that was not replayed, and why.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Skipped {
-    /// Its index in the original record's lookups.
-    pub index: usize,
-    /// Its seq in the original recording.
-    pub seq: i64,
-    /// Its call (`chain`, `check`, ...).
-    pub kind: String,
-    /// Why it was not replayed.
-    pub reason: String,
-}
-
-/// What a replay produced.
-#[derive(Debug, Clone)]
-pub struct Replayed {
-    /// The replay's own evidence: the header of the recorder it ran with, and one lookup
-    /// per replayed lookup.
-    pub record: EvidenceRecord,
-    /// The recorded lookups it did not replay.
-    pub skipped: Vec<Skipped>,
-    /// The original (without the skipped lookups) compared with the replay: equal when the
-    /// case reproduced bit for bit with the same tolerances.
-    pub comparison: Comparison,
-}
-
-/// Options for a recorder that replays `record`: its tolerances (or `tolerances`), its
-/// probe point, its seed, and a nominal tree when its residuals had one.
-pub fn recorder_options(
-    record: &EvidenceRecord,
-    tolerances: Option<&Tolerances>,
-) -> RecorderOptions {
-    let configuration = &record.configuration;
-    RecorderOptions {
-        tolerances: tolerances
-            .cloned()
-            .unwrap_or_else(|| configuration.tolerances.clone()),
-        probe_m: configuration.probe_m,
-        // Each lookup gets its own nominal tree; this one only says there is a reference.
-        nominal: configuration
-            .reference
-            .as_ref()
-            .map(|_| Arc::new(FrameTree::new())),
-        seed: record.seed,
-        ..RecorderOptions::default()
-    }
-}
 
 /// The calls a tree answers, by the name recordings give them.
 fn tree_kind(kind: &str) -> Option<&'static str> {
@@ -190,239 +99,6 @@ fn own_kind(kind: &str) -> Option<&'static str> {
     .find(|k| *k == kind)
 }
 
-/// The rows of a rotation given as a unit quaternion `[x, y, z, w]`.
-fn rows_of_quat([x, y, z, w]: [f64; 4]) -> [[f64; 3]; 3] {
-    let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(w, x, y, z));
-    let m = q.to_rotation_matrix();
-    std::array::from_fn(|r| std::array::from_fn(|c| m[(r, c)]))
-}
-
-/// The one sample of a hop of the caller's own, and whether it is static.
-fn own_sample(edge: &EdgeEvidence) -> Result<(SampleEvidence, bool), String> {
-    match edge.source {
-        HopSource::Static(s) => Ok((s, true)),
-        HopSource::Exact(s) => Ok((s, false)),
-        HopSource::Between { .. } => {
-            Err("an interpolated hop in a chain of the caller's own".to_owned())
-        }
-    }
-}
-
-/// A transform of the caller's own, `edge.parent_from_child`, rebuilt from its exact
-/// values: the linear part as given (`linear_rows`, which may be no rotation; the pose's
-/// rotation when a record has none), the translation in metres, at the stamp of the
-/// edge's sample.
-fn own_transform(
-    edge: &EdgeEvidence,
-    linear_rows: Option<[[f64; 3]; 3]>,
-    pose: PoseEvidence,
-    unit: LengthUnit,
-    authority: Option<&str>,
-) -> Result<Transform, String> {
-    let rows = linear_rows.unwrap_or_else(|| rows_of_quat(pose.quat_xyzw));
-    let translation_m = pose.translation_m;
-    let (sample, is_static) = own_sample(edge)?;
-    let stamp_ns = sample.stamp_ns;
-    let mut builder = Transform::builder(edge.parent.as_str(), edge.child.as_str())
-        .matrix3_row_major(rows)
-        .translation(translation_m.map(|m| rebuild::given_for(unit, m)), unit)
-        .stamp(Stamp::from_nanos(stamp_ns));
-    if is_static {
-        builder = builder.static_edge();
-    }
-    if let Some(authority) = authority {
-        builder = builder.authority(authority);
-    }
-    builder
-        .build()
-        .map_err(|e| format!("its transforms cannot be rebuilt: {e}"))
-}
-
-/// The caller's own transforms of a recorded chain, in composition order.
-fn own_chain(lookup: &LookupEvidence) -> Result<Vec<Transform>, String> {
-    lookup
-        .edges
-        .iter()
-        .rev()
-        .map(|edge| {
-            let (sample, _) = own_sample(edge)?;
-            own_transform(
-                edge,
-                sample.linear_rows,
-                sample.pose,
-                edge.unit,
-                edge.authority.as_deref(),
-            )
-        })
-        .collect()
-}
-
-/// The reference chain a chain of the caller's own was audited against, in composition
-/// order, or `None` when it had none.
-fn own_reference(lookup: &LookupEvidence) -> Result<Option<Vec<Transform>>, String> {
-    if lookup.edges.iter().all(|e| e.reference.is_none()) {
-        if lookup
-            .output
-            .as_ref()
-            .is_some_and(|o| !o.residual_per_hop_m.is_empty())
-        {
-            // Recorded by a frame-audit that did not keep the reference chain.
-            return Err("its reference chain is not in the evidence".to_owned());
-        }
-        return Ok(None);
-    }
-    lookup
-        .edges
-        .iter()
-        .rev()
-        .map(|edge| {
-            let reference = edge.reference.ok_or_else(|| {
-                format!(
-                    "the hop {} -> {} has no reference value",
-                    edge.parent, edge.child
-                )
-            })?;
-            own_transform(
-                edge,
-                reference.linear_rows,
-                reference.parent_from_child,
-                reference.unit,
-                None,
-            )
-        })
-        .collect::<Result<Vec<_>, _>>()
-        .map(Some)
-}
-
-/// One chain of the caller's own (a known-point check too), replayed.
-fn replay_own(
-    lookup: &LookupEvidence,
-    kind: &'static str,
-    options: &RecorderOptions,
-    seq: i64,
-) -> Result<(replayed::ChainRecord, LookupEvidence), String> {
-    if lookup.edges.is_empty() {
-        return Err(match &lookup.error {
-            Some(error) => format!("it failed ({error}): no transforms to rebuild"),
-            None => "it holds no transforms".to_owned(),
-        });
-    }
-    let output = lookup.output.as_ref();
-    let chain = own_chain(lookup)?;
-    let reference = own_reference(lookup)?;
-    let probe_m = output.map_or(options.probe_m, |o| o.probe_in_source_m);
-    let _quiet = crate::observe::Quiet::enter();
-    let composed = match kind {
-        "inverse" => chain.first().map(Transform::rigid_inverse),
-        _ => crate::check::compose_chain(&chain).ok(),
-    }
-    .ok_or_else(|| "its transforms do not compose".to_owned())?;
-    let (expected_m, extra_findings) = if kind == "known_point" {
-        let expected = output.and_then(|o| o.expected_in_target_m).ok_or_else(|| {
-            "its known point's expected position is not in the evidence".to_owned()
-        })?;
-        let report = crate::check::known_point(
-            &chain,
-            probe_m,
-            expected,
-            reference.as_deref(),
-            &options.tolerances,
-        )
-        .map_err(|e| format!("its known-point check does not run: {e}"))?;
-        (Some(expected), report.findings)
-    } else {
-        (None, Vec::new())
-    };
-    Ok(replayed::replayed_chain(
-        ReplayedChain {
-            kind,
-            composed: &composed,
-            chain: &chain,
-            reference: reference.as_deref(),
-            query: lookup.query.checked_at_ns.map(Stamp::from_nanos),
-            probe_m,
-            expected_m,
-            extra_findings,
-            category: lookup.failures.iter().find_map(|f| f.category),
-        },
-        options,
-        seq,
-    ))
-}
-
-/// Why a lookup cannot be replayed, as text for [`Skipped::reason`].
-fn frame(name: &str) -> Result<FrameId, String> {
-    FrameId::new(name).map_err(|e| e.to_string())
-}
-
-fn traced(tree: &FrameTree, lookup: &LookupEvidence) -> Result<LookupTrace, String> {
-    let query = &lookup.query;
-    let at: LookupTime = query.time.into();
-    let Some(travel) = &query.time_travel else {
-        return tree
-            .lookup_traced(query.target.as_str(), query.source.as_str(), at)
-            .map_err(|e| e.to_string());
-    };
-    tree.lookup_at_times_traced(
-        query.target.as_str(),
-        at,
-        query.source.as_str(),
-        LookupTime::from(travel.source_time),
-        travel.fixed.as_str(),
-    )
-    .map_err(|e| e.to_string())
-}
-
-fn why_not(e: TreeError) -> String {
-    format!("its edges cannot be rebuilt: {e}")
-}
-
-/// One lookup, replayed: its record for the recorder and its evidence.
-fn replay_one(
-    lookup: &LookupEvidence,
-    kind: &'static str,
-    options: &RecorderOptions,
-    seq: i64,
-) -> Result<(replayed::ChainRecord, LookupEvidence), String> {
-    if lookup.edges.is_empty() {
-        return Err(match &lookup.error {
-            Some(error) => format!("it failed ({error}): no edges to rebuild"),
-            None => "it used no edges".to_owned(),
-        });
-    }
-    let tree = rebuild::tree_of(lookup).map_err(why_not)?;
-    let mut options = options.clone();
-    if let Some(output) = &lookup.output {
-        options.probe_m = output.probe_in_source_m;
-    }
-    if options.nominal.is_some() {
-        options.nominal = Some(Arc::new(rebuild::nominal_of(lookup).map_err(why_not)?));
-    }
-    let trace = traced(&tree, lookup)?;
-    let query = &lookup.query;
-    let (record, evidence) = replayed::replayed_record(
-        ReplayedLookup {
-            trace: &trace,
-            kind,
-            target: frame(&query.target)?,
-            source: frame(&query.source)?,
-            at: query.time.into(),
-            time_travel: match &query.time_travel {
-                Some(t) => Some(TimeTravel {
-                    source_time: t.source_time.into(),
-                    fixed: frame(&t.fixed)?,
-                }),
-                None => None,
-            },
-            checked_at: query.checked_at_ns.map(Stamp::from_nanos),
-            category: lookup.failures.iter().find_map(|f| f.category),
-        },
-        &options,
-        seq,
-    );
-    Ok((record, evidence))
-}
-
 /// Why a record of `kind` that is neither a tree lookup nor a chain of the caller's own is
 /// not replayed.
 fn not_replayed(kind: &str) -> String {
@@ -435,25 +111,6 @@ fn not_replayed(kind: &str) -> String {
         }
         other => format!("`{other}` records are not replayed"),
     }
-}
-
-/// A replayed known-point check's point and where the chain puts it, drawn as the
-/// recorder's `known_point` draws them.
-fn log_known_point(recorder: &Recorder, evidence: &LookupEvidence, stamp: Stamp) {
-    let Some(output) = &evidence.output else {
-        return;
-    };
-    let Some(expected_m) = output.expected_in_target_m else {
-        return;
-    };
-    let target = evidence.query.target.as_str();
-    let _ = recorder.log_target("known point", target, expected_m, stamp);
-    let _ = recorder.log_observed(
-        "where the chain puts it",
-        target,
-        output.probe_in_target_m,
-        stamp,
-    );
 }
 
 /// Replays every tree lookup of `record` and records each through `recorder`, auditing
