@@ -30,11 +30,40 @@ impl FrameRef for FrameName<'_> {
 /// Anything that names a frame: a [`FrameId`] or a string.
 pub trait FrameRef {
     /// Resolves to an interned id, refusing a name the policy refuses (see [`FrameId`]).
+    ///
+    /// # Errors
+    ///
+    /// As [`FrameId::new`]: [`FrameError::EmptyName`] or [`FrameError::Whitespace`] for
+    /// a name the policy refuses; an id never fails.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{FrameId, FrameRef};
+    /// assert_eq!("/odom".to_frame_id()?, FrameId::new("odom")?);
+    /// assert!("".to_frame_id().is_err());
+    /// # Ok::<(), frame_audit::FrameError>(())
+    /// ```
     fn to_frame_id(&self) -> Result<FrameId, FrameError>;
 
     /// The frame without interning anything: lookups use this, so asking for a name
     /// costs no memory. The default interns (through [`FrameRef::to_frame_id`]); strings
     /// override it.
+    ///
+    /// # Errors
+    ///
+    /// [`FrameError::EmptyName`] or [`FrameError::Whitespace`] for a name the policy
+    /// refuses (see [`FrameId`]); an id never fails.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{FrameName, FrameRef};
+    /// // Checked and stripped, not interned.
+    /// assert_eq!("/map".frame_name()?, FrameName::Name("map"));
+    /// assert!(" map".frame_name().is_err());
+    /// # Ok::<(), frame_audit::FrameError>(())
+    /// ```
     fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
         self.to_frame_id().map(FrameName::Id)
     }

@@ -54,6 +54,16 @@ impl FrameId {
     ///
     /// [`FrameError::EmptyName`] for an empty name (or only `/`s), and
     /// [`FrameError::Whitespace`] for one that is only whitespace or begins or ends with it.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{FrameError, FrameId};
+    /// assert_eq!(FrameId::new("//camera_link")?.as_str(), "camera_link");
+    /// assert!(matches!(FrameId::new("/"), Err(FrameError::EmptyName { .. })));
+    /// assert!(matches!(FrameId::new("camera "), Err(FrameError::Whitespace { .. })));
+    /// # Ok::<(), FrameError>(())
+    /// ```
     pub fn new(name: &str) -> Result<FrameId, FrameError> {
         let stripped = checked_name(name)?;
         // A poisoned lock only means another thread panicked while holding it; the map

@@ -100,6 +100,22 @@ pub struct UnknownUnit {
 impl FromStr for LengthUnit {
     type Err = UnknownUnit;
 
+    /// A unit from its symbol or its name, singular or plural, either spelling of metre
+    /// (`"mm"`, `"millimetres"`, `"feet"`), surrounding whitespace ignored.
+    ///
+    /// # Errors
+    ///
+    /// [`UnknownUnit`] for any other text.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::LengthUnit;
+    /// assert_eq!(" millimeters ".parse::<LengthUnit>()?, LengthUnit::Millimeter);
+    /// assert_eq!("ft".parse::<LengthUnit>()?, LengthUnit::Foot);
+    /// assert!("furlong".parse::<LengthUnit>().is_err());
+    /// # Ok::<(), frame_audit::UnknownUnit>(())
+    /// ```
     fn from_str(s: &str) -> Result<Self, Self::Err> {
         match s.trim() {
             "m" | "meter" | "meters" | "metre" | "metres" => Ok(LengthUnit::Meter),
