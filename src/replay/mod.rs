@@ -120,6 +120,36 @@ fn not_replayed(kind: &str) -> String {
 /// # Errors
 /// [`ReplayError::Recording`] when the recorder cannot flush the new recording. A lookup
 /// that cannot be replayed is not an error: it is listed in [`Replayed::skipped`].
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::check::Tolerances;
+/// use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
+/// use frame_audit::record::Recorder;
+/// use frame_audit::replay;
+/// use frame_audit::tree::{FrameTree, LookupTime};
+/// use frame_audit::Transform;
+///
+/// // A record of one lookup, built by hand (a recorder keeps one for every lookup).
+/// let tree = FrameTree::new();
+/// tree.set_static_transform(
+///     &Transform::builder("base_link", "lidar").translation_m([0.2, 0.0, 0.4]).build()?,
+/// )?;
+/// let trace = tree.lookup_traced("base_link", "lidar", LookupTime::Latest)?;
+/// let probe_m = [1.0, 0.0, 0.0];
+/// let mut record = EvidenceRecord::new(Tolerances::default(), probe_m);
+/// record.lookups.push(LookupEvidence::from_trace(&trace, QueryTime::Latest, probe_m, &[]));
+///
+/// // Replayed without writing a recording.
+/// let recorder = Recorder::disabled_with(replay::recorder_options(&record, None));
+/// let replayed = replay::replay(&record, &recorder)?;
+/// assert!(replayed.skipped.is_empty());
+/// assert!(replayed.comparison.is_equal());
+/// let output = replayed.record.lookups[0].output.as_ref().unwrap();
+/// assert_eq!(output.probe_in_target_m, [1.2, 0.0, 0.4]);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, ReplayError> {
     let options = recorder.options();
     let mut replayed = replayed::header_of(options);
