@@ -86,6 +86,19 @@ impl RowWriter {
     ///
     /// # Errors
     /// [`EvidenceError::Write`] when a number in the configuration is not finite.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::check::Tolerances;
+    /// use frame_audit::evidence::EvidenceRecord;
+    /// use frame_audit::evidence::rows::{Header, RowWriter};
+    ///
+    /// let record = EvidenceRecord::new(Tolerances::default(), [0.0; 3]);
+    /// let json = RowWriter::header(&record)?;
+    /// assert_eq!(serde_json::from_str::<Header>(&json)?, Header::of(&record));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn header(record: &EvidenceRecord) -> Result<String, EvidenceError> {
         json(&Header::of(record))
     }
@@ -160,6 +173,30 @@ impl RowWriter {
     ///
     /// # Errors
     /// [`EvidenceError::Write`] when a number is not finite (JSON has no NaN).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::evidence::rows::{self, RowWriter};
+    /// use frame_audit::evidence::{LookupEvidence, QueryTime};
+    /// use frame_audit::tree::{FrameTree, LookupTime};
+    /// use frame_audit::Transform;
+    ///
+    /// let tree = FrameTree::new();
+    /// tree.set_static_transform(
+    ///     &Transform::builder("base_link", "imu").translation_m([0.0, 0.0, 0.1]).build()?,
+    /// )?;
+    /// let trace = tree.lookup_traced("base_link", "imu", LookupTime::Latest)?;
+    /// let lookup = LookupEvidence::from_trace(&trace, QueryTime::Latest, [0.0; 3], &[]);
+    ///
+    /// let mut writer = RowWriter::new();
+    /// // The sample first, then the lookup row that names it by id...
+    /// let entities: Vec<&str> = writer.lookup(&lookup)?.iter().map(|row| row.entity).collect();
+    /// assert_eq!(entities, [rows::ENTITY_SAMPLES, rows::ENTITY_LOOKUPS]);
+    /// // ...and a lookup of the same sample again is its lookup row only.
+    /// assert_eq!(writer.lookup(&lookup)?.len(), 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup(&mut self, lookup: &LookupEvidence) -> Result<Vec<Row>, EvidenceError> {
         let mut rows = Vec::new();
         let mut hops = Vec::with_capacity(lookup.edges.len());
