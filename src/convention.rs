@@ -63,6 +63,13 @@ const fn transpose(m: [[f64; 3]; 3]) -> [[f64; 3]; 3] {
 /// The edge `body_from_optical` between a camera's body frame and its optical frame
 /// (zero translation, as REP 103 camera drivers publish it).
 ///
+/// # Errors
+///
+/// [`TransformError::Frame`] when a name is refused (empty, or with surrounding
+/// whitespace); [`TransformError::SameFrame`] when both name the same frame.
+///
+/// # Examples
+///
 /// ```
 /// use frame_audit::convention::body_from_optical_transform;
 /// let t = body_from_optical_transform("camera_link", "camera_optical_frame")?;
@@ -80,6 +87,23 @@ pub fn body_from_optical_transform(
 }
 
 /// The edge `flu_from_frd` between a REP 103 body frame and an aerospace body frame.
+///
+/// # Errors
+///
+/// [`TransformError::Frame`] when a name is refused (empty, or with surrounding
+/// whitespace); [`TransformError::SameFrame`] when both name the same frame.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::convention::flu_from_frd_transform;
+/// // Forward stays forward; the aerospace frame's right is REP 103's -left.
+/// let t = flu_from_frd_transform("base_link", "base_link_frd")?;
+/// assert_eq!(t.apply_vector([1.0, 0.0, 0.0]), [1.0, 0.0, 0.0]);
+/// assert_eq!(t.apply_vector([0.0, 1.0, 0.0]), [0.0, -1.0, 0.0]);
+/// assert!(flu_from_frd_transform("base_link", "base_link").is_err());
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn flu_from_frd_transform(
     flu: impl FrameRef,
     frd: impl FrameRef,
@@ -91,6 +115,23 @@ pub fn flu_from_frd_transform(
 }
 
 /// The edge `enu_from_ned` between an ENU world frame and an NED world frame.
+///
+/// # Errors
+///
+/// [`TransformError::Frame`] when a name is refused (empty, or with surrounding
+/// whitespace); [`TransformError::SameFrame`] when both name the same frame.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::convention::enu_from_ned_transform;
+/// // North (NED's x) is ENU's y; down (NED's z) is ENU's -z.
+/// let t = enu_from_ned_transform("map", "map_ned")?;
+/// assert_eq!(t.apply_vector([1.0, 0.0, 0.0]), [0.0, 1.0, 0.0]);
+/// assert_eq!(t.apply_vector([0.0, 0.0, 1.0]), [0.0, 0.0, -1.0]);
+/// assert!(enu_from_ned_transform("", "map_ned").is_err());
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn enu_from_ned_transform(
     enu: impl FrameRef,
     ned: impl FrameRef,

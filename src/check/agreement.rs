@@ -53,6 +53,24 @@ fn rows_of_daffine3(a: &glam::DAffine3) -> [[f64; 4]; 4] {
 }
 
 /// Composes `chain` (composition order) three ways and reports the largest difference.
+///
+/// # Errors
+///
+/// Whatever [`compose_chain`] refuses: [`TransformError::EmptyChain`] for an empty chain,
+/// [`TransformError::FrameMismatch`] when two neighbours' inner frames differ,
+/// [`TransformError::Overflow`] when the product leaves f64.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let base_from_arm = Transform::builder("base", "arm").rpy(0.1, 0.2, 0.3).build()?;
+/// let arm_from_tool = Transform::builder("arm", "tool").translation_m([0.0, 0.0, 0.4]).build()?;
+/// let report = check::agreement(&[base_from_arm, arm_from_tool], &check::Tolerances::default())?;
+/// assert!(report.max_difference < 1e-12 && report.findings.is_empty());
+/// assert!(check::agreement(&[], &check::Tolerances::default()).is_err());
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn agreement(chain: &[Transform], tol: &Tolerances) -> Result<AgreementReport, TransformError> {
     crate::observe::check("agreement", &[chain], || {
         let composed = compose_chain(chain)?;

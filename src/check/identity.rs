@@ -64,6 +64,26 @@ pub fn identity(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// A published pair `a_from_b` and `b_from_a`: their product must be the identity. If it
 /// is not, one of them was inverted twice or not at all. Fails to compute when the frames
 /// are not a pair.
+///
+/// # Errors
+///
+/// [`TransformError::FrameMismatch`] when `b_from_a` does not map into the frame
+/// `a_from_b` maps from (the two are not a pair); [`TransformError::Overflow`] when their
+/// product leaves f64.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let a_from_b = Transform::builder("a", "b").translation_m([1.0, 0.0, 0.0]).build()?;
+/// let b_from_a = a_from_b.inverse()?;
+/// let tol = check::Tolerances::default();
+/// assert!(check::published_pair(&a_from_b, &b_from_a, &tol)?.is_empty());
+/// // Published twice the same way round: not inverses, and found.
+/// let wrong = Transform::builder("b", "a").translation_m([1.0, 0.0, 0.0]).build()?;
+/// assert!(!check::published_pair(&a_from_b, &wrong, &tol)?.is_empty());
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn published_pair(
     a_from_b: &Transform,
     b_from_a: &Transform,
@@ -103,6 +123,29 @@ pub fn published_pair(
 }
 
 /// Two paths between the same frames (each in composition order) must agree.
+///
+/// # Errors
+///
+/// [`TransformError::EmptyChain`] or [`TransformError::FrameMismatch`] when a path does
+/// not compose (see [`compose_chain`]), [`TransformError::FrameMismatch`] as well when the
+/// two paths join different frames, [`TransformError::Singular`] or
+/// [`TransformError::Overflow`] when the first path cannot be inverted.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let map_from_odom = Transform::builder("map", "odom").translation_m([1.0, 0.0, 0.0]).build()?;
+/// let odom_from_base = Transform::builder("odom", "base").translation_m([0.0, 2.0, 0.0]).build()?;
+/// let map_from_base = Transform::builder("map", "base").translation_m([1.0, 2.0, 0.0]).build()?;
+/// let findings = check::two_paths(
+///     &[map_from_odom, odom_from_base],
+///     &[map_from_base],
+///     &check::Tolerances::default(),
+/// )?;
+/// assert!(findings.is_empty());
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn two_paths(
     path_1: &[Transform],
     path_2: &[Transform],
@@ -145,6 +188,24 @@ pub fn two_paths(
 /// `nominal^-1 * measured` must be the identity within the nominal tolerances. This is
 /// what exposes a perfectly valid rotation that is simply the wrong one (transposed,
 /// inverted, a quaternion read in the wrong order).
+///
+/// # Errors
+///
+/// [`TransformError::FrameMismatch`] when the two do not relate the same frames;
+/// [`TransformError::Singular`] or [`TransformError::Overflow`] when `nominal` cannot be
+/// inverted or the difference leaves f64.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let nominal = Transform::builder("base", "camera").rpy(0.0, 0.0, 0.5).build()?;
+/// // The right rotation, transposed: a valid rotation, and the wrong one.
+/// let measured = Transform::builder("base", "camera").rpy(0.0, 0.0, -0.5).build()?;
+/// let findings = check::nominal(&measured, &nominal, &check::Tolerances::default())?;
+/// assert_eq!(findings[0].check, check::CheckKind::Nominal);
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn nominal(
     measured: &Transform,
     nominal: &Transform,
@@ -182,6 +243,29 @@ pub fn nominal(
 
 /// [`nominal`] edge by edge: `measured[i]` against `nominal[i]`, findings tagged with the
 /// edge's index. Edges with no nominal value (odometry, say) are `None` in `nominal`.
+///
+/// # Errors
+///
+/// The first error [`nominal`] returns for an edge: [`TransformError::FrameMismatch`]
+/// when `measured[i]` and `nominal_values[i]` relate different frames,
+/// [`TransformError::Singular`] or [`TransformError::Overflow`] when a nominal value
+/// cannot be inverted.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let odom_from_base = Transform::builder("odom", "base").translation_m([3.0, 0.0, 0.0]).build()?;
+/// let base_from_camera = Transform::builder("base", "camera").rpy(0.0, 0.0, -0.5).build()?;
+/// let nominal_camera = Transform::builder("base", "camera").rpy(0.0, 0.0, 0.5).build()?;
+/// let findings = check::nominal_chain(
+///     &[odom_from_base, base_from_camera],
+///     &[None, Some(nominal_camera)],
+///     &check::Tolerances::default(),
+/// )?;
+/// assert_eq!(findings[0].hop, Some(1));
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn nominal_chain(
     measured: &[Transform],
     nominal_values: &[Option<Transform>],

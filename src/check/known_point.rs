@@ -66,6 +66,15 @@ fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
 /// first hop where they part names the faulty edge. Without one, a wrong landing point is
 /// reported for the chain as a whole, with the point after each hop.
 ///
+/// # Errors
+///
+/// [`TransformError::EmptyChain`], [`TransformError::FrameMismatch`] or
+/// [`TransformError::Overflow`] when `chain` or `reference` does not compose (see
+/// [`compose_chain`]); [`TransformError::FrameMismatch`] when `reference` does not have
+/// the same frames, edge for edge, as `chain`.
+///
+/// # Examples
+///
 /// ```
 /// use frame_audit::{check, Transform};
 /// let base_from_camera = Transform::builder("base_link", "camera_link")

@@ -346,6 +346,26 @@ pub fn audit_transform(transform: &Transform, tolerances: &Tolerances) -> Vec<Fi
 /// [`audit_transform`] on every edge of a chain (findings carry the edge's index), plus
 /// the chain-level checks: mixed units, and, given a query time, the timestamps.
 /// The chain is in composition order: `chain[0] * chain[1] * ...`.
+///
+/// # Errors
+///
+/// Whatever [`compose_chain`] refuses: [`TransformError::EmptyChain`] for an empty chain,
+/// [`TransformError::FrameMismatch`] when two neighbours' inner frames differ,
+/// [`TransformError::Overflow`] when the product leaves f64. The per-edge problems are
+/// findings, not errors.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, LengthUnit, Transform};
+/// let base_from_arm = Transform::builder("base", "arm").translation_m([0.0, 0.0, 0.3]).build()?;
+/// let arm_from_tool = Transform::builder("arm", "tool")
+///     .translation([0.0, 0.0, 150.0], LengthUnit::Millimeter)
+///     .build()?;
+/// let findings = check::audit_chain(&[base_from_arm, arm_from_tool], None, &check::Tolerances::default())?;
+/// assert!(findings.iter().any(|f| f.check == check::CheckKind::MixedUnits));
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn audit_chain(
     chain: &[Transform],
     query: Option<Stamp>,
@@ -371,6 +391,25 @@ pub fn audit_chain(
 
 /// Composes a chain given in composition order (`chain[0] * chain[1] * ...`), checking
 /// that each pair of inner frames matches.
+///
+/// # Errors
+///
+/// [`TransformError::EmptyChain`] for an empty chain; [`TransformError::FrameMismatch`]
+/// when one edge's from-frame is not the next edge's into-frame;
+/// [`TransformError::Overflow`] when the product leaves f64.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Transform, TransformError};
+/// let a_from_b = Transform::builder("a", "b").translation_m([1.0, 0.0, 0.0]).build()?;
+/// let b_from_c = Transform::builder("b", "c").translation_m([0.0, 1.0, 0.0]).build()?;
+/// let a_from_c = check::compose_chain(&[a_from_b.clone(), b_from_c.clone()])?;
+/// assert_eq!(a_from_c.apply_point([0.0; 3]), [1.0, 1.0, 0.0]);
+/// assert!(matches!(check::compose_chain(&[b_from_c, a_from_b]), Err(TransformError::FrameMismatch { .. })));
+/// assert_eq!(check::compose_chain(&[]), Err(TransformError::EmptyChain));
+/// # Ok::<(), TransformError>(())
+/// ```
 pub fn compose_chain(chain: &[Transform]) -> Result<Transform, TransformError> {
     // One report for the chain, not one per pair: while it is heard, the pairs compose
     // quiet.

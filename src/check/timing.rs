@@ -18,6 +18,25 @@ fn secs(ns: i64) -> f64 {
 /// - clock domain: a stamp more than `clock_domain_gap_ns` from the query (or from another
 ///   edge) is on another clock, an error; such an edge gets no age or future finding, since
 ///   those numbers would be meaningless.
+///
+/// # Errors
+///
+/// Whatever [`compose_chain`] refuses: [`TransformError::EmptyChain`] for an empty chain,
+/// [`TransformError::FrameMismatch`] when two neighbours' inner frames differ,
+/// [`TransformError::Overflow`] when the product leaves f64.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, Stamp, Transform};
+/// let odom_from_base = Transform::builder("odom", "base")
+///     .stamp(Stamp::from_secs_f64(10.0)?)
+///     .build()?;
+/// // Asked about two seconds later: the edge is stale.
+/// let findings = check::timestamps(&[odom_from_base], Stamp::from_secs_f64(12.0)?, &check::Tolerances::default())?;
+/// assert_eq!(findings[0].check, check::CheckKind::StampAge);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn timestamps(
     chain: &[Transform],
     query: Stamp,

@@ -74,6 +74,25 @@ pub fn unit_plausibility(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 
 /// A chain whose edges were declared in different units. Correct (every translation is
 /// converted to metres with the exact factor) but worth knowing, so info level only.
+///
+/// # Errors
+///
+/// Whatever [`compose_chain`] refuses: [`TransformError::EmptyChain`] for an empty chain,
+/// [`TransformError::FrameMismatch`] when two neighbours' inner frames differ,
+/// [`TransformError::Overflow`] when the product leaves f64.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::{check, LengthUnit, Transform};
+/// let base_from_arm = Transform::builder("base", "arm").translation_m([0.0, 0.0, 0.3]).build()?;
+/// let arm_from_tool = Transform::builder("arm", "tool")
+///     .translation([0.0, 0.0, 150.0], LengthUnit::Millimeter)
+///     .build()?;
+/// let findings = check::mixed_units(&[base_from_arm, arm_from_tool])?;
+/// assert_eq!(findings[0].severity, check::Severity::Info);
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
 pub fn mixed_units(chain: &[Transform]) -> Result<Vec<Finding>, TransformError> {
     crate::observe::check("mixed_units", &[chain], || {
         let composed = compose_chain(chain)?;

@@ -10,6 +10,13 @@ impl Transform {
     /// frames differ. The result's translation is in metres; its stamp is the later of the
     /// two, and it is static only if both are.
     ///
+    /// # Errors
+    ///
+    /// [`TransformError::FrameMismatch`] when `b_from_c` does not map into the frame this
+    /// transform maps from; [`TransformError::Overflow`] when the product leaves f64.
+    ///
+    /// # Examples
+    ///
     /// ```
     /// use frame_audit::Transform;
     /// let a_from_b = Transform::builder("a", "b").translation_m([1.0, 0.0, 0.0]).build()?;
@@ -60,6 +67,22 @@ impl Transform {
 
     /// The inverse `b_from_a` of `a_from_b` (the exact affine inverse, so a scaled or
     /// reflected linear part stays scaled or reflected). The translation keeps its unit.
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::Singular`] when the linear part has (nearly) zero determinant;
+    /// [`TransformError::Overflow`] when the determinant or the inverse leaves f64.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::Transform;
+    /// let a_from_b = Transform::builder("a", "b").translation_m([1.0, 2.0, 3.0]).build()?;
+    /// let b_from_a = a_from_b.inverse()?;
+    /// assert_eq!(b_from_a.into_frame().as_str(), "b");
+    /// assert_eq!(b_from_a.apply_point([1.0, 2.0, 3.0]), [0.0, 0.0, 0.0]);
+    /// # Ok::<(), frame_audit::TransformError>(())
+    /// ```
     pub fn inverse(&self) -> Result<Transform, TransformError> {
         let b_from_a = self.affine_inverse();
         crate::observe::inverted(self, &b_from_a);

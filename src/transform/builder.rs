@@ -154,6 +154,33 @@ impl TransformBuilder {
     }
 
     /// Validates everything and builds the transform.
+    ///
+    /// # Errors
+    ///
+    /// - [`TransformError::Frame`]: a frame name was refused (empty, or with surrounding
+    ///   whitespace);
+    /// - [`TransformError::SameFrame`]: both frames are the same;
+    /// - [`TransformError::NonFinite`]: a translation, rotation or bottom-row value is NaN
+    ///   or infinite;
+    /// - [`TransformError::ZeroRotation`]: a zero-length quaternion or rotation axis;
+    /// - [`TransformError::NotAffine`]: a 4x4 matrix whose bottom row is not `[0, 0, 0, 1]`;
+    /// - [`TransformError::Singular`]: a linear part with (nearly) zero determinant;
+    /// - [`TransformError::Overflow`]: finite numbers whose determinant (or, for
+    ///   [`Direction::ChildFromParent`], inverse) leaves f64.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{Transform, TransformError};
+    /// let base_from_camera = Transform::builder("base_link", "camera_link")
+    ///     .quat_xyzw([0.0, 0.0, 0.0, 1.0])
+    ///     .translation_m([0.1, 0.0, 0.3])
+    ///     .build()?;
+    /// assert_eq!(base_from_camera.apply_point([0.0; 3]), [0.1, 0.0, 0.3]);
+    /// let zero = Transform::builder("base_link", "camera_link").quat_xyzw([0.0; 4]).build();
+    /// assert!(matches!(zero, Err(TransformError::ZeroRotation { .. })));
+    /// # Ok::<(), TransformError>(())
+    /// ```
     pub fn build(self) -> Result<Transform, TransformError> {
         let into = self.into?;
         let from = self.from?;

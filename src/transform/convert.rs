@@ -27,6 +27,24 @@ impl Transform {
     }
 
     /// The rotation as a unit quaternion; fails if the linear part is not a rotation.
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::NotRigid`] when the linear part is not a proper rotation within
+    /// 1e-6 (a reflection, a scale, a shear).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{Transform, TransformError};
+    /// let yawed = Transform::builder("a", "b").rpy(0.0, 0.0, 0.5).build()?;
+    /// assert!((yawed.rotation()?.angle() - 0.5).abs() < 1e-12);
+    /// let mirrored = Transform::builder("a", "b")
+    ///     .matrix3_row_major([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+    ///     .build()?;
+    /// assert!(matches!(mirrored.rotation(), Err(TransformError::NotRigid { .. })));
+    /// # Ok::<(), TransformError>(())
+    /// ```
     pub fn rotation(&self) -> Result<UnitQuaternion<f64>, TransformError> {
         if let Some(error) = self.rigidity_error() {
             return Err(error);
@@ -36,12 +54,40 @@ impl Transform {
     }
 
     /// The rotation as `[x, y, z, w]` (the ROS message order).
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::NotRigid`] when the linear part is not a proper rotation within
+    /// 1e-6 (a reflection, a scale, a shear).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::Transform;
+    /// let t = Transform::builder("a", "b").quat_xyzw([0.0, 0.0, 1.0, 0.0]).build()?;
+    /// assert_eq!(t.quat_xyzw()?, [0.0, 0.0, 1.0, 0.0]);
+    /// # Ok::<(), frame_audit::TransformError>(())
+    /// ```
     pub fn quat_xyzw(&self) -> Result<[f64; 4], TransformError> {
         let q = self.rotation()?;
         Ok([q.i, q.j, q.k, q.w])
     }
 
     /// The rotation as `[w, x, y, z]` (Eigen's constructor order).
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::NotRigid`] when the linear part is not a proper rotation within
+    /// 1e-6 (a reflection, a scale, a shear).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::Transform;
+    /// let t = Transform::builder("a", "b").quat_xyzw([0.0, 0.0, 1.0, 0.0]).build()?;
+    /// assert_eq!(t.quat_wxyz()?, [0.0, 0.0, 0.0, 1.0]);
+    /// # Ok::<(), frame_audit::TransformError>(())
+    /// ```
     pub fn quat_wxyz(&self) -> Result<[f64; 4], TransformError> {
         let q = self.rotation()?;
         Ok([q.w, q.i, q.j, q.k])
@@ -49,6 +95,21 @@ impl Transform {
 
     /// Roll, pitch, yaw in radians in the ROS convention (fixed axes X, Y, Z:
     /// `R = Rz(yaw) Ry(pitch) Rx(roll)`).
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::NotRigid`] when the linear part is not a proper rotation within
+    /// 1e-6 (a reflection, a scale, a shear).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::Transform;
+    /// let t = Transform::builder("a", "b").rpy(0.1, -0.2, 0.3).build()?;
+    /// let [roll, pitch, yaw] = t.rpy()?;
+    /// assert!((roll - 0.1).abs() < 1e-12 && (pitch + 0.2).abs() < 1e-12 && (yaw - 0.3).abs() < 1e-12);
+    /// # Ok::<(), frame_audit::TransformError>(())
+    /// ```
     pub fn rpy(&self) -> Result<[f64; 3], TransformError> {
         if let Some(error) = self.rigidity_error() {
             return Err(error);
@@ -71,6 +132,21 @@ impl Transform {
     }
 
     /// The transform as a nalgebra isometry (translation in metres); fails if not rigid.
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::NotRigid`] when the linear part is not a proper rotation within
+    /// 1e-6 (a reflection, a scale, a shear).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::{LengthUnit, Transform};
+    /// let t = Transform::builder("a", "b").translation([0.0, 0.0, 250.0], LengthUnit::Millimeter).build()?;
+    /// let iso = t.to_isometry()?;
+    /// assert!((iso.translation.vector.z - 0.25).abs() < 1e-15);
+    /// # Ok::<(), frame_audit::TransformError>(())
+    /// ```
     pub fn to_isometry(&self) -> Result<Isometry3<f64>, TransformError> {
         Ok(Isometry3::from_parts(
             Translation3::from(self.translation_m()),
@@ -98,6 +174,20 @@ impl Transform {
     }
 
     /// The rotation as a glam quaternion; fails if not rigid.
+    ///
+    /// # Errors
+    ///
+    /// [`TransformError::NotRigid`] when the linear part is not a proper rotation within
+    /// 1e-6 (a reflection, a scale, a shear).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::Transform;
+    /// let t = Transform::builder("a", "b").quat_xyzw([0.0, 0.0, 1.0, 0.0]).build()?;
+    /// assert_eq!(t.to_dquat()?, glam::DQuat::from_xyzw(0.0, 0.0, 1.0, 0.0));
+    /// # Ok::<(), frame_audit::TransformError>(())
+    /// ```
     pub fn to_dquat(&self) -> Result<glam::DQuat, TransformError> {
         let [x, y, z, w] = self.quat_xyzw()?;
         Ok(glam::DQuat::from_xyzw(x, y, z, w))

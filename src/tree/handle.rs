@@ -67,6 +67,26 @@ impl FrameTree {
     /// Resolves (creating if needed) the edge `parent -> child` and returns a handle that
     /// inserts without name lookups. Fails like an insert would: self-parent, cycle,
     /// another parent, static/dynamic or unit conflict.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Frame`] for a refused name, [`TreeError::SelfParent`],
+    /// [`TreeError::Cycle`], [`TreeError::Reparent`] (the child has another parent),
+    /// [`TreeError::StaticDynamicConflict`] or [`TreeError::UnitConflict`] (the edge exists
+    /// with another declaration), [`TreeError::InvalidConfig`] for a tree whose
+    /// configuration cannot hold data. A refusal creates nothing.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{EdgeSpec, FrameTree, TreeError};
+    /// let tree = FrameTree::new();
+    /// let handle = tree.edge_handle("odom", "base_link", EdgeSpec::default())?;
+    /// assert_eq!(handle.child().as_str(), "base_link");
+    /// let spec = EdgeSpec::default();
+    /// assert!(matches!(tree.edge_handle("map", "base_link", spec), Err(TreeError::Reparent { .. })));
+    /// # Ok::<(), TreeError>(())
+    /// ```
     pub fn edge_handle(
         &self,
         parent: impl FrameRef,
@@ -114,6 +134,24 @@ impl FrameTree {
     ///
     /// [`TreeError::InvalidHandle`] for a handle of another tree or of an edge since
     /// reparented; otherwise the sample's refusal, as [`FrameTree::set_transform`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{EdgeSample, EdgeSpec, FrameTree, TreeError};
+    /// use frame_audit::Stamp;
+    /// let tree = FrameTree::new();
+    /// let handle = tree.edge_handle("odom", "base_link", EdgeSpec::default())?;
+    /// let stamp = Stamp::from_nanos(1_000);
+    /// let sample = EdgeSample { stamp, rotation_xyzw: [0.0, 0.0, 0.0, 1.0], translation: [1.0, 0.0, 0.0] };
+    /// tree.insert(&handle, &sample)?;
+    /// assert_eq!(tree.lookup("odom", "base_link", stamp)?.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
+    /// // The same stamp again: the first sample stays.
+    /// assert!(matches!(tree.insert(&handle, &sample), Err(TreeError::RepeatedStamp { .. })));
+    /// // A handle is only good for the tree that made it.
+    /// assert!(matches!(FrameTree::new().insert(&handle, &sample), Err(TreeError::InvalidHandle { .. })));
+    /// # Ok::<(), TreeError>(())
+    /// ```
     pub fn insert(&self, handle: &EdgeHandle, sample: &EdgeSample) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.insert(self, handle, sample);

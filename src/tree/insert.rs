@@ -49,6 +49,21 @@ impl FrameTree {
     ///
     /// As [`FrameTree::set_transform`] (a dynamic edge of the same frames is a
     /// [`TreeError::StaticDynamicConflict`]).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::{Stamp, Transform};
+    /// let tree = FrameTree::new();
+    /// let mount = Transform::builder("base_link", "camera_link").translation_m([0.1, 0.0, 0.3]).build()?;
+    /// tree.set_static_transform(&mount)?;
+    /// // A static edge holds at every time.
+    /// let far_future = Stamp::from_secs_f64(1e6)?;
+    /// assert_eq!(tree.lookup("base_link", "camera_link", far_future)?.apply_point([0.0; 3]), [0.1, 0.0, 0.3]);
+    /// assert!(matches!(tree.set_transform(&mount), Err(TreeError::StaticDynamicConflict { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn set_static_transform(&self, parent_from_child: &Transform) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.set_transform(self, parent_from_child, true);
@@ -235,6 +250,22 @@ impl FrameTree {
     ///
     /// [`TreeError::Cycle`], [`TreeError::SelfParent`], or the sample's refusal (the tree
     /// is unchanged for a refused sample).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::Transform;
+    /// let tree = FrameTree::new();
+    /// tree.set_static_transform(&Transform::builder("table", "cup").build()?)?;
+    /// // The gripper picks the cup up: it now hangs from the gripper.
+    /// tree.reparent(&Transform::builder("gripper", "cup").translation_m([0.0, 0.0, 0.1]).static_edge().build()?)?;
+    /// assert_eq!(tree.parent_of("cup")?.map(|f| f.as_str()), Some("gripper"));
+    /// // Under its own child: a cycle, refused.
+    /// let cycle = Transform::builder("cup", "gripper").build()?;
+    /// assert!(matches!(tree.reparent(&cycle), Err(TreeError::Cycle { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn reparent(&self, new_parent_from_child: &Transform) -> Result<(), TreeError> {
         if let Some(observed) = self.observed() {
             return observed.reparent(self, new_parent_from_child);

@@ -117,6 +117,26 @@ impl FrameTree {
     /// # Errors
     ///
     /// As [`FrameTree::lookup`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, LookupTime};
+    /// use frame_audit::{FrameId, Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)?).build()?,
+    ///     )?;
+    /// }
+    /// let (odom, base) = (FrameId::new("odom")?, FrameId::new("base_link")?);
+    /// let (pose, stamp) = tree.lookup_pose(odom, base, LookupTime::Latest)?;
+    /// assert_eq!((pose.translation_m, stamp), ([2.0, 0.0, 0.0], at(2.0)?));
+    /// assert!(tree.lookup_pose(odom, FrameId::new("map")?, LookupTime::Latest).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup_pose(
         &self,
         target: FrameId,
@@ -145,6 +165,27 @@ impl FrameTree {
     /// # Errors
     ///
     /// As [`FrameTree::lookup`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, HopSamples};
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)?).build()?,
+    ///     )?;
+    /// }
+    /// let trace = tree.lookup_traced("odom", "base_link", at(1.5)?)?;
+    /// assert_eq!(trace.transform.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
+    /// assert_eq!(trace.hops.len(), 1);
+    /// assert!(matches!(trace.hops[0].samples, HopSamples::Between { .. }));
+    /// assert!(tree.lookup_traced("odom", "base_link", at(0.5)?).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup_traced(
         &self,
         target: impl FrameRef,
@@ -191,6 +232,26 @@ impl FrameTree {
     /// # Errors
     ///
     /// As [`FrameTree::lookup`], for either side.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)?).build()?,
+    ///     )?;
+    /// }
+    /// // Where the base was at 1 s, seen from the base at 2 s: two metres behind.
+    /// let then_from_now = tree.lookup_at_times("base_link", at(2.0)?, "base_link", at(1.0)?, "odom")?;
+    /// assert_eq!(then_from_now.apply_point([0.0; 3]), [-2.0, 0.0, 0.0]);
+    /// assert!(tree.lookup_at_times("base_link", at(2.0)?, "base_link", at(1.0)?, "map").is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup_at_times(
         &self,
         target: impl FrameRef,
@@ -364,6 +425,30 @@ impl FrameTree {
     ///
     /// [`TreeError::Timeout`] with how long it waited and the last attempt's error; an
     /// error more data cannot fix at once, as [`FrameTree::lookup`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::time::Duration;
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let stamp = Stamp::from_secs_f64(1.0)?;
+    /// std::thread::scope(|scope| {
+    ///     scope.spawn(|| {
+    ///         std::thread::sleep(Duration::from_millis(20));
+    ///         let t = Transform::builder("odom", "base_link").stamp(stamp).build().unwrap();
+    ///         tree.set_transform(&t).unwrap();
+    ///     });
+    ///     // Waits for the publisher's sample.
+    ///     assert!(tree.lookup_wait("odom", "base_link", stamp, Duration::from_secs(10)).is_ok());
+    /// });
+    /// // A frame no one publishes: the wait runs out.
+    /// let missing = tree.lookup_wait("odom", "camera", stamp, Duration::from_millis(10));
+    /// assert!(matches!(missing, Err(TreeError::Timeout { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup_wait(
         &self,
         target: impl FrameRef,
@@ -384,6 +469,32 @@ impl FrameTree {
 
     /// tf2's latest common time between two frames (see [`LookupTime::Latest`]); zero
     /// when every edge on the path is static.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Frame`] for a refused name, [`TreeError::UnknownFrame`] (with close
+    /// names), [`TreeError::NoPath`] (frames in different trees), [`TreeError::NoData`]
+    /// (an edge on the path holds no sample yet).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let tree = FrameTree::new();
+    /// let at = |s| Stamp::from_secs_f64(s);
+    /// for (t, x) in [(1.0, 0.0), (2.0, 2.0)] {
+    ///     tree.set_transform(
+    ///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(at(t)?).build()?,
+    ///     )?;
+    /// }
+    /// tree.set_static_transform(&Transform::builder("base_link", "camera").build()?)?;
+    /// assert_eq!(tree.latest_common_time("odom", "camera")?, at(2.0)?);
+    /// assert_eq!(tree.latest_common_time("base_link", "camera")?, Stamp::from_nanos(0));
+    /// assert!(tree.latest_common_time("odom", "map").is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn latest_common_time(
         &self,
         target: impl FrameRef,
@@ -407,6 +518,25 @@ impl FrameTree {
     }
 
     /// The frames a lookup passes through, from `source` to `target`.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Frame`] for a refused name, [`TreeError::UnknownFrame`] (with close
+    /// names), [`TreeError::NoPath`] (frames in different trees).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::Transform;
+    /// let tree = FrameTree::new();
+    /// tree.set_static_transform(&Transform::builder("base_link", "arm").build()?)?;
+    /// tree.set_static_transform(&Transform::builder("base_link", "camera").build()?)?;
+    /// let names: Vec<&str> = tree.chain("camera", "arm")?.iter().map(|f| f.as_str()).collect();
+    /// assert_eq!(names, ["arm", "base_link", "camera"]);
+    /// assert!(tree.chain("camera", "gripper").is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn chain(
         &self,
         target: impl FrameRef,
@@ -429,6 +559,24 @@ impl FrameTree {
     }
 
     /// The parent of `frame`, `None` for a root.
+    ///
+    /// # Errors
+    ///
+    /// [`TreeError::Frame`] for a refused name; [`TreeError::UnknownFrame`] (with close
+    /// names) for a frame the tree has never seen.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, TreeError};
+    /// use frame_audit::Transform;
+    /// let tree = FrameTree::new();
+    /// tree.set_static_transform(&Transform::builder("base_link", "camera").build()?)?;
+    /// assert_eq!(tree.parent_of("camera")?.map(|f| f.as_str()), Some("base_link"));
+    /// assert_eq!(tree.parent_of("base_link")?, None);
+    /// assert!(matches!(tree.parent_of("camra"), Err(TreeError::UnknownFrame { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn parent_of(&self, frame: impl FrameRef) -> Result<Option<FrameId>, TreeError> {
         let frame = frame.frame_name()?;
         let found = {
