@@ -145,7 +145,20 @@ impl Query {
     /// `target_from_source` at `at`.
     ///
     /// # Errors
-    /// An empty frame name.
+    ///
+    /// [`FrameError::EmptyName`] or [`FrameError::Whitespace`] when a frame name is
+    /// refused.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::diagnose::Query;
+    /// use frame_audit::tree::LookupTime;
+    /// let query = Query::new("base_link", "camera_link", LookupTime::Latest)?;
+    /// assert_eq!(query.target.as_str(), "base_link");
+    /// assert!(Query::new("", "camera_link", LookupTime::Latest).is_err());
+    /// # Ok::<(), frame_audit::FrameError>(())
+    /// ```
     pub fn new(
         target: impl FrameRef,
         source: impl FrameRef,

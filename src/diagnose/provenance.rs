@@ -89,7 +89,27 @@ impl Provenance {
     /// Records the provenance of the edge `parent -> child` (replacing any earlier one).
     ///
     /// # Errors
-    /// A frame name that is empty.
+    ///
+    /// [`FrameError::EmptyName`] or [`FrameError::Whitespace`] when a frame name is
+    /// refused; nothing is recorded then.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::diagnose::{AngleUnit, EdgeProvenance, Provenance, RotationForm};
+    /// use frame_audit::FrameId;
+    /// let mut provenance = Provenance::new();
+    /// let written = EdgeProvenance {
+    ///     rotation: Some(RotationForm::Rpy { values: [0.0, 90.0, 0.0], unit: AngleUnit::Deg }),
+    ///     composed_from: None,
+    /// };
+    /// provenance.insert("base_link", "camera_link", written.clone())?;
+    /// let edge = provenance.get(FrameId::new("base_link")?, FrameId::new("camera_link")?);
+    /// assert_eq!(edge, Some(&written));
+    /// assert!(provenance.insert("base_link", " ", written).is_err());
+    /// assert_eq!(provenance.len(), 1);
+    /// # Ok::<(), frame_audit::FrameError>(())
+    /// ```
     pub fn insert(
         &mut self,
         parent: impl FrameRef,

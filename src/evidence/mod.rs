@@ -90,7 +90,8 @@ pub enum EvidenceError {
         /// The version found in the record.
         found: u32,
     },
-    /// Serialising failed (a non-finite number cannot be written as JSON).
+    /// Serialising failed. (A non-finite number does not fail here: serde_json writes it
+    /// as `null`, which reading back refuses as [`EvidenceError::Malformed`].)
     #[error("cannot write the evidence record: {reason}")]
     Write {
         /// The serialiser's reason.
@@ -192,7 +193,25 @@ impl EvidenceRecord {
     /// The record as pretty-printed JSON.
     ///
     /// # Errors
-    /// [`EvidenceError::Write`] when a number is not finite (JSON has no NaN).
+    ///
+    /// [`EvidenceError::Write`] if the serialiser refuses the record, which its plain
+    /// fields never make it do. A number that is not finite is not refused here: JSON has no
+    /// NaN, so it is written as `null`, which [`EvidenceRecord::from_json`] then refuses as
+    /// [`EvidenceError::Malformed`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::check::Tolerances;
+    /// use frame_audit::evidence::{EvidenceError, EvidenceRecord};
+    /// let json = EvidenceRecord::new(Tolerances::default(), [0.5, 0.4, 1.0]).to_json()?;
+    /// assert!(json.contains("\"schema_version\": 1"));
+    /// let nan = EvidenceRecord::new(Tolerances::default(), [f64::NAN, 0.0, 0.0]).to_json();
+    /// let nan = nan?;
+    /// assert!(nan.contains("null"));
+    /// assert!(matches!(EvidenceRecord::from_json(&nan), Err(EvidenceError::Malformed { .. })));
+    /// # Ok::<(), EvidenceError>(())
+    /// ```
     pub fn to_json(&self) -> Result<String, EvidenceError> {
         serde_json::to_string_pretty(self).map_err(|e| EvidenceError::Write {
             reason: e.to_string(),
@@ -202,8 +221,23 @@ impl EvidenceRecord {
     /// Reads a record written by [`EvidenceRecord::to_json`].
     ///
     /// # Errors
+    ///
     /// [`EvidenceError::Malformed`] with the line and column of the first problem, or
     /// [`EvidenceError::UnknownSchema`] for a record of another schema version.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::check::Tolerances;
+    /// use frame_audit::evidence::{EvidenceError, EvidenceRecord};
+    /// let record = EvidenceRecord::new(Tolerances::default(), [0.5, 0.4, 1.0]);
+    /// assert_eq!(EvidenceRecord::from_json(&record.to_json()?)?, record);
+    /// let newer = EvidenceRecord::from_json(r#"{"schema_version": 99}"#);
+    /// assert!(matches!(newer, Err(EvidenceError::UnknownSchema { found: 99 })));
+    /// let cut = EvidenceRecord::from_json(r#"{"schema_version": 1, "seed": "#);
+    /// assert!(matches!(cut, Err(EvidenceError::Malformed { line: 1, .. })));
+    /// # Ok::<(), EvidenceError>(())
+    /// ```
     pub fn from_json(text: &str) -> Result<EvidenceRecord, EvidenceError> {
         check_schema(text)?;
         serde_json::from_str(text).map_err(malformed)
@@ -212,8 +246,24 @@ impl EvidenceRecord {
     /// Writes the record as JSON to `path`.
     ///
     /// # Errors
-    /// [`EvidenceError::Write`] for a number JSON cannot hold, [`EvidenceError::Io`] when
-    /// the file cannot be written.
+    ///
+    /// [`EvidenceError::Io`] when the file cannot be written; [`EvidenceError::Write`] as
+    /// [`EvidenceRecord::to_json`] (never, for the record's plain fields).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::check::Tolerances;
+    /// use frame_audit::evidence::{EvidenceError, EvidenceRecord};
+    /// let record = EvidenceRecord::new(Tolerances::default(), [0.5, 0.4, 1.0]);
+    /// let path = std::env::temp_dir().join("frame-audit-write-file-doc.json");
+    /// record.write_file(&path)?;
+    /// assert!(std::fs::read_to_string(&path).unwrap().starts_with('{'));
+    /// let no_dir = record.write_file("/no/such/directory/evidence.json");
+    /// assert!(matches!(no_dir, Err(EvidenceError::Io { .. })));
+    /// # std::fs::remove_file(&path).unwrap();
+    /// # Ok::<(), EvidenceError>(())
+    /// ```
     pub fn write_file(&self, path: impl AsRef<Path>) -> Result<(), EvidenceError> {
         let path = path.as_ref();
         std::fs::write(path, self.to_json()?).map_err(|e| EvidenceError::Io {
