@@ -16,6 +16,28 @@ impl Recording {
     /// [`InspectError::NoEvidence`] for a recording without evidence rows (made before
     /// frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
     /// record (no header, a header of an unknown schema). `path` names the file in them.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use frame_audit::inspect;
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let (recorder, storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// tree.attach(&recorder);
+    /// tree.set_static_transform(&Transform::builder("base_link", "laser").static_edge().build()?)?;
+    /// tree.lookup("base_link", "laser", Stamp::ZERO)?;
+    /// recorder.close()?;
+    /// let name = Path::new("in memory");
+    /// let recording = inspect::read_recording_bytes(name, &storage.drain_as_bytes()?)?;
+    /// let record = recording.evidence_record(name)?;
+    /// assert_eq!(record.lookups.len(), 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn evidence_record(&self, path: &Path) -> Result<EvidenceRecord, InspectError> {
         if self.evidence.is_empty() {
             return Err(InspectError::NoEvidence {

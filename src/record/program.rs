@@ -121,7 +121,8 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// [`FrameError`] for an empty frame name.
+    /// [`FrameError::EmptyName`] or [`FrameError::Whitespace`] when the frame name is
+    /// refused; nothing is logged then.
     ///
     /// # Examples
     ///
@@ -159,7 +160,21 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// [`FrameError`] for an empty frame name.
+    /// [`FrameError::EmptyName`] or [`FrameError::Whitespace`] when the frame name is
+    /// refused; nothing is logged then.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::Stamp;
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let now = Stamp::from_secs_f64(2.0)?;
+    /// recorder.log_observed("gripper", "odom", [2.4, 0.8, 0.45], now)?;
+    /// assert!(recorder.log_observed("gripper", "", [2.4, 0.8, 0.45], now).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn log_observed(
         &self,
         label: &str,

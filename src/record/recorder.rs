@@ -168,7 +168,26 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// [`RecordError::Open`] when the address is not a valid URL.
+    /// [`RecordError::Open`] when the address is not a valid URL. A viewer that is not
+    /// there is not an error here (connecting happens in the background).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{RecordError, Recorder, RecorderOptions};
+    /// // Not a Rerun address: refused at once, before any network is touched.
+    /// let refused = Recorder::connect("ftp://viewer", RecorderOptions::default());
+    /// assert!(matches!(refused, Err(RecordError::Open { .. })));
+    /// ```
+    ///
+    /// ```no_run
+    /// // no_run: streams to a viewer that must be listening on localhost:9876 (`rerun`).
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// let recorder = Recorder::connect("localhost:9876", RecorderOptions::default())?;
+    /// FrameTree::new().attach(&recorder);
+    /// # Ok::<(), frame_audit::record::RecordError>(())
+    /// ```
     pub fn connect(address: &str, options: RecorderOptions) -> Result<Recorder, RecordError> {
         let url = if address.contains("://") {
             address.to_owned()
@@ -188,7 +207,20 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// [`RecordError::Open`] when the viewer cannot be started.
+    /// [`RecordError::Open`] when the viewer cannot be started (no `rerun` on `PATH`).
+    ///
+    /// # Examples
+    ///
+    /// ```no_run
+    /// // no_run: starts the Rerun viewer, a GUI program that must be installed.
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// let recorder = Recorder::spawn_viewer(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// tree.attach(&recorder);
+    /// assert!(recorder.is_enabled());
+    /// # Ok::<(), frame_audit::record::RecordError>(())
+    /// ```
     pub fn spawn_viewer(options: RecorderOptions) -> Result<Recorder, RecordError> {
         let rec = builder(&options).spawn().map_err(|e| RecordError::Open {
             target: "a spawned viewer".to_owned(),
@@ -202,6 +234,23 @@ impl Recorder {
     /// # Errors
     ///
     /// [`RecordError::Open`] when Rerun refuses the memory sink.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::Transform;
+    ///
+    /// let (recorder, storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// tree.attach(&recorder);
+    /// tree.set_static_transform(&Transform::builder("base_link", "laser").build()?)?;
+    /// recorder.flush()?;
+    /// assert_eq!(recorder.stats().written_records, 1);
+    /// assert!(storage.num_msgs() > 0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn in_memory(
         options: RecorderOptions,
     ) -> Result<(Recorder, rerun::sink::MemorySinkStorage), RecordError> {
@@ -342,7 +391,17 @@ impl Recorder {
     ///
     /// # Examples
     ///
-    /// See [the module](super).
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::Transform;
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// recorder.check(&Transform::builder("base_link", "laser").build()?);
+    /// recorder.flush()?; // the check's record has reached the sink
+    /// assert_eq!(recorder.stats().written_records, 1);
+    /// assert!(Recorder::disabled().flush().is_ok()); // nothing to send
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn flush(&self) -> Result<(), RecordError> {
         self.ask_writer(Message::Flush)
     }

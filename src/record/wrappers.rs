@@ -20,7 +20,28 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// The tree's [`TreeError`], unchanged: an unknown frame, no path, extrapolation.
+    /// The tree's [`TreeError`], unchanged: [`TreeError::UnknownFrame`],
+    /// [`TreeError::NoPath`], [`TreeError::Extrapolation`], [`TreeError::NoData`] (the
+    /// failed lookup is recorded too).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// let mount = Transform::builder("base_link", "camera_link").translation_m([0.1, 0.0, 0.3]);
+    /// tree.set_static_transform(&mount.static_edge().build()?)?;
+    /// let base_from_camera = recorder.lookup(&tree, "base_link", "camera_link", Stamp::ZERO)?;
+    /// assert_eq!(base_from_camera.apply_point([0.0; 3]), [0.1, 0.0, 0.3]);
+    /// assert!(recorder.lookup(&tree, "base_link", "lidar", Stamp::ZERO).is_err());
+    /// recorder.flush()?;
+    /// assert!(recorder.stats().written_records >= 2); // the failed lookup too
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup(
         &self,
         tree: &FrameTree,
@@ -38,7 +59,25 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// The tree's [`TreeError`], unchanged.
+    /// The tree's [`TreeError`], unchanged, as [`Recorder::lookup`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// let odom = Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)?).build()?;
+    /// tree.set_transform(&odom)?;
+    /// // An image stamped 5 s: the answer is the tree's latest (1 s), recorded as 4 s stale.
+    /// let image_time = Stamp::from_secs_f64(5.0)?;
+    /// let answer = recorder.lookup_latest_for(&tree, "odom", "base_link", image_time)?;
+    /// assert_eq!(answer.stamp(), Stamp::from_secs_f64(1.0)?);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn lookup_latest_for(
         &self,
         tree: &FrameTree,
@@ -70,7 +109,25 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// The tree's refusal, unchanged.
+    /// The tree's refusal, unchanged (see [`FrameTree::set_transform`]): a
+    /// [`TreeError::Reparent`], [`TreeError::Cycle`], [`TreeError::RepeatedStamp`] and the
+    /// rest; the refusal is recorded too.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// let odom = Transform::builder("odom", "base_link").stamp(Stamp::from_secs_f64(1.0)?).build()?;
+    /// recorder.set_transform(&tree, &odom)?;
+    /// assert!(tree.can_transform("odom", "base_link", Stamp::from_secs_f64(1.0)?));
+    /// assert!(recorder.set_transform(&tree, &odom).is_err()); // the same stamp twice
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn set_transform(
         &self,
         tree: &FrameTree,
@@ -83,7 +140,22 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// The tree's refusal, unchanged.
+    /// The tree's refusal, unchanged (see [`FrameTree::set_static_transform`]).
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// let mount = Transform::builder("base_link", "laser").static_edge().build()?;
+    /// recorder.set_static_transform(&tree, &mount)?;
+    /// assert!(tree.can_transform("base_link", "laser", Stamp::from_secs_f64(100.0)?));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn set_static_transform(
         &self,
         tree: &FrameTree,
@@ -114,7 +186,25 @@ impl Recorder {
     /// # Errors
     ///
     /// [`TransformError::FrameMismatch`] when the chain does not compose or the reference
-    /// names other frames; [`TransformError::EmptyChain`] for an empty chain.
+    /// names other frames; [`TransformError::EmptyChain`] for an empty chain;
+    /// [`TransformError::Overflow`] when the product leaves f64.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::check::CheckKind;
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::Transform;
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let mirrored = Transform::builder("base_link", "camera_link")
+    ///     .matrix3_row_major([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+    ///     .build()?;
+    /// let findings = recorder.audit_chain(&[mirrored], None, None)?;
+    /// assert!(findings.iter().any(|f| f.check == CheckKind::Determinant));
+    /// assert!(recorder.audit_chain(&[], None, None).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn audit_chain(
         &self,
         chain: &[Transform],
@@ -157,7 +247,22 @@ impl Recorder {
     /// # Errors
     ///
     /// [`TransformError::FrameMismatch`] when `a_from_b`'s from-frame is not `b_from_c`'s
-    /// into-frame.
+    /// into-frame; [`TransformError::Overflow`] when the product leaves f64.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::Transform;
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let a_from_b = Transform::builder("a", "b").translation_m([1.0, 0.0, 0.0]).build()?;
+    /// let b_from_c = Transform::builder("b", "c").translation_m([0.0, 1.0, 0.0]).build()?;
+    /// let a_from_c = recorder.compose(&a_from_b, &b_from_c)?;
+    /// assert_eq!(a_from_c.apply_point([0.0; 3]), [1.0, 1.0, 0.0]);
+    /// assert!(recorder.compose(&b_from_c, &a_from_b).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn compose(
         &self,
         a_from_b: &Transform,
@@ -199,8 +304,26 @@ impl Recorder {
     ///
     /// # Errors
     ///
-    /// [`TransformError::FrameMismatch`] when the chain does not compose or the reference
-    /// names other frames.
+    /// As [`check::known_point`]: [`TransformError::FrameMismatch`] when the chain does not
+    /// compose or the reference names other frames, [`TransformError::EmptyChain`] for an
+    /// empty chain, [`TransformError::Overflow`] when a product leaves f64.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::Transform;
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let base_from_camera = Transform::builder("base_link", "camera_link")
+    ///     .translation_m([0.1, 0.0, 0.5])
+    ///     .build()?;
+    /// // Known to be at (1.2, 0, 0.5) in base_link; the chain puts it at (1.1, 0, 0.5).
+    /// let report = recorder.known_point(&[base_from_camera], [1.0, 0.0, 0.0], [1.2, 0.0, 0.5], None)?;
+    /// assert!((report.residual_m - 0.1).abs() < 1e-12);
+    /// assert!(!report.findings.is_empty());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn known_point(
         &self,
         chain: &[Transform],
