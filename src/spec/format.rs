@@ -88,8 +88,23 @@ impl EdgeEntry {
     ///
     /// # Errors
     ///
-    /// The transform builder's error: a frame name refused, NaN, a zero quaternion or
-    /// axis, a singular matrix, a 4x4 matrix whose bottom row is not `[0, 0, 0, 1]`.
+    /// The transform builder's error ([`crate::TransformBuilder::build`]):
+    /// [`TransformError::Frame`] for a refused frame name, [`TransformError::SameFrame`],
+    /// [`TransformError::NonFinite`], [`TransformError::ZeroRotation`] for a zero
+    /// quaternion or axis, [`TransformError::Singular`], [`TransformError::NotAffine`] for
+    /// a 4x4 matrix whose bottom row is not `[0, 0, 0, 1]`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::spec::{self, FileFormat};
+    /// let text = "schema_version: 1\nedges:\n  - {parent: base_link, child: laser, static: true,\n     rpy: [0, 0, 0], unit: mm, translation: [0, 0, 250]}\n";
+    /// let file = spec::read_str("robot.yaml", text, FileFormat::Yaml)?;
+    /// let edge = &file.edges[0];
+    /// let base_from_laser = edge.transform(&edge.samples[0])?;
+    /// assert!((base_from_laser.apply_point([0.0; 3])[2] - 0.25).abs() < 1e-12);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn transform(&self, sample: &SampleEntry) -> Result<Transform, TransformError> {
         sample.pose.transform(
             &self.parent,
@@ -194,6 +209,20 @@ impl PoseEntry {
     /// # Errors
     ///
     /// As [`EdgeEntry::transform`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::spec::PoseEntry;
+    /// use frame_audit::{LengthUnit, Stamp, TransformError};
+    /// let pose = PoseEntry::quat_xyzw([0.0, 0.0, 0.0, 1.0], [1.0, 0.0, 0.0]);
+    /// let t = pose.transform("odom", "base_link", LengthUnit::Meter, Stamp::ZERO, false, None)?;
+    /// assert_eq!(t.apply_point([0.0; 3]), [1.0, 0.0, 0.0]);
+    /// let zero = PoseEntry::quat_xyzw([0.0; 4], [0.0; 3]);
+    /// let refused = zero.transform("odom", "base_link", LengthUnit::Meter, Stamp::ZERO, false, None);
+    /// assert!(matches!(refused, Err(TransformError::ZeroRotation { .. })));
+    /// # Ok::<(), TransformError>(())
+    /// ```
     pub fn transform(
         &self,
         into: &str,

@@ -26,6 +26,18 @@ impl JointValues {
     /// # Errors
     ///
     /// [`SpecError::Joint`] when there is no `=` or the value is not a finite number.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::spec::{JointValues, SpecError};
+    /// let mut values = JointValues::default();
+    /// values.set_assignment("elbow = 0.5")?;
+    /// assert_eq!(values.values["elbow"], (0.5, "--joint".to_owned()));
+    /// assert!(matches!(values.set_assignment("elbow"), Err(SpecError::Joint { .. })));
+    /// assert!(values.set_assignment("elbow=inf").is_err());
+    /// # Ok::<(), SpecError>(())
+    /// ```
     pub fn set_assignment(&mut self, assignment: &str) -> Result<(), SpecError> {
         let refused = |message: String| SpecError::Joint {
             file: "--joint".to_owned(),
@@ -52,8 +64,24 @@ impl JointValues {
 ///
 /// # Errors
 ///
-/// [`SpecError`] naming the file, line and column: unreadable, malformed, not a map of
-/// numbers, a value that is not finite.
+/// [`SpecError`] naming the file, line and column: [`SpecError::Io`] when it cannot be
+/// read, [`SpecError::UnknownFormat`] for an extension other than YAML's or JSON's,
+/// [`SpecError::Syntax`] when it is malformed or not a map of numbers, [`SpecError::Joint`]
+/// for a value that is not finite.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::spec::{self, SpecError};
+/// let path = std::env::temp_dir().join(format!("joints-doc-{}.yaml", std::process::id()));
+/// std::fs::write(&path, "shoulder: 0.25\nelbow: -1.0\n")?;
+/// let values = spec::read_joint_values(&path)?;
+/// assert_eq!(values.values["elbow"].0, -1.0);
+/// std::fs::write(&path, "shoulder: straight\n")?;
+/// assert!(matches!(spec::read_joint_values(&path), Err(SpecError::Syntax { .. })));
+/// # std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn read_joint_values(path: &Path) -> Result<JointValues, SpecError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SpecError::Io {

@@ -13,7 +13,22 @@ use crate::tree::{EdgeSample, EdgeSpec, FrameTree, TreeConfig, TreeError};
 ///
 /// [`SpecError::Edge`] for an edge the tree refuses (a non-rigid matrix, a conflict),
 /// [`SpecError::Sample`] for a refused sample (a repeated stamp, a quaternion far from
-/// unit length).
+/// unit length). The first refusal is returned; [`to_tree_lenient`] returns them all.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::spec::{self, FileFormat, SpecError};
+/// use frame_audit::tree::LookupTime;
+/// let text = "schema_version: 1\nedges:\n  - {parent: base_link, child: laser, static: true, rpy: [0, 0, 0], translation: [0.2, 0, 0]}\n";
+/// let tree = spec::to_tree(&spec::read_str("robot.yaml", text, FileFormat::Yaml)?, "robot.yaml")?;
+/// assert_eq!(tree.lookup("base_link", "laser", LookupTime::Latest)?.apply_point([0.0; 3]), [0.2, 0.0, 0.0]);
+/// // A mirror reads as a file (the checks must see it) but no tree edge can hold it.
+/// let mirror = "schema_version: 1\nedges:\n  - {parent: a, child: b, static: true,\n     matrix: [[1, 0, 0], [0, -1, 0], [0, 0, 1]], translation: [0, 0, 0]}\n";
+/// let file = spec::read_str("mirror.yaml", mirror, FileFormat::Yaml)?;
+/// assert!(matches!(spec::to_tree(&file, "mirror.yaml"), Err(SpecError::Edge { .. })));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn to_tree(file: &TreeFile, name: &str) -> Result<FrameTree, SpecError> {
     let (tree, mut refused) = to_tree_lenient(file, name);
     if refused.is_empty() {

@@ -26,6 +26,16 @@ impl FileFormat {
     /// # Errors
     ///
     /// [`SpecError::UnknownFormat`] for anything else.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::spec::{FileFormat, SpecError};
+    /// assert_eq!(FileFormat::from_name("robot.txt", "YML")?, FileFormat::Yaml);
+    /// let toml = FileFormat::from_name("robot.toml", "toml");
+    /// assert!(matches!(toml, Err(SpecError::UnknownFormat { .. })));
+    /// # Ok::<(), SpecError>(())
+    /// ```
     pub fn from_name(file: &str, name: &str) -> Result<FileFormat, SpecError> {
         match name.to_ascii_lowercase().as_str() {
             "yaml" | "yml" => Ok(FileFormat::Yaml),
@@ -42,6 +52,16 @@ impl FileFormat {
     /// # Errors
     ///
     /// [`SpecError::UnknownFormat`] when the extension is not `.yaml`, `.yml` or `.json`.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use std::path::Path;
+    /// use frame_audit::spec::FileFormat;
+    /// assert_eq!(FileFormat::of_path(Path::new("config/robot.json"))?, FileFormat::Json);
+    /// assert!(FileFormat::of_path(Path::new("robot")).is_err()); // no extension
+    /// # Ok::<(), frame_audit::spec::SpecError>(())
+    /// ```
     pub fn of_path(path: &Path) -> Result<FileFormat, SpecError> {
         let extension = path.extension().and_then(|e| e.to_str()).unwrap_or("");
         FileFormat::from_name(&path.display().to_string(), extension)
@@ -52,8 +72,24 @@ impl FileFormat {
 ///
 /// # Errors
 ///
-/// [`SpecError`] naming the file, line and column: unreadable, malformed, a field of the
-/// wrong shape, or an edge that cannot be part of a tree.
+/// [`SpecError`] naming the file, line and column: [`SpecError::UnknownFormat`] for an
+/// extension other than `.yaml`, `.yml` or `.json`, [`SpecError::Io`] for a file that
+/// cannot be read, [`SpecError::Syntax`] for malformed text or a field of the wrong shape,
+/// [`SpecError::Edge`] for an edge that cannot be part of a tree.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::spec::{self, SpecError};
+/// let path = std::env::temp_dir().join(format!("read-path-doc-{}.yaml", std::process::id()));
+/// std::fs::write(&path, "schema_version: 1\nedges:\n  - {parent: base_link, child: laser, static: true, rpy: [0, 0, 0], translation: [0, 0, 0]}\n")?;
+/// let file = spec::read_path(&path)?;
+/// assert_eq!(file.edges[0].child, "laser");
+/// # std::fs::remove_file(&path)?;
+/// let missing = spec::read_path(std::path::Path::new("/no/such/robot.yaml"));
+/// assert!(matches!(missing, Err(SpecError::Io { .. })));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn read_path(path: &Path) -> Result<TreeFile, SpecError> {
     let format = FileFormat::of_path(path)?;
     read_path_as(path, format)
@@ -63,7 +99,20 @@ pub fn read_path(path: &Path) -> Result<TreeFile, SpecError> {
 ///
 /// # Errors
 ///
-/// As [`read_path`].
+/// As [`read_path`], without [`SpecError::UnknownFormat`].
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::spec::{self, FileFormat, SpecError};
+/// // JSON whatever the extension says.
+/// let path = std::env::temp_dir().join(format!("read-path-as-doc-{}.txt", std::process::id()));
+/// std::fs::write(&path, r#"{"schema_version": 1, "edges": [{"parent": "a", "child": "a", "static": true, "rpy": [0, 0, 0], "translation": [0, 0, 0]}]}"#)?;
+/// let self_edge = spec::read_path_as(&path, FileFormat::Json);
+/// assert!(matches!(self_edge, Err(SpecError::Edge { .. })));
+/// # std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn read_path_as(path: &Path, format: FileFormat) -> Result<TreeFile, SpecError> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SpecError::Io {
@@ -91,7 +140,7 @@ pub fn read_path_as(path: &Path, format: FileFormat) -> Result<TreeFile, SpecErr
 ///
 /// # Errors
 ///
-/// As [`read_path`].
+/// As [`read_path`], without [`SpecError::UnknownFormat`] and [`SpecError::Io`].
 pub fn read_str(file: &str, text: &str, format: FileFormat) -> Result<TreeFile, SpecError> {
     let parsed = match format {
         FileFormat::Yaml => serde_saphyr::from_str::<TreeFile>(text).map_err(|e| {

@@ -225,7 +225,23 @@ impl<'a> Reader<'a> {
 ///
 /// # Errors
 ///
-/// As [`read_urdf_str`], and [`SpecError::Io`].
+/// As [`read_urdf_str`], and [`SpecError::Io`] when the file cannot be read.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::spec::{JointValues, SpecError, urdf};
+/// let path = std::env::temp_dir().join(format!("urdf-doc-{}.urdf", std::process::id()));
+/// std::fs::write(&path, r#"<robot name="r"><link name="base"/><link name="laser"/>
+///   <joint name="mount" type="fixed"><parent link="base"/><child link="laser"/>
+///   <origin xyz="0.2 0 0.1"/></joint></robot>"#)?;
+/// let robot = urdf::read_urdf_path(&path, &JointValues::default())?;
+/// assert_eq!(robot.file.edges[0].child, "laser");
+/// # std::fs::remove_file(&path)?;
+/// let missing = urdf::read_urdf_path(std::path::Path::new("/no/such.urdf"), &JointValues::default());
+/// assert!(matches!(missing, Err(SpecError::Io { .. })));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn read_urdf_path(path: &std::path::Path, values: &JointValues) -> Result<UrdfTree, SpecError> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| SpecError::Io {
