@@ -180,7 +180,21 @@ pub fn decode_tf_message(payload: &[u8]) -> Result<Vec<TransformSample<'_>>, Cdr
 ///
 /// # Errors
 ///
-/// [`CdrError`] as for [`decode_tf_message`].
+/// As [`decode_tf_message`]: [`CdrError::TooShort`] for fewer than the 4 bytes of the
+/// encapsulation header, [`CdrError::Encapsulation`] for another encapsulation than plain
+/// CDR, [`CdrError::Malformed`] when the bytes do not hold a header.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::bag::{CdrError, decode_header};
+/// // Little-endian CDR: encapsulation, stamp (2 s, 500,000,000 ns), frame_id "map".
+/// let payload = [0, 1, 0, 0, 2, 0, 0, 0, 0x00, 0x65, 0xCD, 0x1D, 4, 0, 0, 0, b'm', b'a', b'p', 0];
+/// assert_eq!(decode_header(&payload)?, ("map", 2_500_000_000));
+/// assert!(matches!(decode_header(&payload[..2]), Err(CdrError::TooShort { .. })));
+/// assert!(matches!(decode_header(&payload[..14]), Err(CdrError::Malformed { .. })));
+/// # Ok::<(), CdrError>(())
+/// ```
 pub fn decode_header(payload: &[u8]) -> Result<(&str, i64), CdrError> {
     let header: Header<'_> = decode(payload)?;
     Ok((header.frame_id, stamp_ns(&header.stamp)))

@@ -67,7 +67,22 @@ pub(crate) fn bag_files(dir: &Path) -> Result<(String, Vec<PathBuf>), BagError> 
 /// # Errors
 ///
 /// [`BagError::Io`] when the folder cannot be listed; [`BagError::NoBag`] when it holds
-/// no bag.
+/// no bag. A path that is not a folder is returned as it is, not checked.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::bag::{BagError, expand_bag_paths};
+/// let folder = std::env::temp_dir().join(format!("bags-doc-{}", std::process::id()));
+/// std::fs::create_dir_all(&folder)?;
+/// assert!(matches!(expand_bag_paths(&folder), Err(BagError::NoBag { .. })));
+/// for name in ["run_2.db3", "run_1.mcap", "notes.txt"] {
+///     std::fs::write(folder.join(name), b"")?;
+/// }
+/// assert_eq!(expand_bag_paths(&folder)?, [folder.join("run_1.mcap"), folder.join("run_2.db3")]);
+/// # std::fs::remove_dir_all(&folder)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn expand_bag_paths(path: &Path) -> Result<Vec<PathBuf>, BagError> {
     if !path.is_dir() || path.join("metadata.yaml").is_file() {
         return Ok(vec![path.to_owned()]);

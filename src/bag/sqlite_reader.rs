@@ -9,8 +9,6 @@ use rusqlite::{Connection, OpenFlags};
 use super::audit::Auditor;
 use super::error::BagError;
 
-/// The 16 bytes every SQLite 3 database starts with.
-
 fn sqlite_error(path: &Path, e: rusqlite::Error) -> BagError {
     BagError::Sqlite {
         path: path.to_owned(),

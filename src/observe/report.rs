@@ -57,11 +57,11 @@ fn inverted_slow(transform: &Transform, result: &Result<Transform, TransformErro
 /// # Ok::<(), frame_audit::StampError>(())
 /// ```
 pub fn program_event(event: &ProgramEvent<'_>) {
-    if super::listening() {
-        if let Some(observer) = current() {
-            let _quiet = Quiet::enter();
-            observer.program_event(event);
-        }
+    if super::listening()
+        && let Some(observer) = current()
+    {
+        let _quiet = Quiet::enter();
+        observer.program_event(event);
     }
 }
 
