@@ -5,6 +5,8 @@
     cargo bench --bench tree && python3 benches/ratios.py
     cargo bench --bench recorder && python3 benches/ratios.py
 
+The estimates are read from $CARGO_TARGET_DIR/criterion when CARGO_TARGET_DIR is set.
+
 Each line shows the mean time with its 95% confidence interval, the ratio to the floor
 measured in the same run, and the target.
 """
@@ -12,7 +14,12 @@ import json
 import os
 import sys
 
-ROOT = os.path.join(os.path.dirname(__file__), "..", "target", "criterion")
+ROOT = os.path.join(
+    os.environ.get("CARGO_TARGET_DIR") or os.path.join(os.path.dirname(__file__), "..", "target"),
+    "criterion",
+)
+
+OTHERS = ("schiebung", "transforms")
 
 
 def estimate(*path):
@@ -35,6 +42,31 @@ def ratio_line(label, measured, floor, target):
     ratio = measured[0] / floor[0]
     verdict = "meets" if ratio <= target else "MISSES"
     return f"{label:44} {fmt(measured)}  floor {floor[0]:8.1f} ns  ratio {ratio:5.2f}x  target <= {target}x  {verdict}"
+
+
+def side_by_side():
+    """The `side_by_side` group: frame-audit beside schiebung and transforms, one run."""
+    lines = []
+    for n in (2, 5, 10, 20):
+        floor = estimate("side_by_side", "interpolation_floor", str(n))
+        if floor is None:
+            continue
+        ids = estimate("side_by_side", "frame_audit_lookup_pose_ids", str(n))
+        lines.append(ratio_line(f"side by side: id lookup_pose, {n} edges", ids, floor, 1.5 if n == 2 else 1.3))
+        for what, unit in (("lookup", 1), ("insert", n * 1000)):
+            ours = estimate("side_by_side", f"frame_audit_{what}_str" if what == "lookup" else "frame_audit_insert", str(n))
+            theirs = {o: estimate("side_by_side", f"{o}_{what}", str(n)) for o in OTHERS}
+            if ours is None:
+                continue
+            per = ours[0] / unit
+            measured = {o: e[0] / unit for o, e in theirs.items() if e is not None}
+            others = "  ".join(f"{o} {v:7.1f} ns ({per / v:4.2f}x)" for o, v in measured.items())
+            verdict = ""
+            if measured:
+                fastest = min(measured.values())
+                verdict = "  target <= fastest other  " + ("meets" if per <= fastest else "MISSES")
+            lines.append(f"side by side: by-name {what:6} {n:2} edges  frame-audit {per:7.1f} ns  {others}{verdict}")
+    return lines
 
 
 def main():
@@ -62,6 +94,7 @@ def main():
             if bench.startswith("by_handle"):
                 note = "  target <= 20 ns  " + ("meets" if per <= 20 else "MISSES")
             lines.append(f"insert {bench:22} {n:2} edges  {per:7.1f} ns per sample [{e[1] / samples:.1f}, {e[2] / samples:.1f}]{note}")
+    lines.extend(side_by_side())
     base = estimate("recorder", "no_recorder")
     if base is not None:
         for bench in ("disabled", "memory", "file"):

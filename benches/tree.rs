@@ -6,16 +6,22 @@
 //! - a wide tree of 200 frames, random pairs at random times, against its floor;
 //! - the by-name typed lookup (`&str`) beside `lookup_pose` with ids (issue 7's budget);
 //! - building a 100,000-frame chain in both orders and reparenting 100,000 siblings, and
-//!   a publisher with and without a waiting lookup on an unknown frame (issue 12).
+//!   a publisher with and without a waiting lookup on an unknown frame (issue 12);
+//! - `side_by_side`: frame-audit, `schiebung` and `transforms` on one chain workload, by
+//!   name, with the id path and the interpolation floor (`benches/tree/side_by_side.rs`).
 //!
 //! `python3 benches/ratios.py` prints the ratios from the saved estimates.
 
 mod common;
+#[path = "tree/profile.rs"]
+mod profile;
+#[path = "tree/side_by_side.rs"]
+mod side_by_side;
 
 use std::hint::black_box;
 
 use common::{FloorCase, Workload, composition_floor, frame, interpolation_floor};
-use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group};
 use frame_audit::tree::{EdgeSpec, FrameTree, LookupTime};
 use frame_audit::{Stamp, Transform};
 
@@ -419,6 +425,16 @@ criterion_group!(
     wide_tree,
     by_name,
     huge_trees,
-    waiter
+    waiter,
+    side_by_side::side_by_side
 );
-criterion_main!(benches);
+// criterion's main, unless a fixed workload for instruction counts is asked for
+// (`benches/tree/profile.rs`).
+fn main() {
+    if let Ok(spec) = std::env::var("TREE_BENCH_PROFILE") {
+        profile::run(&spec);
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}
