@@ -26,6 +26,7 @@ mod convention;
 mod identity;
 mod known_point;
 mod rigidity;
+pub(crate) use rigidity::passes_rigidity;
 mod timing;
 mod units;
 

@@ -25,9 +25,7 @@ pub fn rotation_angle_rad(r: &Matrix3<f64>) -> f64 {
 /// (The builder refuses them; this catches values produced later, such as an overflow.)
 pub fn finite(t: &Transform) -> Vec<Finding> {
     crate::observe::check("finite", &[std::slice::from_ref(t)], || {
-        let all_finite = t.linear().iter().all(|v| v.is_finite())
-            && t.translation_given().iter().all(|v| v.is_finite());
-        if all_finite {
+        if all_finite(t) {
             return Vec::new();
         }
         vec![Finding::new(
@@ -45,6 +43,43 @@ pub fn finite(t: &Transform) -> Vec<Finding> {
             ),
         )]
     })
+}
+
+/// Whether every value of the linear part and the translation is finite. `v * 0.0` is
+/// zero for a finite `v` and NaN for an infinity or a NaN, and a NaN survives the sum: one
+/// pass without a branch per value (this runs on every insert by name).
+#[inline]
+fn all_finite(t: &Transform) -> bool {
+    let zeros = t
+        .linear()
+        .iter()
+        .chain(&t.translation_given())
+        .fold(0.0, |sum, v| sum + v * 0.0);
+    zeros == 0.0
+}
+
+/// Whether [`determinant`] finds nothing for a linear part with determinant `det`: no
+/// reflection, and within the tolerance of 1 (NaN fails).
+#[inline]
+fn determinant_passes(det: f64, tol: &Tolerances) -> bool {
+    det >= 0.0 && (det - 1.0).abs() <= tol.determinant
+}
+
+/// The Frobenius norm of `R^T R - I`.
+#[inline]
+fn orthonormality_error(t: &Transform) -> f64 {
+    let r = t.linear();
+    (r.transpose() * r - Matrix3::identity()).norm()
+}
+
+/// Whether [`finite`], [`determinant`] and [`orthonormality`] would all find nothing:
+/// the same tests, without building findings or reporting (the tree's insert asks this
+/// first and runs the checks only for a transform that fails it).
+#[inline]
+pub(crate) fn passes_rigidity(t: &Transform, tol: &Tolerances) -> bool {
+    all_finite(t)
+        && determinant_passes(t.linear().determinant(), tol)
+        && orthonormality_error(t) <= tol.orthonormality
 }
 
 /// The quaternion norm at construction: how far from 1 the quaternion a transform was
@@ -79,6 +114,9 @@ pub fn quaternion_norm(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("determinant", &[std::slice::from_ref(t)], || {
         let det = t.linear().determinant();
+        if determinant_passes(det, tol) {
+            return Vec::new();
+        }
         if det < 0.0 {
             let name = t.label().name();
             return vec![Finding::new(
@@ -94,9 +132,6 @@ pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
             )];
         }
         let off = (det - 1.0).abs();
-        if off <= tol.determinant {
-            return Vec::new();
-        }
         let name = t.label().name();
         vec![Finding::new(
             CheckKind::Determinant,
@@ -116,8 +151,7 @@ pub fn determinant(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
 /// Orthonormality: the Frobenius norm of `R^T R - I` (a scale or a shear).
 pub fn orthonormality(t: &Transform, tol: &Tolerances) -> Vec<Finding> {
     crate::observe::check("orthonormality", &[std::slice::from_ref(t)], || {
-        let r = t.linear();
-        let error = (r.transpose() * r - Matrix3::identity()).norm();
+        let error = orthonormality_error(t);
         if error <= tol.orthonormality {
             return Vec::new();
         }

@@ -45,9 +45,15 @@ pub(crate) struct EdgeBuffer {
     samples: Vec<Sample>,
     // Samples before `start` were pruned; they are compacted away in bulk.
     start: usize,
-    // (live samples - 1) / (newest - oldest): where the search guesses a time falls.
-    // Kept up to date on insert so a lookup needs no division to make the guess.
-    samples_per_ns: f64,
+    // (live samples - 1) / (newest - oldest) as a 0.64 fixed-point fraction: where the
+    // search guesses a time falls, `(since_oldest * rate) >> 64`, one integer multiply.
+    // Kept up to date on insert so a lookup needs no division or float conversion to make
+    // the guess. Saturates at one sample per nanosecond (the guess is then low, and the
+    // search falls back to bisection: the guess only decides where to look first).
+    samples_per_ns_q64: u64,
+    // The oldest live stamp when the rate was last computed (the guess counts from it);
+    // kept here so the guess needs no load from the samples.
+    guess_origin_ns: i64,
     // The most recent gap between consecutive samples and its reciprocal: publishers at a
     // fixed rate repeat it, and the interpolation factor then needs no division. Unsigned:
     // the gap between stamps near both ends of i64 does not fit in i64.
@@ -79,16 +85,19 @@ impl EdgeBuffer {
     pub(crate) fn clear(&mut self) {
         self.samples.clear();
         self.start = 0;
-        self.samples_per_ns = 0.0;
+        self.samples_per_ns_q64 = 0;
     }
 
     fn refresh_rate(&mut self) {
-        let live = self.samples();
-        self.samples_per_ns = match (live.first(), live.last()) {
+        let live = &self.samples[self.start..];
+        self.guess_origin_ns = live.first().map_or(0, |s| s.stamp_ns);
+        self.samples_per_ns_q64 = match (live.first(), live.last()) {
             (Some(first), Some(last)) if last.stamp_ns > first.stamp_ns => {
-                (live.len() - 1) as f64 / last.stamp_ns.abs_diff(first.stamp_ns) as f64
+                // 2^64 (len - 1) / span; `as` saturates at u64::MAX.
+                ((live.len() - 1) as f64 / last.stamp_ns.abs_diff(first.stamp_ns) as f64
+                    * 18_446_744_073_709_551_616.0) as u64
             }
-            _ => 0.0,
+            _ => 0,
         };
     }
 
@@ -167,8 +176,63 @@ impl EdgeBuffer {
         }
     }
 
-    /// The pose at `t_ns` and the samples it came from.
-    #[inline]
+    /// The newest sample's pose, as [`EdgeBuffer::newest`] without the bracket.
+    #[inline(always)]
+    pub(crate) fn newest_pose(&self) -> Option<Pose> {
+        self.samples().last().map(|s| s.pose)
+    }
+
+    /// The pose at `t_ns`, as [`EdgeBuffer::sample_at`] without the bracket: `None` where
+    /// that is an error. The common case (two samples around the guess) is decided here,
+    /// inline; any other goes through the full search.
+    #[inline(always)]
+    pub(crate) fn pose_at(&self, t_ns: i64) -> Option<Pose> {
+        let samples = self.samples();
+        if samples.len() >= 2 {
+            let guess = self.guess(t_ns).min(samples.len() - 2);
+            if let [a, b, ..] = &samples[guess..]
+                && a.stamp_ns <= t_ns
+                && t_ns < b.stamp_ns
+            {
+                return Some(if a.stamp_ns == t_ns {
+                    a.pose
+                } else {
+                    a.pose.interpolate(&b.pose, self.factor(a, b, t_ns))
+                });
+            }
+        }
+        self.pose_searched(t_ns)
+    }
+
+    #[inline(never)]
+    fn pose_searched(&self, t_ns: i64) -> Option<Pose> {
+        self.sample_at(t_ns).ok().map(|(pose, _)| pose)
+    }
+
+    /// Where the stamps' rate puts `t_ns`: an index into the live samples, maybe past them
+    /// (a time before the oldest sample wraps to a large guess; it is only a guess).
+    #[inline(always)]
+    fn guess(&self, t_ns: i64) -> usize {
+        let since_origin = t_ns.wrapping_sub(self.guess_origin_ns) as u64;
+        ((u128::from(since_origin) * u128::from(self.samples_per_ns_q64)) >> 64) as usize
+    }
+
+    /// The interpolation factor of `t_ns` from `a` to `b`, for `a.stamp_ns < t_ns <
+    /// b.stamp_ns`.
+    #[inline(always)]
+    fn factor(&self, a: &Sample, b: &Sample, t_ns: i64) -> f64 {
+        let gap_ns = b.stamp_ns.abs_diff(a.stamp_ns);
+        let since_ns = nanos_between(a.stamp_ns, t_ns);
+        if gap_ns == self.common_gap_ns {
+            since_ns * self.inverse_common_gap
+        } else {
+            since_ns / gap_ns as f64
+        }
+    }
+
+    /// The pose at `t_ns` and the samples it came from. Inlined into the walk, so a lookup
+    /// that reports no hops never builds the bracket.
+    #[inline(always)]
     pub(crate) fn sample_at(&self, t_ns: i64) -> Result<(Pose, Bracket), Miss> {
         let bracket = self.bracket(t_ns)?;
         let samples = self.samples();
@@ -184,8 +248,38 @@ impl EdgeBuffer {
     /// Samples usually arrive at a steady rate, so the search starts where linear
     /// interpolation of the stamps puts `t_ns`, looks at a few neighbours, and only then
     /// falls back to binary search: one or two cache lines instead of ten dependent loads.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn bracket(&self, t_ns: i64) -> Result<Bracket, Miss> {
+        let samples = self.samples();
+        // The common case first: two or more samples and `t` between the two at the guess.
+        // Any other case (an end, a miss, a guess that is off) is decided by the full
+        // search below, so this only decides how soon the same answer is found.
+        if samples.len() >= 2 {
+            let guess = self.guess(t_ns).min(samples.len() - 2);
+            if let [a, b, ..] = &samples[guess..]
+                && a.stamp_ns <= t_ns
+                && t_ns < b.stamp_ns
+            {
+                return Ok(self.between(guess, a, b, t_ns));
+            }
+        }
+        self.searched_bracket(t_ns)
+    }
+
+    /// `t_ns` at `samples[earlier]` (`a`) or between it and `samples[earlier + 1]` (`b`),
+    /// for `a.stamp_ns <= t_ns < b.stamp_ns`.
+    #[inline(always)]
+    fn between(&self, earlier: usize, a: &Sample, b: &Sample, t_ns: i64) -> Bracket {
+        if a.stamp_ns == t_ns {
+            return Bracket::Exact(earlier);
+        }
+        Bracket::Between(earlier, earlier + 1, self.factor(a, b, t_ns))
+    }
+
+    /// [`EdgeBuffer::bracket`] by the full search: the ends, the guess and its neighbours,
+    /// then bisection.
+    #[inline(never)]
+    fn searched_bracket(&self, t_ns: i64) -> Result<Bracket, Miss> {
         let samples = self.samples();
         let (Some(oldest), Some(newest)) = (samples.first(), samples.last()) else {
             return Err(Miss::Empty);
@@ -209,29 +303,17 @@ impl EdgeBuffer {
         // stamps[earlier] <= t < stamps[earlier + 1]: first at the guess and its
         // neighbours (jittered stamps land one off), then by binary search.
         let last = samples.len() - 1;
-        let guess = ((nanos_between(oldest, t_ns) * self.samples_per_ns) as usize).min(last - 1);
-        let brackets = |i: usize| samples[i].stamp_ns <= t_ns && t_ns < samples[i + 1].stamp_ns;
-        let earlier = if brackets(guess) {
-            guess
-        } else if guess + 1 < last && brackets(guess + 1) {
-            guess + 1
-        } else if guess > 0 && brackets(guess - 1) {
-            guess - 1
-        } else {
-            samples.partition_point(|s| s.stamp_ns <= t_ns) - 1
+        let guess = self.guess(t_ns).min(last - 1);
+        let earlier = match samples[guess..] {
+            [ref a, ref b, ..] if a.stamp_ns <= t_ns && t_ns < b.stamp_ns => guess,
+            // The guess is low: t is at or past its later sample.
+            [_, ref b, ref c, ..] if b.stamp_ns <= t_ns && t_ns < c.stamp_ns => guess + 1,
+            _ => match guess.checked_sub(1).map(|g| &samples[g..]) {
+                Some([a, b, ..]) if a.stamp_ns <= t_ns && t_ns < b.stamp_ns => guess - 1,
+                _ => samples.partition_point(|s| s.stamp_ns <= t_ns) - 1,
+            },
         };
-        let (a, b) = (&samples[earlier], &samples[earlier + 1]);
-        if a.stamp_ns == t_ns {
-            return Ok(Bracket::Exact(earlier));
-        }
-        let gap_ns = b.stamp_ns.abs_diff(a.stamp_ns);
-        let since_ns = nanos_between(a.stamp_ns, t_ns);
-        let factor = if gap_ns == self.common_gap_ns {
-            since_ns * self.inverse_common_gap
-        } else {
-            since_ns / gap_ns as f64
-        };
-        Ok(Bracket::Between(earlier, earlier + 1, factor))
+        Ok(self.between(earlier, &samples[earlier], &samples[earlier + 1], t_ns))
     }
 }
 

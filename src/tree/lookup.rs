@@ -87,7 +87,7 @@ impl FrameTree {
     ) -> Result<Transform, TreeError> {
         let inner = self.read();
         let (t, s) = (inner.resolve(target)?, inner.resolve(source)?);
-        let (pose, stamp, is_static) = inner.evaluate(t, s, at, |_| {})?;
+        let (pose, stamp, is_static) = inner.evaluate(t, s, at)?;
         let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
         drop(inner);
         Ok(result_transform(target, source, stamp, &pose, is_static))
@@ -131,7 +131,7 @@ impl FrameTree {
             inner
                 .resolve(FrameName::Id(target))
                 .and_then(|t| Ok((t, inner.resolve(FrameName::Id(source))?)))
-                .and_then(|(t, s)| inner.evaluate(t, s, at, |_| {}))
+                .and_then(|(t, s)| inner.evaluate(t, s, at))
         };
         match found {
             Ok((pose, stamp, _)) => Ok((pose, stamp)),
@@ -228,9 +228,8 @@ impl FrameTree {
             inner.resolve(source)?,
             inner.resolve(fixed)?,
         );
-        let (fixed_from_source, _, source_static) = inner.evaluate(f, s, source_time, |_| {})?;
-        let (target_from_fixed, stamp, target_static) =
-            inner.evaluate(t, f, target_time, |_| {})?;
+        let (fixed_from_source, _, source_static) = inner.evaluate(f, s, source_time)?;
+        let (target_from_fixed, stamp, target_static) = inner.evaluate(t, f, target_time)?;
         let (target, source) = (inner.nodes[t as usize].frame, inner.nodes[s as usize].frame);
         drop(inner);
         Ok(result_transform(
@@ -349,7 +348,7 @@ impl FrameTree {
         let (Ok(t), Ok(s)) = (inner.resolve(target), inner.resolve(source)) else {
             return false;
         };
-        inner.evaluate(t, s, at, |_| {}).is_ok()
+        inner.evaluate(t, s, at).is_ok()
     }
 
     /// [`FrameTree::lookup`], waiting up to `timeout` for data another thread is about to
@@ -397,7 +396,7 @@ impl FrameTree {
                 .and_then(|t| Ok((t, inner.resolve(source)?)))
                 .and_then(|(t, s)| {
                     if t == s {
-                        let (_, stamp, _) = inner.evaluate(t, s, LookupTime::Latest, |_| {})?;
+                        let (_, stamp, _) = inner.evaluate(t, s, LookupTime::Latest)?;
                         return Ok(stamp);
                     }
                     Ok(inner.common_time(t, s)?.stamp())

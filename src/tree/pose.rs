@@ -161,7 +161,7 @@ fn inverse_sinc_from_squared(x2: f64) -> f64 {
 /// that is exact to rounding and uses neither transcendental functions, square roots nor
 /// divisions (the weights depend on the angle only through its square); wider arcs use
 /// the closed form with `acos` and `sin`, as tf2 does.
-#[inline]
+#[inline(always)]
 pub fn slerp(q0: [f64; 4], q1: [f64; 4], factor: f64) -> [f64; 4] {
     let dot = q0[0] * q1[0] + q0[1] * q1[1] + q0[2] * q1[2] + q0[3] * q1[3];
     let sign = if dot < 0.0 { -1.0 } else { 1.0 };

@@ -18,6 +18,7 @@ const QUATERNION_SQUARED_NORM_TOLERANCE: f64 = 0.01;
 pub const MAX_TRANSLATION_M: f64 = 1e15;
 
 /// Validates and normalises a sample's numbers into a pose in metres.
+#[inline]
 pub(super) fn validated_pose(
     parent: FrameId,
     child: FrameId,
@@ -81,23 +82,37 @@ pub(super) fn validated_pose(
     })
 }
 
+/// The first finding of the rigidity checks, as the error refusing `t`.
+#[cold]
+#[inline(never)]
+fn not_rigid(t: &Transform, rigidity: &Tolerances) -> Option<TreeError> {
+    let mut findings = check::finite(t);
+    findings.extend(check::determinant(t, rigidity));
+    findings.extend(check::orthonormality(t, rigidity));
+    findings
+        .into_iter()
+        .next()
+        .map(|finding| TreeError::NotRigid {
+            parent: t.into_frame(),
+            child: t.from_frame(),
+            finding: Box::new(finding),
+        })
+}
+
 /// The sample a rigid transform contributes to its edge, or why it cannot be one: a
 /// linear part that is not a rotation (with the check's finding), or a quaternion that tf2
 /// would refuse.
+#[inline]
 pub(super) fn rigid_sample(t: &Transform) -> Result<EdgeSample, TreeError> {
     let (parent, child) = (t.into_frame(), t.from_frame());
     // The default tolerances own heap data: build them once, not per insert.
     static RIGIDITY: OnceLock<Tolerances> = OnceLock::new();
     let rigidity = RIGIDITY.get_or_init(Tolerances::default);
-    let mut findings = check::finite(t);
-    findings.extend(check::determinant(t, rigidity));
-    findings.extend(check::orthonormality(t, rigidity));
-    if let Some(finding) = findings.into_iter().next() {
-        return Err(TreeError::NotRigid {
-            parent,
-            child,
-            finding: Box::new(finding),
-        });
+    // The checks themselves (and their findings) only for a transform that fails them.
+    if !check::passes_rigidity(t, rigidity)
+        && let Some(error) = not_rigid(t, rigidity)
+    {
+        return Err(error);
     }
     if let Some(norm) = t.quaternion_norm()
         && (norm * norm - 1.0).abs() > QUATERNION_SQUARED_NORM_TOLERANCE

@@ -3,6 +3,7 @@
 
 use super::buffer::{Bracket, Miss};
 use super::pose::Pose;
+use super::storage::Edge;
 use super::{Hop, HopDirection, HopSamples, Inner, LookupTime, LookupTrace, NONE, Side, TreeError};
 use crate::frame::{FrameId, FrameName, LengthUnit, Stamp};
 use crate::transform::{EdgeLabel, Transform};
@@ -24,6 +25,14 @@ impl Eval {
             Eval::At(t) => Stamp::from_nanos(t),
         }
     }
+}
+
+/// Why a walk stopped: it reached a root (the frames are in different trees), or an edge
+/// has no sample for the time.
+#[derive(Debug, Clone, Copy)]
+enum Stop {
+    Root,
+    Missed(u32, Miss),
 }
 
 /// A hop as the walk reports it to a tracer.
@@ -100,18 +109,14 @@ impl Inner {
     }
 
     /// The edge above `node` at `eval`: its value, the samples it came from, its parent
-    /// and whether it is static. A root here means the walk ran out of tree.
+    /// and whether it is static. A root here means the walk ran out of tree. The reason
+    /// for stopping is small, so the walk's loop carries no error: the error is built
+    /// after the loop, by [`Inner::stop_error`].
     #[inline(always)]
-    fn hop_at(
-        &self,
-        node: u32,
-        eval: Eval,
-        target: u32,
-        source: u32,
-    ) -> Result<(Pose, Bracket, u32, bool), TreeError> {
+    fn hop_at(&self, node: u32, eval: Eval) -> Result<(Pose, Bracket, u32, bool), Stop> {
         let Some(edge) = &self.nodes[node as usize].edge else {
             // The higher-level side reached a root: the frames are in different trees.
-            return Err(self.no_path(target, source));
+            return Err(Stop::Root);
         };
         let sampled = match (edge.is_static, eval) {
             (false, Eval::At(t_ns)) => edge.buffer.sample_at(t_ns),
@@ -119,7 +124,17 @@ impl Inner {
         };
         match sampled {
             Ok((pose, bracket)) => Ok((pose, bracket, edge.parent, edge.is_static)),
-            Err(miss) => Err(self.miss_error(node, miss, eval)),
+            Err(miss) => Err(Stop::Missed(node, miss)),
+        }
+    }
+
+    /// The error for a walk that stopped.
+    #[cold]
+    #[inline(never)]
+    fn stop_error(&self, stop: Stop, target: u32, source: u32, eval: Eval) -> TreeError {
+        match stop {
+            Stop::Root => self.no_path(target, source),
+            Stop::Missed(node, miss) => self.miss_error(node, miss, eval),
         }
     }
 
@@ -199,6 +214,10 @@ impl Inner {
     /// `target_from_source` at `eval`, through the lowest common ancestor; nothing above
     /// it is composed. `on_hop` sees each edge (source side in order, target side from
     /// the target upwards). Returns the pose and whether every edge was static.
+    ///
+    /// Climbs whichever side is deeper (the source side on ties) until the two meet. Each
+    /// side climbs in its own inner loop, which updates one accumulator: a single loop
+    /// updating either side's pose kept both in registers and ran out of them.
     #[inline]
     fn walk(
         &self,
@@ -206,43 +225,48 @@ impl Inner {
         source: u32,
         eval: Eval,
         mut on_hop: impl FnMut(WalkStep),
-    ) -> Result<(Pose, bool), TreeError> {
+    ) -> Result<(Pose, bool), Stop> {
         let nodes = &self.nodes[..];
         let mut all_static = true;
         let mut lca_from_source: Option<Pose> = None;
         let mut lca_from_target: Option<Pose> = None;
         let (mut s, mut t) = (source, target);
-        // Climb whichever side is deeper (the source side on ties) until the two meet.
-        // The two arms are spelled out so each accumulator stays in registers.
+        // Each side's level, loaded once per node: only the side that climbs changes.
+        let (mut s_level, mut t_level) = (nodes[s as usize].level, nodes[t as usize].level);
         while s != t {
-            if nodes[s as usize].level >= nodes[t as usize].level {
-                let (pose, bracket, parent, is_static) = self.hop_at(s, eval, target, source)?;
-                all_static &= is_static;
-                lca_from_source = Some(match lca_from_source {
-                    Some(below) => pose.compose(&below),
-                    None => pose,
-                });
-                on_hop(WalkStep {
-                    node: s,
-                    direction: HopDirection::Up,
-                    pose,
-                    bracket,
-                });
-                s = parent;
-            } else {
-                let (pose, bracket, parent, is_static) = self.hop_at(t, eval, target, source)?;
-                all_static &= is_static;
-                lca_from_target = Some(match lca_from_target {
-                    Some(below) => pose.compose(&below),
-                    None => pose,
-                });
-                on_hop(WalkStep {
-                    node: t,
-                    direction: HopDirection::Down,
-                    pose,
-                    bracket,
-                });
-                t = parent;
+            while s != t && s_level >= t_level {
+                s = self.step(
+                    s,
+                    eval,
+                    &mut lca_from_source,
+                    &mut all_static,
+                    |pose, bracket| {
+                        on_hop(WalkStep {
+                            node: s,
+                            direction: HopDirection::Up,
+                            pose,
+                            bracket,
+                        })
+                    },
+                )?;
+                s_level = nodes[s as usize].level;
+            }
+            while s != t && s_level < t_level {
+                t = self.step(
+                    t,
+                    eval,
+                    &mut lca_from_target,
+                    &mut all_static,
+                    |pose, bracket| {
+                        on_hop(WalkStep {
+                            node: t,
+                            direction: HopDirection::Down,
+                            pose,
+                            bracket,
+                        })
+                    },
+                )?;
+                t_level = nodes[t as usize].level;
             }
         }
         let pose = match (lca_from_target, lca_from_source) {
@@ -254,11 +278,141 @@ impl Inner {
         Ok((pose, all_static))
     }
 
+    /// [`Inner::walk`] for a lookup that reports no hops: the same climb and the same
+    /// arithmetic, carrying only poses, `None` where a hop fails (the caller then walks
+    /// again with [`Inner::walk`] for the error).
+    #[inline(never)]
+    fn walk_pose(&self, target: u32, source: u32, eval: Eval) -> Option<(Pose, bool)> {
+        // One loop per kind of time, so the loop does not ask which on every edge.
+        match eval {
+            Eval::At(t_ns) => self.walk_pose_with(target, source, |edge| {
+                if edge.is_static {
+                    edge.buffer.newest_pose()
+                } else {
+                    edge.buffer.pose_at(t_ns)
+                }
+            }),
+            Eval::Newest => self.walk_pose_with(target, source, |edge| edge.buffer.newest_pose()),
+        }
+    }
+
+    /// [`Inner::walk_pose`] with each edge's pose from `pose_of`.
+    #[inline(always)]
+    fn walk_pose_with(
+        &self,
+        target: u32,
+        source: u32,
+        pose_of: impl Fn(&Edge) -> Option<Pose>,
+    ) -> Option<(Pose, bool)> {
+        let nodes = &self.nodes[..];
+        let mut all_static = true;
+        let mut lca_from_source: Option<Pose> = None;
+        let mut lca_from_target: Option<Pose> = None;
+        let (mut s, mut t) = (source, target);
+        let (mut s_level, mut t_level) = (nodes[s as usize].level, nodes[t as usize].level);
+        while s != t {
+            while s != t && s_level >= t_level {
+                s = self.step_pose(s, &pose_of, &mut lca_from_source, &mut all_static)?;
+                s_level = nodes[s as usize].level;
+            }
+            while s != t && s_level < t_level {
+                t = self.step_pose(t, &pose_of, &mut lca_from_target, &mut all_static)?;
+                t_level = nodes[t as usize].level;
+            }
+        }
+        let pose = match (lca_from_target, lca_from_source) {
+            (None, None) => Pose::IDENTITY,
+            (None, Some(source_side)) => source_side,
+            (Some(target_side), None) => target_side.inverse(),
+            (Some(target_side), Some(source_side)) => target_side.inverse().compose(&source_side),
+        };
+        Some((pose, all_static))
+    }
+
+    /// [`Inner::step`] for [`Inner::walk_pose`].
+    #[inline(always)]
+    fn step_pose(
+        &self,
+        node: u32,
+        pose_of: &impl Fn(&Edge) -> Option<Pose>,
+        acc: &mut Option<Pose>,
+        all_static: &mut bool,
+    ) -> Option<u32> {
+        let edge = self.nodes[node as usize].edge.as_ref()?;
+        let pose = pose_of(edge)?;
+        *all_static &= edge.is_static;
+        *acc = Some(match *acc {
+            Some(below) => pose.compose(&below),
+            None => pose,
+        });
+        Some(edge.parent)
+    }
+
+    /// One hop of the walk: the edge above `node` composed onto `acc` (`parent_from_node`
+    /// after `node_from_start`), reported to `on_hop`; returns the parent.
+    #[inline(always)]
+    fn step(
+        &self,
+        node: u32,
+        eval: Eval,
+        acc: &mut Option<Pose>,
+        all_static: &mut bool,
+        on_hop: impl FnOnce(Pose, Bracket),
+    ) -> Result<u32, Stop> {
+        let (pose, bracket, parent, is_static) = self.hop_at(node, eval)?;
+        *all_static &= is_static;
+        *acc = Some(match *acc {
+            Some(below) => pose.compose(&below),
+            None => pose,
+        });
+        on_hop(pose, bracket);
+        Ok(parent)
+    }
+
     /// Resolves the time and walks. A frame against itself is the identity, stamped with
     /// its newest sample for [`LookupTime::Latest`] (as tf2 does). Frames in different
     /// trees give [`TreeError::NoPath`] whatever the edges' data.
-    #[inline]
+    ///
+    /// This is the form for lookups that report no hops: it walks with
+    /// [`Inner::walk_pose`], which carries nothing but poses, and only where that walk
+    /// fails walks again with [`Inner::evaluate_with`] for the error.
+    #[inline(always)]
     pub(super) fn evaluate(
+        &self,
+        target: u32,
+        source: u32,
+        at: LookupTime,
+    ) -> Result<(Pose, Stamp, bool), TreeError> {
+        if target != source {
+            let eval = match at {
+                LookupTime::At(stamp) => Some(Eval::At(stamp.nanos())),
+                LookupTime::Latest => self.common_time(target, source).ok(),
+            };
+            if let Some(eval) = eval
+                && let Some((pose, all_static)) = self.walk_pose(target, source, eval)
+            {
+                return Ok((pose, eval.stamp(), all_static));
+            }
+        }
+        self.evaluate_quietly(target, source, at)
+    }
+
+    /// [`Inner::evaluate`] where the pose-only walk does not answer: the same frame on both
+    /// sides, or a lookup that fails.
+    #[cold]
+    #[inline(never)]
+    fn evaluate_quietly(
+        &self,
+        target: u32,
+        source: u32,
+        at: LookupTime,
+    ) -> Result<(Pose, Stamp, bool), TreeError> {
+        self.evaluate_with(target, source, at, |_| {})
+    }
+
+    /// [`Inner::evaluate`], reporting each hop to `on_hop`.
+    #[inline]
+    pub(super) fn evaluate_with(
         &self,
         target: u32,
         source: u32,
@@ -293,7 +447,9 @@ impl Inner {
             LookupTime::At(stamp) => Eval::At(stamp.nanos()),
             LookupTime::Latest => self.common_time(target, source)?,
         };
-        let (pose, all_static) = self.walk(target, source, eval, on_hop)?;
+        let (pose, all_static) = self
+            .walk(target, source, eval, on_hop)
+            .map_err(|stop| self.stop_error(stop, target, source, eval))?;
         Ok((pose, eval.stamp(), all_static))
     }
 
@@ -308,7 +464,7 @@ impl Inner {
         let mut up = Vec::new();
         let mut down = Vec::new();
         let (pose, stamp, is_static) =
-            self.evaluate(target, source, at, |step| match step.direction {
+            self.evaluate_with(target, source, at, |step| match step.direction {
                 HopDirection::Up => up.push(step),
                 HopDirection::Down => down.push(step),
             })?;
