@@ -6,7 +6,6 @@ use super::super::layout::colours;
 use super::failed;
 use super::times::{StampKind, Times};
 
-
 /// The probe at a chain's end, the reference's, and the miss line between them.
 #[derive(Default)]
 pub(crate) struct ProbeRows {

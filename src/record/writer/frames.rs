@@ -5,7 +5,6 @@ use super::super::layout::{self, colours};
 use super::{SAME_PLACE_M, Writer};
 use crate::frame::FrameId;
 
-
 impl Writer {
     pub(super) fn note_frame(&mut self, frame: FrameId) {
         if self.known_frames.insert(frame) {
