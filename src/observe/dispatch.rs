@@ -1,7 +1,6 @@
 //! The registry: the process default, the scoped defaults, the count of listeners that
 //! keeps the fast path at one atomic load, and the quiet flag.
 
-use std::any::Any;
 use std::cell::{Cell, RefCell};
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, OnceLock};
@@ -171,9 +170,10 @@ pub fn global() -> Option<&'static Arc<dyn Observer>> {
 
 /// The process default as the concrete type it was installed as (the recorder reads its
 /// own back this way).
+#[cfg(feature = "rerun")]
 pub(crate) fn global_as<T: Observer>() -> Option<&'static T> {
     let observer: &'static dyn Observer = GLOBAL.get()?.as_ref();
-    (observer as &dyn Any).downcast_ref::<T>()
+    (observer as &dyn std::any::Any).downcast_ref::<T>()
 }
 
 /// Finishes the process default once: from the exit hook or a guard's drop, whichever
@@ -219,7 +219,27 @@ fn finish_at_exit() {
 ///
 /// # Examples
 ///
-/// See [the module](self).
+/// ```
+/// use std::sync::{Arc, atomic::{AtomicUsize, Ordering}};
+/// use frame_audit::observe::{self, Observer};
+/// use frame_audit::{Transform, TransformError};
+///
+/// #[derive(Clone, Default)]
+/// struct Compositions(Arc<AtomicUsize>);
+/// impl Observer for Compositions {
+///     fn composed(&self, _f: &[&Transform], _r: &Result<Transform, TransformError>) {
+///         self.0.fetch_add(1, Ordering::Relaxed);
+///     }
+/// }
+///
+/// let heard = Compositions::default();
+/// let a_from_b = Transform::builder("a", "b").build()?;
+/// let b_from_c = Transform::builder("b", "c").build()?;
+/// let a_from_c = observe::with_default(&heard, || a_from_b.compose(&b_from_c))?;
+/// a_from_b.compose(&b_from_c)?; // outside: not heard
+/// assert_eq!((a_from_c.from_frame().as_str(), heard.0.load(Ordering::Relaxed)), ("c", 1));
+/// # Ok::<(), TransformError>(())
+/// ```
 pub fn with_default<R>(observer: &(impl Observer + Clone), f: impl FnOnce() -> R) -> R {
     let _guard = set_default(observer);
     f()

@@ -67,7 +67,9 @@ pub use observer::Observer;
 pub use report::program_event;
 
 pub(crate) use dispatch::{
-    Quiet, current, current_default, finish_global, global_as, is_quiet, listener_added,
-    listener_gone,
+    Quiet, current, current_default, is_quiet, listener_added, listener_gone,
 };
+// Only the recorder (feature `rerun`) reads its own default back and finishes it early.
+#[cfg(feature = "rerun")]
+pub(crate) use dispatch::{finish_global, global_as};
 pub(crate) use report::{check, composed, inverted};

@@ -105,7 +105,27 @@ impl FrameTree {
     ///
     /// # Examples
     ///
-    /// See [the module](self).
+    /// ```
+    /// use std::sync::{Arc, atomic::{AtomicUsize, Ordering}};
+    /// use frame_audit::observe::{InsertEvent, Observer};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::Transform;
+    ///
+    /// #[derive(Clone, Default)]
+    /// struct Inserts(Arc<AtomicUsize>);
+    /// impl Observer for Inserts {
+    ///     fn inserted(&self, _insert: &InsertEvent<'_>) {
+    ///         self.0.fetch_add(1, Ordering::Relaxed);
+    ///     }
+    /// }
+    ///
+    /// let (tree, inserts) = (FrameTree::new(), Inserts::default());
+    /// tree.attach(&inserts);
+    /// tree.set_static_transform(&Transform::builder("base_link", "laser").build()?)?;
+    /// assert!(tree.is_attached());
+    /// assert_eq!(inserts.0.load(Ordering::Relaxed), 1);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn attach(&self, observer: &(impl Observer + Clone)) {
         let observer: Arc<dyn Observer> = Arc::new(observer.clone());
         self.observer
@@ -136,6 +156,7 @@ impl FrameTree {
 
     /// The observed path with `observer` given (the recorder's explicit calls), whatever
     /// is attached or in force.
+    #[cfg(feature = "rerun")]
     pub(crate) fn observed_by(&self, observer: Arc<dyn Observer>) -> Observed {
         Observed::new(observer)
     }
