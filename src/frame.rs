@@ -214,11 +214,16 @@ impl FrameRef for FrameName<'_> {
 /// Anything that names a frame: a [`FrameId`] or a string.
 pub trait FrameRef {
     /// Resolves to an interned id, refusing a name the policy refuses (see [`FrameId`]).
+    // TODO(errors-doc): `# Errors` (FrameError::EmptyName, FrameError::Whitespace) and an
+    // example; frame.rs is being reworked in another branch, which documents it.
+    #[allow(clippy::missing_errors_doc)]
     fn to_frame_id(&self) -> Result<FrameId, FrameError>;
 
     /// The frame without interning anything: lookups use this, so asking for a name
     /// costs no memory. The default interns (through [`FrameRef::to_frame_id`]); strings
     /// override it.
+    // TODO(errors-doc): `# Errors` (as `to_frame_id`) and an example; see above.
+    #[allow(clippy::missing_errors_doc)]
     fn frame_name(&self) -> Result<FrameName<'_>, FrameError> {
         self.to_frame_id().map(FrameName::Id)
     }

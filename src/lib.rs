@@ -63,6 +63,7 @@
 //! # Ok::<(), frame_audit::TransformError>(())
 //! ```
 #![deny(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 #[cfg(feature = "bag")]
 pub mod bag;
