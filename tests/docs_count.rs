@@ -17,32 +17,13 @@
 use std::fs;
 use std::path::{Path, PathBuf};
 
-/// Files whose public fallible functions are not yet required to be documented: they are
-/// being split or rewritten by colleagues in other branches, who document them as they go.
-/// An entry ending in `/` covers the directory, one ending in `*` every path with that
-/// prefix; any other entry is one file. Remove an entry once its files are done.
-const ALLOWED: &[&str] = &[
-    // The recording writer and its views (src/record/writer.rs, src/record/writer/).
-    "src/record/writer*",
-    // The recording model and its rows.
-    "src/record/model.rs",
-    "src/record/rows.rs",
-    "src/evidence/rows.rs",
-    // The root vocabulary (frames, units, stamps).
-    "src/frame.rs",
-    // Replay.
-    "src/replay/",
-    // The one recording layout.
-    "src/record/layout*",
-    // Reading recordings back (but see NOT_ALLOWED).
-    "src/inspect/",
-    // Bag and diagnosis recordings.
-    "src/bag/recording.rs",
-    "src/diagnose/recording.rs",
-];
+/// Files whose public fallible functions are not yet required to be documented. An entry
+/// ending in `/` covers the directory, one ending in `*` every path with that prefix; any
+/// other entry is one file. Empty: every public fallible function is documented.
+const ALLOWED: &[&str] = &[];
 
 /// Files inside an [`ALLOWED`] entry that are documented already and must stay so.
-const NOT_ALLOWED: &[&str] = &["src/inspect/evidence.rs"];
+const NOT_ALLOWED: &[&str] = &[];
 
 fn allowed(path: &str) -> bool {
     !NOT_ALLOWED.contains(&path)

@@ -98,6 +98,20 @@ pub fn read_recording(path: impl AsRef<Path>) -> Result<Recording, InspectError>
 /// # Errors
 ///
 /// As [`read_recording`], without [`InspectError::Io`].
+///
+/// # Examples
+///
+/// ```
+/// use std::path::Path;
+/// use frame_audit::inspect::{InspectError, read_recording_bytes};
+///
+/// let bytes = std::fs::read("recordings/demo.rrd")?;
+/// let recording = read_recording_bytes(Path::new("demo.rrd"), &bytes).expect("a recording");
+/// assert!(recording.truncation.is_none());
+/// let not_rrd = read_recording_bytes(Path::new("notes.txt"), b"not a recording");
+/// assert!(matches!(not_rrd, Err(InspectError::NotRrd { .. })));
+/// # Ok::<(), std::io::Error>(())
+/// ```
 pub fn read_recording_bytes(path: &Path, bytes: &[u8]) -> Result<Recording, InspectError> {
     let total_bytes = bytes.len() as u64;
     let framed =

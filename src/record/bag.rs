@@ -321,12 +321,28 @@ fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String>
 }
 
 /// Audits the bag at `path` and writes its recording to `out` (an `.rrd` file). Returns
-/// the same report as [`super::audit_bag`].
+/// the same report as [`crate::bag::audit_bag`].
 ///
 /// # Errors
 ///
-/// [`BagRecordingError::Bag`] when the bag cannot be read; [`BagRecordingError::Rerun`] when the
-/// recording cannot be written.
+/// [`BagRecordingError::Bag`] when the bag cannot be read; [`BagRecordingError::Rerun`]
+/// when the recording cannot be written.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::bag::BagOptions;
+/// use frame_audit::record::{BagRecordingError, record_bag};
+///
+/// let out = std::env::temp_dir().join("frame-audit-bag-doc.rrd");
+/// let bag = "tests/data/bags/fault_stall.mcap".as_ref();
+/// let report = record_bag(bag, &out, &BagOptions::default())?;
+/// assert_eq!(report.findings[0].check.name(), "stall");
+/// assert!(std::fs::metadata(&out)?.len() > 0);
+/// let garbage = record_bag("tests/data/bags/garbage.mcap".as_ref(), &out, &BagOptions::default());
+/// assert!(matches!(garbage, Err(BagRecordingError::Bag(_))));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn record_bag(
     path: &Path,
     out: &Path,

@@ -94,8 +94,26 @@ pub fn tolerances_from_str(
 /// [`tolerances_from_str`] on a file.
 ///
 /// # Errors
+///
 /// [`ReplayError::ToleranceFile`] when the file cannot be read, and the errors of
 /// [`tolerances_from_str`].
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::check::Tolerances;
+/// use frame_audit::replay::{ReplayError, read_tolerances};
+///
+/// let path = std::env::temp_dir().join("frame-audit-tolerances.yaml");
+/// std::fs::write(&path, "max_age_ns: 50000000\n")?;
+/// let looser = read_tolerances(&path, &Tolerances::default())?;
+/// assert_eq!(looser.max_age_ns, 50_000_000);
+/// assert!(matches!(
+///     read_tolerances("/no/such/file.yaml", &Tolerances::default()),
+///     Err(ReplayError::ToleranceFile { .. })
+/// ));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn read_tolerances(
     path: impl AsRef<Path>,
     base: &Tolerances,
