@@ -86,11 +86,14 @@ fn report_markdown(diagnosis: &Diagnosis) -> String {
 /// Logs `diagnosis` (its `top` best hypotheses) and the blueprint to `rec`.
 ///
 /// # Errors
+///
 /// Rerun's error when a row cannot be logged or the blueprint cannot be sent.
 ///
 /// # Examples
+///
 /// ```
-/// use frame_audit::diagnose::{self, recording, KnownPoint, Options, Provenance, Query};
+/// use frame_audit::diagnose::{self, KnownPoint, Options, Provenance, Query};
+/// use frame_audit::record::log_diagnosis;
 /// use frame_audit::tree::FrameTree;
 /// use frame_audit::{Stamp, Transform};
 ///
@@ -102,7 +105,7 @@ fn report_markdown(diagnosis: &Diagnosis) -> String {
 /// let point = KnownPoint::new([2.0, 1.0, 0.0], [2.25, 1.0, 0.4]);
 /// let found = diagnose::diagnose(&tree, &query, &[point], &Provenance::new(), &Options::default())?;
 /// let (rec, storage) = rerun::RecordingStreamBuilder::new("diagnosis").memory()?;
-/// recording::log_diagnosis(&rec, &found, 3)?;
+/// log_diagnosis(&rec, &found, 3)?;
 /// rec.flush_blocking()?;
 /// assert!(!storage.take().is_empty());
 /// # Ok::<(), Box<dyn std::error::Error>>(())
