@@ -417,6 +417,81 @@ fn a_traced_lookup_names_every_hop() {
     assert_eq!(composed.into_frame().as_str(), "camera");
 }
 
+/// Every plain lookup (the pose-only walk, with the reporting walk for errors) answers
+/// exactly as the traced lookup, to the bit and error for error: in a tree with branches on
+/// both sides of the common ancestor, a static edge, jittered and uneven stamps, at times
+/// inside, at and outside the edges' ranges, with and without an edge's data.
+#[test]
+fn plain_and_traced_lookups_answer_alike() {
+    let tree = FrameTree::new();
+    let mut seed = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    // Frame k hangs below a random earlier frame: a tree of 40 frames, 39 edges.
+    let names: Vec<String> = (0..40).map(|k| format!("f{k}")).collect();
+    for k in 1..names.len() {
+        let parent = &names[(next() % k as u64) as usize];
+        if k == 7 {
+            let t = Transform::builder(parent.as_str(), names[k].as_str())
+                .translation_m([0.1, 0.2, 0.3])
+                .static_edge()
+                .build()
+                .unwrap();
+            tree.set_static_transform(&t).unwrap();
+            continue;
+        }
+        let samples = if k == 11 { 1 } else { 50 };
+        let mut stamp = 1_000 * MS + (next() % 10) as i64 * MS;
+        for j in 0..samples {
+            let angle = 0.01 * (j as f64 + k as f64);
+            let t = Transform::builder(parent.as_str(), names[k].as_str())
+                .quat_xyzw([0.0, (angle / 2.0).sin(), 0.0, (angle / 2.0).cos()])
+                .translation_m([k as f64, j as f64 * 0.01, -0.5])
+                .stamp(Stamp::from_nanos(stamp))
+                .build()
+                .unwrap();
+            tree.set_transform(&t).unwrap();
+            // Mostly 10 ms, sometimes jittered, once in a while a long gap.
+            stamp += match next() % 10 {
+                0 => 37 * MS,
+                1 => 10 * MS + (next() % 1000) as i64,
+                _ => 10 * MS,
+            };
+        }
+    }
+    let mut compared = (0, 0);
+    for _ in 0..4000 {
+        let target = names[(next() % 40) as usize].as_str();
+        let source = names[(next() % 40) as usize].as_str();
+        let at = match next() % 8 {
+            0 => LookupTime::Latest,
+            1 => LookupTime::At(Stamp::from_nanos(900 * MS)),
+            _ => LookupTime::At(Stamp::from_nanos(
+                1_000 * MS + (next() % (700 * MS as u64)) as i64,
+            )),
+        };
+        let plain = tree.lookup(target, source, at);
+        let traced = tree.lookup_traced(target, source, at).map(|t| t.transform);
+        assert_eq!(plain, traced, "{target} <- {source} at {at:?}");
+        let pose = tree.lookup_pose(
+            FrameId::new(target).unwrap(),
+            FrameId::new(source).unwrap(),
+            at,
+        );
+        assert_eq!(pose.is_ok(), plain.is_ok());
+        if plain.is_ok() {
+            compared.0 += 1
+        } else {
+            compared.1 += 1
+        }
+    }
+    assert!(compared.0 > 500 && compared.1 > 500, "{compared:?}");
+}
+
 #[test]
 fn time_travel_goes_through_the_fixed_frame() {
     let tree = FrameTree::new();

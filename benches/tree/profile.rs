@@ -1,6 +1,8 @@
 //! A fixed workload for instruction counts, run instead of criterion when
 //! `TREE_BENCH_PROFILE=<what>:<edges>[:<calls>]` is set (`what`: `pose`, `str`, `floor`,
-//! `insert`). Only `profiled` is worth counting:
+//! `insert` for frame-audit, `schiebung_str`, `transforms_str`, `schiebung_insert`,
+//! `transforms_insert` for the others; an insert call fills an empty tree with every
+//! sample). Only `profiled` is worth counting:
 //!
 //! ```text
 //! TREE_BENCH_PROFILE=pose:20:20000 valgrind --tool=callgrind --toggle-collect='*profiled*' \
@@ -10,18 +12,54 @@
 //! The workload is `side_by_side`'s: a chain of `edges` edges, 1000 samples per edge,
 //! random query times.
 
+use std::cell::RefCell;
 use std::hint::black_box;
 
 use frame_audit::tree::{FrameTree, LookupTime};
 use frame_audit::{Stamp, Transform};
 
 use crate::common::{FloorCase, Workload, interpolation_floor};
+use crate::side_by_side::{self, WINDOW};
+
+type TransformsSample = transforms::Transform<transforms::time::Timestamp>;
+type Registry = transforms::Registry<transforms::time::Timestamp>;
+
+/// Empty trees made before the counted calls, filled by them and dropped after them, so an
+/// insert call counts the inserts only (as criterion's batched setup does).
+struct Fills<T> {
+    empty: RefCell<Vec<T>>,
+    filled: RefCell<Vec<T>>,
+}
+
+impl<T> Fills<T> {
+    fn new(count: usize, wanted: bool, make: impl Fn() -> T) -> Fills<T> {
+        let n = if wanted { count } else { 0 };
+        Fills {
+            empty: RefCell::new((0..n).map(|_| make()).collect()),
+            filled: RefCell::new(Vec::with_capacity(n)),
+        }
+    }
+
+    fn fill(&self, insert: impl FnOnce(&mut T)) {
+        let mut tree = self.empty.borrow_mut().pop().unwrap();
+        insert(&mut tree);
+        self.filled.borrow_mut().push(tree);
+    }
+}
 
 enum Calls<'a> {
     Pose(&'a FrameTree, frame_audit::FrameId, frame_audit::FrameId),
     Str(&'a FrameTree, &'a str, &'a str),
     Floor(&'a [FloorCase]),
-    Insert(&'a [Transform]),
+    Insert(&'a Fills<FrameTree>, &'a [Transform]),
+    SchiebungStr(&'a schiebung::BufferTree, &'a str, &'a str),
+    TransformsStr(&'a Registry, &'a str, &'a str),
+    SchiebungInsert(
+        &'a Fills<schiebung::BufferTree>,
+        &'a [schiebung::TransformUpdate],
+    ),
+    // One copy of the samples per call: `add_transform` takes its transforms by value.
+    TransformsInsert(&'a Fills<(Registry, Vec<TransformsSample>)>),
 }
 
 #[inline(never)]
@@ -41,13 +79,28 @@ fn profiled(calls: &Calls<'_>, times: &[i64], count: usize) {
             Calls::Floor(cases) => {
                 black_box(interpolation_floor(&cases[k % cases.len()]));
             }
-            Calls::Insert(samples) => {
-                let tree = FrameTree::new();
+            Calls::Insert(trees, samples) => trees.fill(|tree| {
                 for s in samples {
                     tree.set_transform(s).unwrap();
                 }
-                black_box(tree);
+            }),
+            Calls::SchiebungStr(buffer, root, leaf) => {
+                black_box(buffer.lookup_transform(root, leaf, t).unwrap());
             }
+            Calls::TransformsStr(registry, root, leaf) => {
+                let t = transforms::time::Timestamp::from_nanos(t as u64);
+                black_box(registry.get_transform(root, leaf, t).unwrap());
+            }
+            Calls::SchiebungInsert(buffers, updates) => buffers.fill(|buffer| {
+                for update in updates {
+                    buffer.update(std::slice::from_ref(update)).unwrap();
+                }
+            }),
+            Calls::TransformsInsert(registries) => registries.fill(|(registry, samples)| {
+                for t in std::mem::take(samples) {
+                    registry.add_transform(t).unwrap();
+                }
+            }),
         }
     }
 }
@@ -67,12 +120,32 @@ pub fn run(spec: &str) {
         .iter()
         .map(|&t| FloorCase::new(&workload, root, leaf, t))
         .collect();
-    let samples = super::side_by_side::frame_audit_transforms(&workload);
+    let samples = side_by_side::frame_audit_transforms(&workload);
+    let names: Vec<String> = (0..=n).map(|i| format!("r_{i}")).collect();
+    let buffer = side_by_side::schiebung_tree(&workload, &names);
+    let registry = side_by_side::transforms_registry(&workload, &names);
+    let updates = side_by_side::schiebung_updates(&workload, &names);
+    let trees = Fills::new(count, what == "insert", FrameTree::new);
+    let buffers = Fills::new(
+        count,
+        what == "schiebung_insert",
+        schiebung::BufferTree::new,
+    );
+    let registries = Fills::new(count, what == "transforms_insert", || {
+        (
+            Registry::with_max_age(WINDOW),
+            side_by_side::transforms_samples(&workload, &names),
+        )
+    });
     let calls = match what {
         "pose" => Calls::Pose(&tree, root, leaf),
         "str" => Calls::Str(&tree, &root_name, &leaf_name),
         "floor" => Calls::Floor(&cases),
-        "insert" => Calls::Insert(&samples),
+        "insert" => Calls::Insert(&trees, &samples),
+        "schiebung_str" => Calls::SchiebungStr(&buffer, &root_name, &leaf_name),
+        "transforms_str" => Calls::TransformsStr(&registry, &root_name, &leaf_name),
+        "schiebung_insert" => Calls::SchiebungInsert(&buffers, &updates),
+        "transforms_insert" => Calls::TransformsInsert(&registries),
         other => panic!("TREE_BENCH_PROFILE: unknown workload {other:?}"),
     };
     profiled(&calls, &times, count);

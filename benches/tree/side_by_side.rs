@@ -28,9 +28,9 @@ const SAMPLES: usize = 1000;
 const QUERIES: usize = 4096;
 /// frame-audit's default window; `transforms` is given the same, `schiebung` keeps its
 /// default (120 s, longer than the data, so it evicts nothing either).
-const WINDOW: Duration = Duration::from_secs(10);
+pub const WINDOW: Duration = Duration::from_secs(10);
 
-fn schiebung_tree(workload: &Workload, names: &[String]) -> schiebung::BufferTree {
+pub fn schiebung_tree(workload: &Workload, names: &[String]) -> schiebung::BufferTree {
     let mut buffer = schiebung::BufferTree::new();
     for update in schiebung_updates(workload, names) {
         buffer.update(std::slice::from_ref(&update)).unwrap();
@@ -39,7 +39,7 @@ fn schiebung_tree(workload: &Workload, names: &[String]) -> schiebung::BufferTre
 }
 
 /// Every sample as a `schiebung` update, in time order across edges.
-fn schiebung_updates(workload: &Workload, names: &[String]) -> Vec<schiebung::TransformUpdate> {
+pub fn schiebung_updates(workload: &Workload, names: &[String]) -> Vec<schiebung::TransformUpdate> {
     let mut updates = Vec::with_capacity(workload.edges.len() * SAMPLES);
     for k in 0..SAMPLES {
         for (i, edge) in workload.edges.iter().enumerate() {
@@ -60,7 +60,7 @@ fn schiebung_updates(workload: &Workload, names: &[String]) -> Vec<schiebung::Tr
 }
 
 /// Every sample as a `transforms` transform, in time order across edges.
-fn transforms_samples(
+pub fn transforms_samples(
     workload: &Workload,
     names: &[String],
 ) -> Vec<transforms::Transform<transforms::time::Timestamp>> {
@@ -88,7 +88,7 @@ fn transforms_samples(
     samples
 }
 
-fn transforms_registry(
+pub fn transforms_registry(
     workload: &Workload,
     names: &[String],
 ) -> transforms::Registry<transforms::time::Timestamp> {

@@ -413,6 +413,40 @@ mod tests {
     }
 
     #[test]
+    fn the_pose_without_its_bracket_is_the_same_pose() {
+        // Steady, jittered and uneven stamps, and times at, between, before and after
+        // them: `pose_at` (the guess first) answers exactly as `sample_at`, to the bit.
+        let rotation = |k: i64| {
+            let half = 0.001 * k as f64;
+            [0.0, half.sin(), 0.0, half.cos()]
+        };
+        let stamp_sets: [Vec<i64>; 3] = [
+            (0..300).map(|k| 1_000 + 10 * k).collect(),
+            (0..300).map(|k| 1_000 + 10 * k + (k * 7919) % 5).collect(),
+            (0..300).map(|k| k * k * k).collect(),
+        ];
+        for stamps in &stamp_sets {
+            let mut b = EdgeBuffer::default();
+            for (k, &t) in stamps.iter().enumerate() {
+                let pose = Pose {
+                    rotation_xyzw: rotation(k as i64),
+                    translation_m: [t as f64, 0.5, -0.25],
+                };
+                b.insert(t, pose, i64::MAX, usize::MAX).unwrap();
+            }
+            let (first, last) = (stamps[0], stamps[stamps.len() - 1]);
+            let step = ((last - first) / 5_000).max(1);
+            let mut times: Vec<i64> = (first - 3..=last + 3).step_by(step as usize).collect();
+            times.extend(stamps.iter().flat_map(|&t| [t - 1, t, t + 1]));
+            for t in times {
+                let expected = b.sample_at(t).ok().map(|(pose, _)| pose);
+                assert_eq!(b.pose_at(t), expected, "t = {t}");
+            }
+        }
+        assert_eq!(EdgeBuffer::default().pose_at(0), None);
+    }
+
+    #[test]
     fn the_cap_bounds_the_count_and_compaction_keeps_order() {
         let mut b = EdgeBuffer::default();
         for t in 0..1000 {
