@@ -109,6 +109,10 @@ fn profiled(calls: &Calls<'_>, times: &[i64], count: usize) {
 pub fn run(spec: &str) {
     let parts: Vec<&str> = spec.split(':').collect();
     let what = parts[0];
+    if what == "paired" {
+        let rounds = parts.get(1).map_or(300, |s| s.parse().unwrap());
+        return paired(rounds);
+    }
     let n: usize = parts.get(1).map_or(20, |s| s.parse().unwrap());
     let count: usize = parts.get(2).map_or(20_000, |s| s.parse().unwrap());
     let workload = Workload::chain("r_", n, 1000, 900 + n as u64);
@@ -150,4 +154,146 @@ pub fn run(spec: &str) {
     };
     profiled(&calls, &times, count);
     eprintln!("profiled {count} calls of {what} through {n} edges");
+}
+
+/// `TREE_BENCH_PROFILE=paired[:<rounds>]`: wall-clock times on a shared machine, where
+/// criterion's one benchmark after another lets the load change between them. Each round
+/// times 1024 calls of each form back to back (the id path, the interpolation floor, the
+/// by-name lookups of the three libraries), each after 1024 untimed calls that bring its
+/// data back into the caches, so every form sees the same load; the median
+/// over rounds of each form's time and of the id path's ratio to the floor are printed,
+/// with the fastest round's times.
+fn paired(rounds: usize) {
+    use std::time::Instant;
+    const BATCH: usize = 1024;
+    println!(
+        "edges  form                        median ns   fastest ns   (rounds: {rounds}, {BATCH} calls each)"
+    );
+    for n in [2usize, 5, 10, 20] {
+        let workload = Workload::chain("r_", n, 1000, 900 + n as u64);
+        let (root, leaf) = (workload.edges[0].parent, workload.edges[n - 1].child);
+        let times = workload.random_times(4096, 23);
+        let tree = workload.tree();
+        let names: Vec<String> = (0..=n).map(|i| format!("r_{i}")).collect();
+        let (root_name, leaf_name) = (names[0].as_str(), names[n].as_str());
+        let cases: Vec<FloorCase> = times
+            .iter()
+            .map(|&t| FloorCase::new(&workload, root, leaf, t))
+            .collect();
+        let buffer = side_by_side::schiebung_tree(&workload, &names);
+        let registry = side_by_side::transforms_registry(&workload, &names);
+        let forms: [(&str, &dyn Fn(usize)); 5] = [
+            ("frame-audit lookup_pose ids", &|k| {
+                let at = LookupTime::At(Stamp::from_nanos(times[k]));
+                black_box(tree.lookup_pose(root, leaf, at).unwrap());
+            }),
+            ("interpolation floor", &|k| {
+                black_box(interpolation_floor(black_box(&cases[k])));
+            }),
+            ("frame-audit lookup &str", &|k| {
+                let at = Stamp::from_nanos(times[k]);
+                black_box(tree.lookup(black_box(root_name), leaf_name, at).unwrap());
+            }),
+            ("schiebung lookup_transform", &|k| {
+                black_box(
+                    buffer
+                        .lookup_transform(black_box(root_name), leaf_name, times[k])
+                        .unwrap(),
+                );
+            }),
+            ("transforms get_transform", &|k| {
+                let t = transforms::time::Timestamp::from_nanos(times[k] as u64);
+                black_box(
+                    registry
+                        .get_transform(black_box(root_name), leaf_name, t)
+                        .unwrap(),
+                );
+            }),
+        ];
+        let mut per_form: Vec<Vec<f64>> = vec![Vec::with_capacity(rounds); forms.len()];
+        let mut ratios = Vec::with_capacity(rounds);
+        let mut start = 0usize;
+        for _ in 0..rounds {
+            for (f, (_, call)) in forms.iter().enumerate() {
+                // Untimed first: the form before this one left its own data in the caches.
+                for j in 0..BATCH {
+                    call((start + j) % times.len());
+                }
+                let began = Instant::now();
+                for j in 0..BATCH {
+                    call((start + j) % times.len());
+                }
+                per_form[f].push(began.elapsed().as_nanos() as f64 / BATCH as f64);
+            }
+            ratios.push(per_form[0].last().unwrap() / per_form[1].last().unwrap());
+            start = (start + BATCH) % times.len();
+        }
+        let median = |v: &mut Vec<f64>| {
+            v.sort_by(f64::total_cmp);
+            v[v.len() / 2]
+        };
+        for (f, (name, _)) in forms.iter().enumerate() {
+            let fastest = per_form[f].iter().copied().fold(f64::INFINITY, f64::min);
+            println!(
+                "{n:5}  {name:26} {:10.1} {:12.1}",
+                median(&mut per_form[f]),
+                fastest
+            );
+        }
+        println!(
+            "{n:5}  id path / floor, median of the rounds' ratios: {:.3}",
+            median(&mut ratios)
+        );
+    }
+    paired_inserts(rounds / 10);
+}
+
+/// Inserts by name, as [`paired`] does lookups: each round fills an empty tree of each
+/// library with every sample (made and dropped untimed), reported per sample.
+fn paired_inserts(rounds: usize) {
+    use std::time::Instant;
+    println!("edges  insert, per sample          median ns   fastest ns   (rounds: {rounds})");
+    for n in [2usize, 5, 10, 20] {
+        let workload = Workload::chain("r_", n, 1000, 900 + n as u64);
+        let names: Vec<String> = (0..=n).map(|i| format!("r_{i}")).collect();
+        let ours = side_by_side::frame_audit_transforms(&workload);
+        let updates = side_by_side::schiebung_updates(&workload, &names);
+        let theirs = side_by_side::transforms_samples(&workload, &names);
+        let per_sample = (n * 1000) as f64;
+        let mut times: [Vec<f64>; 3] = Default::default();
+        for _ in 0..rounds {
+            let tree = FrameTree::new();
+            let began = Instant::now();
+            for t in &ours {
+                tree.set_transform(t).unwrap();
+            }
+            times[0].push(began.elapsed().as_nanos() as f64 / per_sample);
+            drop(black_box(tree));
+            let mut buffer = schiebung::BufferTree::new();
+            let began = Instant::now();
+            for update in &updates {
+                buffer.update(std::slice::from_ref(update)).unwrap();
+            }
+            times[1].push(began.elapsed().as_nanos() as f64 / per_sample);
+            drop(black_box(buffer));
+            let (mut registry, samples) = (Registry::with_max_age(WINDOW), theirs.clone());
+            let began = Instant::now();
+            for t in samples {
+                registry.add_transform(t).unwrap();
+            }
+            times[2].push(began.elapsed().as_nanos() as f64 / per_sample);
+            drop(black_box(registry));
+        }
+        for (name, v) in [
+            "frame-audit set_transform",
+            "schiebung update",
+            "transforms add_transform",
+        ]
+        .iter()
+        .zip(&mut times)
+        {
+            v.sort_by(f64::total_cmp);
+            println!("{n:5}  {name:26} {:10.1} {:12.1}", v[v.len() / 2], v[0]);
+        }
+    }
 }

@@ -8,7 +8,7 @@ use super::storage::{Edge, Inner};
 use super::validate::{rigid_sample, validated_pose};
 use super::waiters::Change;
 use super::{EdgeHandle, FrameTree, NONE, TreeError};
-use crate::frame::{FrameId, FrameName, LengthUnit, Stamp};
+use crate::frame::{FrameId, LengthUnit, Stamp};
 use crate::transform::{Authority, Transform};
 
 impl FrameTree {
@@ -99,10 +99,7 @@ impl FrameTree {
     /// Counts a refused sample on the edge `parent -> child`, if it exists.
     fn count_refusal(&self, parent: FrameId, child: FrameId) {
         let mut inner = self.write();
-        let (Some(p), Some(c)) = (
-            inner.find(FrameName::Id(parent)),
-            inner.find(FrameName::Id(child)),
-        ) else {
+        let (Some(p), Some(c)) = (inner.find_id(parent), inner.find_id(child)) else {
             return;
         };
         if let Some(edge) = inner.nodes[c as usize].edge.as_mut()
@@ -125,8 +122,8 @@ impl FrameTree {
         if parent == child {
             return Err(TreeError::SelfParent { frame: parent });
         }
-        let p = inner.find(FrameName::Id(parent));
-        let c = inner.find(FrameName::Id(child));
+        let p = inner.find_id(parent);
+        let c = inner.find_id(child);
         if let Some(c) = c
             && let Some(edge) = &inner.nodes[c as usize].edge
         {
@@ -258,8 +255,8 @@ impl FrameTree {
         let result = {
             let mut inner = self.write();
             let inner = &mut *inner;
-            let p = inner.find(FrameName::Id(parent));
-            let c = inner.find(FrameName::Id(child));
+            let p = inner.find_id(parent);
+            let c = inner.find_id(child);
             if let (Some(p), Some(c)) = (p, c) {
                 refuse_cycle(inner, p, c, parent, child)?;
             }

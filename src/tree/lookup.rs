@@ -129,8 +129,8 @@ impl FrameTree {
         let found = {
             let inner = self.read();
             inner
-                .resolve(FrameName::Id(target))
-                .and_then(|t| Ok((t, inner.resolve(FrameName::Id(source))?)))
+                .resolve_id(target)
+                .and_then(|t| Ok((t, inner.resolve_id(source)?)))
                 .and_then(|(t, s)| inner.evaluate(t, s, at))
         };
         match found {

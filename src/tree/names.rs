@@ -224,11 +224,17 @@ impl Default for NameTable {
 }
 
 impl NameTable {
+    /// The node holding the frame `id`, if this tree knows it.
+    #[inline(always)]
+    pub(crate) fn get_id(&self, id: FrameId) -> Option<u32> {
+        self.by_id.get(id.index() as u32)
+    }
+
     /// The node holding `frame`, if this tree knows it.
     #[inline(always)]
     pub(crate) fn get(&self, frame: FrameName<'_>) -> Option<u32> {
         match frame {
-            FrameName::Id(id) => self.by_id.get(id.index() as u32),
+            FrameName::Id(id) => self.get_id(id),
             FrameName::Name(name) => {
                 if let Some(&(node, stored)) = self.by_hash.get(&name_hash(self.seed, name))
                     && same_name(stored, name)

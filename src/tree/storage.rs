@@ -80,6 +80,14 @@ impl Inner {
         self.names.get(frame)
     }
 
+    /// The node holding the frame `id`: [`Inner::find`] without building a `FrameName`
+    /// (which can go through the stack and come back as a wider load than was stored, a
+    /// stall on the insert and lookup paths).
+    #[inline]
+    pub(crate) fn find_id(&self, id: FrameId) -> Option<u32> {
+        self.names.get_id(id)
+    }
+
     pub(super) fn add_node(&mut self, frame: FrameId, level: i64) -> u32 {
         self.structure_version = self.structure_version.wrapping_add(1);
         let n = self.nodes.len() as u32;

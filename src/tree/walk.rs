@@ -62,6 +62,15 @@ impl Inner {
         self.find(frame).ok_or_else(|| unknown_frame(frame))
     }
 
+    /// [`Inner::resolve`] for an id. The id goes straight to the id table: built as a
+    /// `FrameName` it went through the stack, and the table read it back wider than it was
+    /// written (a store the load cannot forward from, a stall on every id lookup).
+    #[inline]
+    pub(super) fn resolve_id(&self, id: FrameId) -> Result<u32, TreeError> {
+        self.find_id(id)
+            .ok_or_else(|| unknown_frame(FrameName::Id(id)))
+    }
+
     fn root_of(&self, node: u32) -> FrameId {
         self.nodes[self.root(node) as usize].frame
     }
