@@ -111,6 +111,8 @@ mod docs_doctests {
     mod layout {}
     #[doc = include_str!("../docs/performance.md")]
     mod performance {}
+    #[doc = include_str!("../docs/performance-tree.md")]
+    mod performance_tree {}
     #[doc = include_str!("../docs/recordings.md")]
     mod recordings {}
     #[doc = include_str!("../docs/tf2-differences.md")]
