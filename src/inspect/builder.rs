@@ -4,9 +4,12 @@
 use std::collections::BTreeSet;
 
 use super::columns::Table;
+use super::diagnosis::{self, DiagnosisRow};
 use super::edges::Edges;
 use super::hops::fill_unchanged_hops;
-use super::{EvidenceRow, FindingRow, HopRow, LookupRow, Recording, Truncation};
+use super::logged::{self, LoggedFinding};
+use super::numbering::Numbering;
+use super::{EvidenceRow, FindingRow, HopRow, LookupRow, Recording, RecordingKind, Truncation};
 use super::{evidence, findings, hops, lookups};
 use crate::record::layout::{self, is_under};
 
@@ -14,6 +17,20 @@ use crate::record::layout::{self, is_under};
 fn entity_of(chunk: &rerun::log::Chunk) -> String {
     let path = chunk.entity_path().to_string();
     path.strip_prefix('/').unwrap_or(&path).to_owned()
+}
+
+/// `true` when `entity` is one a bag audit's recording writes.
+fn is_bag_entity(entity: &str) -> bool {
+    entity == layout::FINDINGS
+        || entity == layout::SCENE
+        || [
+            layout::TREE,
+            layout::FRAMES,
+            layout::bag::RATE,
+            layout::bag::DELAY,
+        ]
+        .iter()
+        .any(|root| is_under(entity, root))
 }
 
 /// `true` when `entity` (with `table`) is one frame-audit writes.
@@ -29,6 +46,13 @@ fn is_frame_audit_entity(entity: &str, table: &Table<'_>) -> bool {
 
 #[derive(Default)]
 pub(crate) struct Builder {
+    /// A bag audit's recording (by its application id): its rows are read as the bag
+    /// recorder writes them.
+    bag: bool,
+    /// Chunks under the diagnosis's scene were seen.
+    diagnosis_seen: bool,
+    diagnosis: DiagnosisRow,
+    logged_findings: Vec<LoggedFinding>,
     edges: Edges,
     lookups: Vec<LookupRow>,
     hops: Vec<HopRow>,
@@ -40,14 +64,38 @@ pub(crate) struct Builder {
 }
 
 impl Builder {
+    /// A builder for a recording whose application id is `application_id`.
+    pub(crate) fn new(application_id: Option<&str>) -> Builder {
+        Builder {
+            bag: application_id == Some(super::BAG_APPLICATION_ID),
+            ..Builder::default()
+        }
+    }
+
     pub(crate) fn add(&mut self, chunk: &rerun::log::Chunk) {
         let entity = entity_of(chunk);
         let table = Table::new(chunk);
+        self.entities.insert(entity.clone());
+        if self.bag {
+            self.add_bag(&entity, &table);
+            return;
+        }
         if is_frame_audit_entity(&entity, &table) {
             self.frame_audit_chunks += 1;
         }
-        self.entities.insert(entity.clone());
-        if entity == layout::LOOKUPS {
+        if is_under(&entity, layout::diagnosis::SCENE) {
+            self.diagnosis_seen = true;
+            if let Some(rank) = entity
+                .strip_prefix(layout::diagnosis::HYPOTHESES)
+                .and_then(|rest| rest.strip_prefix('/'))
+            {
+                diagnosis::add_hypothesis(rank, &table, &mut self.diagnosis);
+            }
+        } else if entity == layout::diagnosis::REPORT {
+            diagnosis::add_report(&table, &mut self.diagnosis);
+        } else if entity == layout::FINDINGS {
+            diagnosis::add_line(&table, &mut self.diagnosis);
+        } else if entity == layout::LOOKUPS {
             self.lookups.extend(lookups::rows(&table));
         } else if entity == layout::HOPS {
             for hop in hops::rows(&table) {
@@ -68,6 +116,26 @@ impl Builder {
         }
     }
 
+    /// A chunk of a bag audit's recording: the tree's samples, the frames, the findings
+    /// log (rate and delay series count as the recording's but add no rows here).
+    fn add_bag(&mut self, entity: &str, table: &Table<'_>) {
+        if !is_bag_entity(entity) {
+            return;
+        }
+        self.frame_audit_chunks += 1;
+        if is_under(entity, layout::TREE) {
+            let is_static = entity
+                .rsplit('/')
+                .next()
+                .is_some_and(|last| last == layout::bag::STATIC_EDGE);
+            self.edges.add_bag_samples(table, is_static);
+        } else if is_under(entity, layout::FRAMES) {
+            self.edges.add_frames(table);
+        } else if entity == layout::FINDINGS {
+            logged::add_bag_lines(table, &mut self.logged_findings);
+        }
+    }
+
     pub(crate) fn finish(
         self,
         total_bytes: u64,
@@ -78,11 +146,31 @@ impl Builder {
         lookups.sort_by_key(|l| l.lookup);
         let mut hops = self.hops;
         hops.sort_by_key(|h| (h.lookup, h.hop));
-        let hops = fill_unchanged_hops(&lookups, hops);
-        let (frames, edges) = self.edges.finish(&hops);
+        let mut hops = fill_unchanged_hops(&lookups, hops);
         let mut findings = self.findings;
+        // Numbered as every output numbers them: by their place in the evidence record.
+        let record = crate::evidence::rows::assemble(
+            self.evidence
+                .iter()
+                .map(|row| (row.entity.as_str(), row.json.as_str())),
+        );
+        if let Ok(record) = record {
+            Numbering::of(&record).apply(&mut lookups, &mut hops, &mut findings);
+            lookups.sort_by_key(|l| l.lookup);
+            hops.sort_by_key(|h| (h.lookup, h.hop));
+        }
         findings.sort_by_key(|f| f.lookup);
+        let (frames, edges) = self.edges.finish(&hops);
+        let kind = if self.bag {
+            RecordingKind::BagAudit
+        } else if self.diagnosis_seen {
+            RecordingKind::Diagnosis
+        } else {
+            RecordingKind::Recorder
+        };
+        let diagnosis = (kind == RecordingKind::Diagnosis).then_some(self.diagnosis);
         Recording {
+            kind,
             total_bytes,
             truncation,
             skipped_messages: decoded.skipped_messages,
@@ -95,6 +183,8 @@ impl Builder {
             findings,
             calls: self.calls,
             evidence: self.evidence,
+            logged_findings: self.logged_findings,
+            diagnosis,
         }
     }
 }

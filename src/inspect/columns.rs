@@ -20,6 +20,11 @@ impl<'a> Table<'a> {
         self.chunk.num_rows()
     }
 
+    /// A chunk logged static: it holds at every time and has no timeline.
+    pub(crate) fn is_static(&self) -> bool {
+        self.chunk.is_static()
+    }
+
     pub(crate) fn has(&self, component: &'static str) -> bool {
         self.chunk
             .components()

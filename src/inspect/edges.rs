@@ -95,6 +95,27 @@ impl Edges {
         }
     }
 
+    /// A bag audit's `tree/<child>` (or `tree/<child>/static`) chunk: one `Transform3D`
+    /// row per accepted sample, stamped on the `stamp` timeline. A tf message's lengths
+    /// are metres (REP 103).
+    pub(super) fn add_bag_samples(&mut self, t: &Table<'_>, is_static: bool) {
+        for row in 0..t.rows() {
+            let (Some(parent), Some(child)) = (
+                t.text("Transform3D:parent_frame", row),
+                t.text("Transform3D:child_frame", row),
+            ) else {
+                continue;
+            };
+            let stamp = t.time(TIMELINE_STAMP, row);
+            let edge = self.edge(&parent, &child);
+            edge.inserts += 1;
+            fill(&mut edge.unit, Some("m".to_owned()));
+            let kind = if is_static { "static" } else { "dynamic" };
+            fill(&mut edge.kind, Some(kind.to_owned()));
+            note_stamp(edge, stamp);
+        }
+    }
+
     /// A `calls` chunk's accepted inserts. The `calls` table counts every insert, where an
     /// edge's metadata rows may be written only when they change.
     pub(super) fn add_inserts(&mut self, t: &Table<'_>) {

@@ -74,6 +74,23 @@ pub enum InspectError {
         /// The file.
         path: PathBuf,
     },
+    /// A frame-audit recording of a kind that holds no evidence record: a bag audit's
+    /// (it audits the bag's messages, not lookups).
+    #[error(
+        "{}: {what}, which holds no evidence record (no lookups were audited): replay and \
+         compare need one. Read this file with `frame-audit inspect {}`; to replay or \
+         compare, record lookups (`frame-audit --rrd OUT.rrd lookup|check|trace ...` or \
+         `frame-audit demo`)",
+        path.display(),
+        path.display(),
+        what = kind.describe()
+    )]
+    NotReplayable {
+        /// The file.
+        path: PathBuf,
+        /// What the recording is.
+        kind: super::RecordingKind,
+    },
     /// The evidence rows are there but do not make an evidence record.
     #[error("{}: the evidence record in the recording is unreadable: {source}", path.display())]
     Evidence {

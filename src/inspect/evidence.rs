@@ -5,7 +5,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::columns::Table;
-use super::{InspectError, Recording, read_recording};
+use super::{InspectError, Recording, RecordingKind, read_recording};
 use crate::evidence::EvidenceRecord;
 use crate::evidence::rows::assemble;
 
@@ -38,8 +38,9 @@ impl Recording {
     ///
     /// # Errors
     ///
-    /// [`InspectError::NoEvidence`] for a recording without evidence rows (made before
-    /// frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
+    /// [`InspectError::NotReplayable`] for a bag audit's recording (it holds no lookups),
+    /// [`InspectError::NoEvidence`] for another recording without evidence rows (made
+    /// before frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
     /// record (no header, a header of an unknown schema). `path` names the file in them.
     ///
     /// # Examples
@@ -64,6 +65,12 @@ impl Recording {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn evidence_record(&self, path: &Path) -> Result<EvidenceRecord, InspectError> {
+        if self.evidence.is_empty() && self.kind == RecordingKind::BagAudit {
+            return Err(InspectError::NotReplayable {
+                path: path.to_owned(),
+                kind: self.kind,
+            });
+        }
         if self.evidence.is_empty() {
             return Err(InspectError::NoEvidence {
                 path: path.to_owned(),

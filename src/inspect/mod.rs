@@ -40,24 +40,32 @@
 mod arrow_guard;
 mod builder;
 mod columns;
+mod diagnosis;
 mod edges;
 mod error;
 mod evidence;
 mod findings;
 mod hops;
+mod kind;
+mod logged;
 mod lookups;
+mod numbering;
 mod recording;
 mod stream;
 mod summary;
 
 use std::path::Path;
 
+pub use diagnosis::{DiagnosisRow, HypothesisRow};
 pub use edges::EdgeRow;
 pub use error::InspectError;
 pub use evidence::{EvidenceRow, read_evidence};
 pub use findings::FindingRow;
 pub use hops::HopRow;
+pub use kind::{BAG_APPLICATION_ID, RecordingKind};
+pub use logged::LoggedFinding;
 pub use lookups::LookupRow;
+pub use numbering::lookup_number;
 pub use recording::{Recording, Truncation};
 pub use summary::{
     FailingLookup, FaultBasis, FaultyHop, FindingGroup, RESIDUAL_TOLERANCE_M, Report, TimeRef,
@@ -128,7 +136,7 @@ pub fn read_recording_bytes(path: &Path, bytes: &[u8]) -> Result<Recording, Insp
         }),
     };
     let decoded = stream::decode(bytes, &framed);
-    let mut builder = builder::Builder::default();
+    let mut builder = builder::Builder::new(decoded.application_id.as_deref());
     for chunk in &decoded.chunks {
         builder.add(chunk);
     }

@@ -2,7 +2,9 @@
 
 use serde::Serialize;
 
-use super::{EdgeRow, EvidenceRow, FindingRow, HopRow, LookupRow};
+use super::{
+    DiagnosisRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow, RecordingKind,
+};
 
 /// A stream cut short: how far it could be read.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -18,6 +20,8 @@ pub struct Truncation {
 /// Everything read back from a frame-audit recording, in file order.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Recording {
+    /// What wrote it: a recorder, a bag audit, a diagnosis.
+    pub kind: RecordingKind,
     /// The file's length, bytes.
     pub total_bytes: u64,
     /// `None` when the file is whole; otherwise how far it could be read. The rows below
@@ -45,4 +49,9 @@ pub struct Recording {
     pub calls: usize,
     /// The evidence rows, in file order.
     pub evidence: Vec<EvidenceRow>,
+    /// A bag audit's findings, from its findings log (a bag recording has no findings
+    /// table); empty for other recordings.
+    pub logged_findings: Vec<LoggedFinding>,
+    /// The diagnosis of a diagnosis recording.
+    pub diagnosis: Option<DiagnosisRow>,
 }

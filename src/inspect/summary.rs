@@ -6,7 +6,10 @@ use std::collections::BTreeMap;
 
 use serde::Serialize;
 
-use super::{EdgeRow, FindingRow, HopRow, LookupRow, Recording, Truncation};
+use super::{
+    DiagnosisRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, Recording, RecordingKind,
+    Truncation,
+};
 
 /// A residual above this many metres counts as the chain diverging from its reference.
 /// The nominal check's default tolerance: the recording does not hold the run's own
@@ -16,7 +19,7 @@ pub const RESIDUAL_TOLERANCE_M: f64 = 1e-3;
 /// A point on the recording's timelines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct TimeRef {
-    /// The `lookup` timeline.
+    /// The lookup's number ([`super::lookup_number`]).
     pub lookup: i64,
     /// The `stamp` timeline, ns.
     pub stamp_ns: i64,
@@ -88,7 +91,7 @@ pub struct FaultyHop {
 /// A lookup with a warning or an error, and where it goes wrong.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FailingLookup {
-    /// The lookup's place on the `lookup` timeline.
+    /// The lookup's number ([`super::lookup_number`]).
     pub lookup: i64,
     /// Its query time, ns.
     pub query_ns: i64,
@@ -109,6 +112,8 @@ pub struct FailingLookup {
 /// What `frame-audit inspect` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
+    /// What wrote the recording: `recorder`, `bag_audit` or `diagnosis`.
+    pub kind: RecordingKind,
     /// The file's length, bytes.
     pub total_bytes: u64,
     /// `None` when whole; else how far it was read (the rest of the report covers that).
@@ -133,6 +138,12 @@ pub struct Report {
     pub failing_lookups: Vec<FailingLookup>,
     /// Evidence rows held.
     pub evidence_rows: usize,
+    /// A bag audit's findings, one per check and edge as the audit grouped them, most
+    /// severe first (empty for other recordings).
+    pub bag_findings: Vec<LoggedFinding>,
+    /// A diagnosis recording's diagnosis: the findings line naming the edge and the
+    /// mistake, and the ranked hypotheses.
+    pub diagnosis: Option<DiagnosisRow>,
 }
 
 impl Report {
@@ -142,6 +153,11 @@ impl Report {
             .iter()
             .any(|g| matches!(g.severity.as_str(), "warn" | "error"))
             || !self.failing_lookups.is_empty()
+            || self.bag_findings.iter().any(LoggedFinding::is_problem)
+            || self
+                .diagnosis
+                .as_ref()
+                .is_some_and(DiagnosisRow::is_problem)
     }
 }
 
@@ -317,7 +333,10 @@ impl Recording {
                 }
             })
             .collect();
+        let mut bag_findings = self.logged_findings.clone();
+        bag_findings.sort_by_key(|f| std::cmp::Reverse(severity_rank(&f.severity)));
         Report {
+            kind: self.kind,
             total_bytes: self.total_bytes,
             truncation: self.truncation.clone(),
             skipped_messages: self.skipped_messages,
@@ -330,6 +349,8 @@ impl Recording {
             findings: group_findings(&self.findings),
             failing_lookups,
             evidence_rows: self.evidence.len(),
+            bag_findings,
+            diagnosis: self.diagnosis.clone(),
         }
     }
 }

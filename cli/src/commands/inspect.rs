@@ -5,7 +5,10 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use frame_audit::check::Severity;
-use frame_audit::inspect::{self, FailingLookup, FaultBasis, InspectError, Report};
+use frame_audit::inspect::{
+    self, DiagnosisRow, FailingLookup, FaultBasis, InspectError, LoggedFinding, RecordingKind,
+    Report,
+};
 use serde::Serialize;
 
 use crate::answer::{error_json, to_json};
@@ -15,9 +18,14 @@ use crate::output::{Outcome, Output, Status};
 #[command(after_help = "\
 Prints the frames and edges the recording holds, the number of lookups, the findings \
 grouped by check and edge (a count and the first and last time, never one line per \
-repeat) and, for the failing lookups, the first hop where the residual appears.
+repeat) and, for the failing lookups, the first hop where the residual appears. Every \
+command's recording reads back: a bag audit's (`bag --rrd`) shows the bag's edges and \
+the audit's findings with their log times, a diagnosis (`diagnose --rrd`) the edge and \
+the mistake it names and the ranked hypotheses. Lookups are numbered #1, #2, ... by \
+their place in the recording's evidence record, as `replay` and `compare` number them.
 
-Exit status: 0 when the recording holds no warning or error, 1 when it does, 2 when the \
+Exit status: 0 when the recording holds no warning or error, 1 when it does (a diagnosis \
+counts), 2 when the \
 file cannot be used: not a Rerun recording, a recording another program made, unreadable, \
 truncated or damaged. A truncated file (or one with damaged messages) still gets the \
 summary of what could be read (stdout, with `truncation` or `skipped_messages` set in the \
@@ -161,7 +169,14 @@ fn print_text(out: &Output, file: &str, report: &Report) {
             e.hop_uses
         );
     }
+    if report.kind == RecordingKind::BagAudit {
+        print_bag_findings(out, &report.bag_findings);
+        return;
+    }
     println!("lookups: {} (tree calls: {})", report.lookups, report.calls);
+    if let Some(diagnosis) = &report.diagnosis {
+        print_diagnosis(out, diagnosis);
+    }
     println!(
         "findings: {} rows in {} groups (by check and edge)",
         report.finding_rows,
@@ -191,6 +206,48 @@ fn print_text(out: &Output, file: &str, report: &Report) {
     print_failing(out, report);
     if report.evidence_rows > 0 {
         println!("evidence rows: {}", report.evidence_rows);
+    }
+}
+
+/// A bag audit's findings as the audit grouped them: one line each, with the count and the
+/// first and last log time.
+fn print_bag_findings(out: &Output, findings: &[LoggedFinding]) {
+    println!(
+        "a bag audit's recording: no lookups; findings: {} (by check and edge)",
+        findings.len()
+    );
+    for f in findings {
+        let times = match (f.first_log_time_ns, f.last_log_time_ns) {
+            (Some(a), Some(b)) if a != b => format!("log time {} .. {}", seconds(a), seconds(b)),
+            (Some(a), _) => format!("log time {}", seconds(a)),
+            _ => String::new(),
+        };
+        println!(
+            "  {} {:<26} {:<40} x{:<5} {times}",
+            out.severity(severity(&f.severity), &format!("{:<8}", f.severity)),
+            f.check,
+            f.edge(),
+            f.count,
+        );
+        println!("           {}", f.message);
+    }
+}
+
+/// The diagnosis: its line, the edge and mistake it names, and the ranked hypotheses.
+fn print_diagnosis(out: &Output, diagnosis: &DiagnosisRow) {
+    println!(
+        "diagnosis: {} {}",
+        out.severity(severity(&diagnosis.severity), &diagnosis.severity),
+        diagnosis.line
+    );
+    if let Some(named) = diagnosis.named() {
+        println!(
+            "  the edge: {} -> {}, the mistake: {}",
+            named.parent, named.child, named.mistake
+        );
+    }
+    for h in &diagnosis.hypotheses {
+        println!("  {}. {}", h.rank, h.headline());
     }
 }
 

@@ -1,0 +1,44 @@
+//! Which of frame-audit's recordings a file is: a recorder's (lookups, checks, the demo),
+//! a bag audit's, or a diagnosis. Each holds different rows, and only a recorder's holds
+//! lookups that `replay` and `compare` can work from.
+
+use serde::Serialize;
+
+/// The application id [`crate::record::record_bag`] gives a bag audit's recording.
+pub const BAG_APPLICATION_ID: &str = "frame_audit_bag";
+
+/// What wrote a recording.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum RecordingKind {
+    /// A [`crate::record::Recorder`]'s: tree calls, audited lookups with their hops and
+    /// findings, and the evidence record (`lookup`, `check`, `trace`, `tree`, the demo, a
+    /// program's own recorder).
+    Recorder,
+    /// A bag audit's (`bag --rrd`): the bag's tree over its log time, rate and delay per
+    /// edge, and the audit's findings as lines of the findings log. No lookups, no
+    /// evidence record.
+    BagAudit,
+    /// A diagnosis (`diagnose --rrd`): the known points, the chain as stored and as
+    /// corrected, the ranked hypotheses and the findings line naming the edge and the
+    /// mistake, beside the recorder's rows of the tree it was run on.
+    Diagnosis,
+}
+
+impl RecordingKind {
+    /// What the recording is, in words, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            RecordingKind::Recorder => "a recording of tree lookups and checks",
+            RecordingKind::BagAudit => {
+                "a bag audit's recording (`bag --rrd`: the bag's tree over time, rate and \
+                 delay per edge, the audit's findings)"
+            }
+            RecordingKind::Diagnosis => {
+                "a diagnosis recording (`diagnose --rrd`: the known points, the hypotheses \
+                 and the findings line)"
+            }
+        }
+    }
+}

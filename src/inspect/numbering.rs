@@ -1,0 +1,100 @@
+//! One numbering for every output of every command: **a lookup's number is its 1-based
+//! position among the lookups of the recording's evidence record, in recorded order**
+//! (#1 is the first). `inspect` numbers its rows with it, `replay` its replayed and
+//! skipped lookups; both through [`lookup_number`].
+//!
+//! The recording's `lookup` timeline counts audited lookups only, while the evidence
+//! record also holds refused inserts and findings a program logged itself: the two agree
+//! until the first of those, and the number, not the timeline, is what every output
+//! prints.
+
+use std::collections::HashMap;
+
+use super::{FindingRow, HopRow, LookupRow};
+use crate::evidence::EvidenceRecord;
+
+/// The number of the lookup at `position` (0-based) in an evidence record's lookups.
+///
+/// # Examples
+///
+/// ```
+/// assert_eq!(frame_audit::inspect::lookup_number(0), 1);
+/// ```
+pub fn lookup_number(position: usize) -> i64 {
+    i64::try_from(position).map_or(i64::MAX, |p| p.saturating_add(1))
+}
+
+/// The calls whose refusal the evidence records as an entry of its own.
+fn is_insert_call(kind: &str) -> bool {
+    matches!(
+        kind,
+        "set_transform" | "set_static_transform" | "insert" | "insert_batch" | "reparent"
+    )
+}
+
+/// The number of each entry of a record, found from what a recording's tables know of it:
+/// an audited lookup by its `lookup` timeline value and call, a refused insert by the
+/// lookups before it and its edge.
+pub(super) struct Numbering {
+    audited: HashMap<(i64, String), i64>,
+    refused: HashMap<(i64, String, String), i64>,
+}
+
+impl Numbering {
+    pub(super) fn of(record: &EvidenceRecord) -> Numbering {
+        let mut audited = HashMap::new();
+        let mut refused = HashMap::new();
+        for (position, lookup) in record.lookups.iter().enumerate() {
+            let number = lookup_number(position);
+            let query = &lookup.query;
+            if is_insert_call(&query.kind) {
+                refused
+                    .entry((lookup.seq, query.target.clone(), query.source.clone()))
+                    .or_insert(number);
+            } else if query.kind != "findings" {
+                audited
+                    .entry((lookup.seq, query.kind.clone()))
+                    .or_insert(number);
+            }
+        }
+        Numbering { audited, refused }
+    }
+
+    /// `lookups`, `hops` and `findings` with their `lookup` set to the number. A row the
+    /// record does not hold (a damaged or cut record) keeps its timeline value.
+    pub(super) fn apply(
+        &self,
+        lookups: &mut [LookupRow],
+        hops: &mut [HopRow],
+        findings: &mut [FindingRow],
+    ) {
+        let mut by_seq: HashMap<i64, i64> = HashMap::new();
+        for lookup in lookups.iter_mut() {
+            if let Some(&number) = self.audited.get(&(lookup.lookup, lookup.kind.clone())) {
+                by_seq.insert(lookup.lookup, number);
+                lookup.lookup = number;
+            }
+        }
+        for hop in hops.iter_mut() {
+            if let Some(&number) = by_seq.get(&hop.lookup) {
+                hop.lookup = number;
+            }
+        }
+        for finding in findings.iter_mut() {
+            let number = if finding.is_refusal() {
+                self.refused
+                    .get(&(
+                        finding.lookup,
+                        finding.parent.clone(),
+                        finding.child.clone(),
+                    ))
+                    .copied()
+            } else {
+                by_seq.get(&finding.lookup).copied()
+            };
+            if let Some(number) = number {
+                finding.lookup = number;
+            }
+        }
+    }
+}
