@@ -4,7 +4,7 @@
 
 use serde::Serialize;
 
-/// The application id [`crate::record::record_bag`] gives a bag audit's recording.
+/// The application id `record::record_bag` gives a bag audit's recording (`bag --rrd`).
 pub const BAG_APPLICATION_ID: &str = "frame_audit_bag";
 
 /// What wrote a recording.

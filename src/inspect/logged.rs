@@ -1,5 +1,5 @@
 //! Findings a recording holds only as lines of its findings log (`findings`): a bag
-//! audit's, written by [`crate::record::record_bag`] as
+//! audit's, written by `record::record_bag` as
 //! `[severity] check parent -> child xCOUNT: message` at the first occurrence's log time
 //! and, for a finding that repeats, `[severity] check parent -> child: last of COUNT
 //! occurrences` at the last one's.

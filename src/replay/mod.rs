@@ -59,6 +59,7 @@ mod tolerances;
 mod tree_lookup;
 
 use crate::evidence::EvidenceRecord;
+use crate::inspect::lookup_number;
 use crate::record::Recorder;
 use crate::record::replayed;
 #[cfg(doc)]
@@ -157,9 +158,11 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
     original.lookups.clear();
     original.gaps.clear();
     let mut skipped = Vec::new();
+    let mut numbers = Vec::new();
     for (index, lookup) in record.lookups.iter().enumerate() {
         let skip = |reason: String| Skipped {
             index,
+            number: lookup_number(index),
             seq: lookup.seq,
             kind: lookup.query.kind.clone(),
             reason,
@@ -179,6 +182,7 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
                 log_known_point(recorder, &evidence, stamp);
                 replayed.lookups.push(evidence);
                 original.lookups.push(lookup.clone());
+                numbers.push(lookup_number(index));
             }
             Err(reason) => skipped.push(skip(reason)),
         }
@@ -188,6 +192,7 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
     Ok(Replayed {
         record: replayed,
         skipped,
+        numbers,
         comparison,
     })
 }

@@ -8,6 +8,9 @@ use crate::evidence::{Comparison, EvidenceRecord};
 pub struct Skipped {
     /// Its index in the original record's lookups.
     pub index: usize,
+    /// Its number, as every output names it ([`crate::inspect::lookup_number`] of
+    /// `index`: #1 is the record's first lookup).
+    pub number: i64,
     /// Its seq in the original recording.
     pub seq: i64,
     /// Its call (`chain`, `check`, ...).
@@ -24,7 +27,20 @@ pub struct Replayed {
     pub record: EvidenceRecord,
     /// The recorded lookups it did not replay.
     pub skipped: Vec<Skipped>,
+    /// The number in the original record ([`crate::inspect::lookup_number`]) of each
+    /// replayed lookup: `record.lookups[i]`, and the `i`-th lookup the comparison pairs,
+    /// is the original's lookup `numbers[i]`.
+    pub numbers: Vec<i64>,
     /// The original (without the skipped lookups) compared with the replay: equal when the
-    /// case reproduced bit for bit with the same tolerances.
+    /// case reproduced bit for bit with the same tolerances. Its differences index the
+    /// replayed lookups; [`Replayed::number_of`] gives the number to show.
     pub comparison: Comparison,
+}
+
+impl Replayed {
+    /// The number in the original record of the `index`-th replayed lookup (0-based, as
+    /// the comparison's differences count them); `None` past the end.
+    pub fn number_of(&self, index: usize) -> Option<i64> {
+        self.numbers.get(index).copied()
+    }
 }

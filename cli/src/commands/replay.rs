@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use frame_audit::evidence::{Difference, EvidenceRecord};
 use frame_audit::record::Recorder;
-use frame_audit::replay::{self, Skipped};
+use frame_audit::replay::{self, Replayed, Skipped};
 use serde::Serialize;
 
 use super::evidence_file;
@@ -22,6 +22,9 @@ flags, authorities, the nominal edges its residual was measured against) and re-
 its checks, and so are the caller's own compositions, chains (against their reference \
 chain), checks and known-point checks; failed lookups, refused inserts and findings the \
 program logged itself are listed as not replayed, with the reason. --rrd OUT writes the replay as a new recording; --evidence PATH its evidence.
+
+Lookups are numbered #1, #2, ... by their place in the record, as `inspect` and `compare` \
+number them.
 
 --tolerances FILE (YAML or JSON) replaces the tolerances it names, e.g. \
 `robot_extent_m: 1000.0`; the others keep the recorded values.
@@ -48,11 +51,14 @@ struct Answer<'a> {
     reproduced: bool,
     incomplete: &'a [String],
     recording: Option<String>,
-    differences: &'a [Difference],
+    /// The comparison's differences, each `lookup` the record's lookup number.
+    differences: Vec<serde_json::Value>,
 }
 
 #[derive(Serialize)]
 struct SkippedAnswer<'a> {
+    /// Its number in the record (#1 is the first lookup).
+    lookup: i64,
     seq: i64,
     kind: &'a str,
     reason: &'a str,
@@ -91,6 +97,7 @@ impl Args {
                         .skipped
                         .iter()
                         .map(|s| SkippedAnswer {
+                            lookup: s.number,
                             seq: s.seq,
                             kind: &s.kind,
                             reason: &s.reason,
@@ -99,7 +106,12 @@ impl Args {
                     reproduced,
                     incomplete: &file.incomplete,
                     recording: out.rrd.as_ref().map(|p| p.display().to_string()),
-                    differences: &replayed.comparison.differences,
+                    differences: replayed
+                        .comparison
+                        .differences
+                        .iter()
+                        .map(|d| numbered(d, &replayed))
+                        .collect(),
                 })
             );
         } else {
@@ -110,7 +122,7 @@ impl Args {
                     out.bold("nothing replayed: the record holds nothing to replay")
                 );
             } else {
-                print_differences(out, reproduced, &replayed.comparison.differences);
+                print_differences(out, reproduced, &replayed);
             }
             if let Some(path) = &out.rrd {
                 println!("recording: {}", path.display());
@@ -139,7 +151,7 @@ fn print_text(out: &Output, path: &Path, replayed: &EvidenceRecord, skipped: &[S
     if !skipped.is_empty() {
         println!("not replayed: {}", skipped.len());
         for s in skipped.iter().take(10) {
-            println!("  lookup #{} ({}): {}", s.seq, s.kind, s.reason);
+            println!("  lookup #{} ({}): {}", s.number, s.kind, s.reason);
         }
         if skipped.len() > 10 {
             println!("  ... and {} more", skipped.len() - 10);
@@ -148,7 +160,29 @@ fn print_text(out: &Output, path: &Path, replayed: &EvidenceRecord, skipped: &[S
     let _ = out;
 }
 
-fn print_differences(out: &Output, reproduced: bool, differences: &[Difference]) {
+/// The lookup a difference is about: its index among the replayed lookups.
+fn index_of(difference: &Difference) -> Option<usize> {
+    match difference {
+        Difference::Inputs { lookup }
+        | Difference::Outputs { lookup, .. }
+        | Difference::Findings { lookup, .. } => Some(*lookup),
+        _ => None,
+    }
+}
+
+/// `difference` as JSON with its `lookup` the record's lookup number (the comparison
+/// counts the replayed lookups from 0).
+fn numbered(difference: &Difference, replayed: &Replayed) -> serde_json::Value {
+    let mut value = serde_json::to_value(difference).unwrap_or(serde_json::Value::Null);
+    let number = index_of(difference).and_then(|i| replayed.number_of(i));
+    if let (Some(number), Some(object)) = (number, value.as_object_mut()) {
+        object.insert("lookup".to_owned(), number.into());
+    }
+    value
+}
+
+fn print_differences(out: &Output, reproduced: bool, replayed: &Replayed) {
+    let differences = &replayed.comparison.differences;
     if reproduced {
         println!(
             "{}",
@@ -171,6 +205,7 @@ fn print_differences(out: &Output, reproduced: bool, differences: &[Difference])
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
+                let lookup = replayed.number_of(*lookup).unwrap_or_default();
                 if !only_left.is_empty() {
                     println!("  lookup #{lookup}: no longer found: {}", names(only_left));
                 }
@@ -178,7 +213,7 @@ fn print_differences(out: &Output, reproduced: bool, differences: &[Difference])
                     println!("  lookup #{lookup}: newly found: {}", names(only_right));
                 }
             }
-            other => println!("  {}", to_json(other)),
+            other => println!("  {}", numbered(other, replayed)),
         }
     }
     if differences.len() > 20 {
