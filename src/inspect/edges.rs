@@ -40,6 +40,23 @@ pub(super) struct Edges {
     edges: BTreeMap<(String, String), EdgeRow>,
     /// Accepted inserts per edge (child, parent) from the `calls` table: count, stamps.
     insert_calls: BTreeMap<(String, String), Vec<i64>>,
+    /// A bag audit's edges by (child, parent, static): a bag may publish one edge both
+    /// static and dynamic, and its audit counts the two apart.
+    bag_edges: BTreeMap<(String, String, bool), EdgeRow>,
+}
+
+fn new_edge(parent: &str, child: &str) -> EdgeRow {
+    EdgeRow {
+        parent: parent.to_owned(),
+        child: child.to_owned(),
+        unit: None,
+        authority: None,
+        kind: None,
+        inserts: 0,
+        hop_uses: 0,
+        first_stamp_ns: None,
+        last_stamp_ns: None,
+    }
 }
 
 impl Edges {
@@ -48,17 +65,7 @@ impl Edges {
         self.frames.insert(child.to_owned());
         self.edges
             .entry((child.to_owned(), parent.to_owned()))
-            .or_insert_with(|| EdgeRow {
-                parent: parent.to_owned(),
-                child: child.to_owned(),
-                unit: None,
-                authority: None,
-                kind: None,
-                inserts: 0,
-                hop_uses: 0,
-                first_stamp_ns: None,
-                last_stamp_ns: None,
-            })
+            .or_insert_with(|| new_edge(parent, child))
     }
 
     /// A `frames/<frame>` chunk: the frames it names.
@@ -107,7 +114,12 @@ impl Edges {
                 continue;
             };
             let stamp = t.time(TIMELINE_STAMP, row);
-            let edge = self.edge(&parent, &child);
+            self.frames.insert(parent.clone());
+            self.frames.insert(child.clone());
+            let edge = self
+                .bag_edges
+                .entry((child.clone(), parent.clone(), is_static))
+                .or_insert_with(|| new_edge(&parent, &child));
             edge.inserts += 1;
             fill(&mut edge.unit, Some("m".to_owned()));
             let kind = if is_static { "static" } else { "dynamic" };
@@ -176,10 +188,12 @@ impl Edges {
                 edge.hop_uses += 1;
             }
         }
-        (
-            self.frames.into_iter().collect(),
-            edges.into_values().collect(),
-        )
+        let mut edges: Vec<EdgeRow> = edges.into_values().collect();
+        if !self.bag_edges.is_empty() {
+            edges.extend(self.bag_edges.into_values());
+            edges.sort_by(|a, b| (&a.child, &a.parent).cmp(&(&b.child, &b.parent)));
+        }
+        (self.frames.into_iter().collect(), edges)
     }
 }
 
