@@ -50,7 +50,8 @@ fn recording_with_a_refusal(path: &std::path::Path) {
     assert!(tree.set_static_transform(&second_parent).is_err());
     tree.lookup("base_link", "camera_link", LookupTime::Latest)
         .unwrap();
-    tree.lookup("base_link", "laser", LookupTime::Latest).unwrap();
+    tree.lookup("base_link", "laser", LookupTime::Latest)
+        .unwrap();
     recorder.close().unwrap();
 }
 
@@ -60,7 +61,11 @@ fn inspect_and_replay_number_lookups_by_their_place_in_the_record() {
     recording_with_a_refusal(&path);
     let record = inspect::read_evidence(&path).unwrap();
     // The record's own order: lookup, refused insert, lookup, lookup.
-    let kinds: Vec<&str> = record.lookups.iter().map(|l| l.query.kind.as_str()).collect();
+    let kinds: Vec<&str> = record
+        .lookups
+        .iter()
+        .map(|l| l.query.kind.as_str())
+        .collect();
     assert_eq!(kinds.len(), 4, "{kinds:?}");
     assert_eq!(kinds[1], "set_static_transform", "{kinds:?}");
     // The numbers the record gives, computed here from the positions.

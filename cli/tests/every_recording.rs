@@ -1,0 +1,514 @@
+//! Every recording any command writes reads back: `inspect` accepts each and shows what
+//! it holds (a bag audit's findings, a diagnosis's edge and mistake), exiting as the
+//! command did for findings vs clean; `replay` and `compare` accept those that carry an
+//! evidence record and refuse a bag audit's with exit 2 and a sentence that says what the
+//! file is. And one numbering: `inspect` and `replay` name a lookup by the same number,
+//! its place in the evidence record.
+#![cfg(feature = "rerun")]
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{Run, data, json, run};
+
+/// What a recording-writing run is expected to leave.
+struct Case {
+    name: &'static str,
+    /// The command and its arguments (the recording is given with the global `--rrd`,
+    /// or with `--out` for the demo).
+    args: Vec<String>,
+    /// `recorder`, `bag_audit` or `diagnosis`.
+    kind: &'static str,
+    /// How `inspect` exits on it: as the command did, where the command's exit says
+    /// findings vs clean.
+    inspect_status: i32,
+}
+
+fn s(v: &[&str]) -> Vec<String> {
+    v.iter().map(|x| (*x).to_owned()).collect()
+}
+
+/// Where the true position of `point_csv` is in `base_link`, from the correct mount.
+fn true_point(point_csv: &str) -> String {
+    let out = run(&[
+        "--json",
+        "trace",
+        &data("diagnose/correct_mount.yaml"),
+        "--target",
+        "base_link",
+        "--source",
+        "camera_link",
+        "--point",
+        point_csv,
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let landed = &json(&out)["landed_m"];
+    (0..3)
+        .map(|k| format!("{:.17}", landed[k].as_f64().unwrap()))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+fn diagnose_args(file: &str, expect: &str) -> Vec<String> {
+    s(&[
+        "diagnose",
+        &data(file),
+        "--target",
+        "base_link",
+        "--source",
+        "camera_link",
+        "--point",
+        "1,0.2,0.5",
+        "--expect",
+        expect,
+    ])
+}
+
+fn cases() -> Vec<Case> {
+    let robot = data("robot.yaml");
+    let expect = true_point("1,0.2,0.5");
+    let lookup = |file: &str| {
+        s(&[
+            "lookup",
+            file,
+            "--target",
+            "map",
+            "--source",
+            "camera_optical_frame",
+        ])
+    };
+    vec![
+        Case {
+            name: "lookup",
+            args: lookup(&robot),
+            kind: "recorder",
+            inspect_status: 0,
+        },
+        Case {
+            name: "check_mistakes",
+            args: s(&["check", &data("mistakes.yaml")]),
+            kind: "recorder",
+            inspect_status: 1,
+        },
+        Case {
+            name: "check_robot",
+            args: s(&["check", &robot]),
+            kind: "recorder",
+            inspect_status: 0,
+        },
+        Case {
+            name: "check_urdf_arm",
+            args: s(&["check", &data("urdf/arm.urdf")]),
+            kind: "recorder",
+            inspect_status: 0,
+        },
+        Case {
+            name: "trace",
+            args: s(&[
+                "trace",
+                &robot,
+                "--target",
+                "map",
+                "--source",
+                "camera_optical_frame",
+                "--point",
+                "0,0,1",
+            ]),
+            kind: "recorder",
+            inspect_status: 0,
+        },
+        Case {
+            name: "tree",
+            args: s(&["tree", &robot]),
+            kind: "recorder",
+            inspect_status: 0,
+        },
+        Case {
+            name: "diagnose_inverted",
+            args: diagnose_args("diagnose/inverted_mount.yaml", &expect),
+            kind: "diagnosis",
+            inspect_status: 1,
+        },
+        Case {
+            name: "diagnose_correct",
+            args: diagnose_args("diagnose/correct_mount.yaml", &expect),
+            kind: "diagnosis",
+            inspect_status: 0,
+        },
+        Case {
+            name: "bag_clean",
+            args: s(&["bag", &data("bags/clean.mcap")]),
+            kind: "bag_audit",
+            inspect_status: 0,
+        },
+        Case {
+            name: "bag_stall",
+            args: s(&["bag", &data("bags/fault_stall.mcap")]),
+            kind: "bag_audit",
+            inspect_status: 1,
+        },
+    ]
+}
+
+/// Runs `args` recording to `rrd`.
+fn record(args: &[String], rrd: &Path) -> Run {
+    let mut all = vec!["--rrd".to_owned(), rrd.display().to_string()];
+    all.extend(args.iter().cloned());
+    let refs: Vec<&str> = all.iter().map(String::as_str).collect();
+    run(&refs)
+}
+
+fn demo(dir: &Path, mistake: &str) -> PathBuf {
+    let path = dir.join(format!("demo_{mistake}.rrd"));
+    let out = run(&[
+        "demo",
+        "--mistake",
+        mistake,
+        "--out",
+        path.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    path
+}
+
+/// `replay` and `compare` on `rrd` of `kind`: refused with a sentence for a bag audit's,
+/// accepted otherwise (a recording with lookups reproduces and equals itself).
+fn replay_and_compare(name: &str, rrd: &Path, kind: &str, lookups: u64) {
+    let file = rrd.to_str().unwrap();
+    let replayed = run(&["replay", file]);
+    let compared = run(&["compare", file, file]);
+    if kind == "bag_audit" {
+        for (command, out) in [("replay", &replayed), ("compare", &compared)] {
+            assert_eq!(out.status, 2, "{name} {command}: {}", out.stderr);
+            for words in [
+                file,
+                "a bag audit's recording",
+                "no evidence record",
+                "inspect",
+            ] {
+                assert!(
+                    out.stderr.contains(words),
+                    "{name} {command}: {words}: {}",
+                    out.stderr
+                );
+            }
+            assert!(
+                !out.stderr.contains("not one frame-audit made"),
+                "{}",
+                out.stderr
+            );
+        }
+        return;
+    }
+    let replay_status = if lookups > 0 { 0 } else { 1 };
+    assert_eq!(
+        replayed.status, replay_status,
+        "{name} replay: {}{}",
+        replayed.stdout, replayed.stderr
+    );
+    assert_eq!(
+        compared.status, 0,
+        "{name} compare: {}{}",
+        compared.stdout, compared.stderr
+    );
+}
+
+#[test]
+fn inspect_reads_every_commands_recording_and_exits_as_the_command_did() {
+    let dir = tempfile::tempdir().unwrap();
+    for case in cases() {
+        let rrd = dir.path().join(format!("{}.rrd", case.name));
+        let made = record(&case.args, &rrd);
+        assert!(
+            rrd.exists(),
+            "{}: no recording: {}{}",
+            case.name,
+            made.stdout,
+            made.stderr
+        );
+        let file = rrd.to_str().unwrap();
+        let text = run(&["inspect", file]);
+        assert_eq!(
+            text.status, case.inspect_status,
+            "{}: {}{}",
+            case.name, text.stdout, text.stderr
+        );
+        // Where the command's exit tells findings from clean, inspect agrees with it.
+        assert_eq!(made.status, case.inspect_status, "{}", case.name);
+        let out = run(&["inspect", "--json", file]);
+        assert_eq!(out.status, case.inspect_status, "{}", case.name);
+        let doc = json(&out);
+        assert_eq!(doc["ok"], true, "{}", case.name);
+        assert_eq!(doc["kind"], case.kind, "{}: {doc}", case.name);
+        assert!(
+            !doc["frames"].as_array().unwrap().is_empty(),
+            "{}: no frames",
+            case.name
+        );
+        assert!(
+            !doc["edges"].as_array().unwrap().is_empty(),
+            "{}: no edges",
+            case.name
+        );
+        let lookups = doc["lookups"].as_u64().unwrap();
+        let expect_lookups =
+            matches!(case.name, "lookup" | "trace") || case.name.starts_with("check");
+        assert_eq!(
+            lookups > 0,
+            expect_lookups,
+            "{}: {lookups} lookups",
+            case.name
+        );
+        replay_and_compare(case.name, &rrd, case.kind, lookups);
+    }
+}
+
+#[test]
+fn inspect_reads_the_demos_and_a_replays_recording() {
+    let dir = tempfile::tempdir().unwrap();
+    for (mistake, status) in [("mm", 1), ("none", 0)] {
+        let path = demo(dir.path(), mistake);
+        let out = run(&["inspect", "--json", path.to_str().unwrap()]);
+        assert_eq!(out.status, status, "{mistake}: {}", out.stderr);
+        assert_eq!(json(&out)["kind"], "recorder");
+        replay_and_compare(mistake, &path, "recorder", 30);
+        // The replay's own recording reads back the same, and replays again.
+        let again = dir.path().join(format!("replayed_{mistake}.rrd"));
+        let replayed = run(&[
+            "--rrd",
+            again.to_str().unwrap(),
+            "replay",
+            path.to_str().unwrap(),
+        ]);
+        assert_eq!(replayed.status, 0, "{}{}", replayed.stdout, replayed.stderr);
+        let out = run(&["inspect", "--json", again.to_str().unwrap()]);
+        assert_eq!(out.status, status, "{mistake} replayed: {}", out.stderr);
+        assert_eq!(json(&out)["lookups"], 30);
+        replay_and_compare(mistake, &again, "recorder", 30);
+    }
+}
+
+/// The fields a bag finding has in `bag --json` and in `inspect --json`'s `bag_findings`.
+fn finding_key(f: &serde_json::Value) -> (String, String, String, String, u64, String, i64) {
+    (
+        f["check"].as_str().unwrap().to_owned(),
+        f["severity"].as_str().unwrap().to_owned(),
+        f["parent"].as_str().unwrap().to_owned(),
+        f["child"].as_str().unwrap().to_owned(),
+        f["count"].as_u64().unwrap(),
+        f["message"].as_str().unwrap().to_owned(),
+        f["first_log_time_ns"].as_i64().unwrap(),
+    )
+}
+
+#[test]
+fn a_bag_recording_shows_the_audits_findings_and_edges() {
+    let dir = tempfile::tempdir().unwrap();
+    let bags = [
+        "clean.mcap",
+        "fault_stall.mcap",
+        "fault_cycle.mcap",
+        "fault_static_and_dynamic.mcap",
+        "fault_frame_not_in_tree.mcap",
+        "fault_clock_domain.mcap",
+        "static_changed_db3.db3",
+    ];
+    for bag in bags {
+        let rrd = dir.path().join(format!("{bag}.rrd"));
+        let audit = run(&[
+            "--json",
+            "--rrd",
+            rrd.to_str().unwrap(),
+            "bag",
+            &data(&format!("bags/{bag}")),
+        ]);
+        assert!(audit.status <= 1, "{bag}: {}", audit.stderr);
+        let audit_doc = json(&audit);
+        let inspected = run(&["inspect", "--json", rrd.to_str().unwrap()]);
+        assert_eq!(
+            inspected.status, audit.status,
+            "{bag}: {}",
+            inspected.stderr
+        );
+        let doc = json(&inspected);
+        let mut want: Vec<_> = audit_doc["findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(finding_key)
+            .collect();
+        let mut got: Vec<_> = doc["bag_findings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(finding_key)
+            .collect();
+        want.sort();
+        got.sort();
+        assert_eq!(got, want, "{bag}");
+        assert_eq!(want.is_empty(), bag == "clean.mcap", "{bag}");
+        let mut want_edges: Vec<(String, String, u64)> = audit_doc["edges"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| {
+                (
+                    e["parent"].as_str().unwrap().to_owned(),
+                    e["child"].as_str().unwrap().to_owned(),
+                    e["count"].as_u64().unwrap(),
+                )
+            })
+            .collect();
+        let mut got_edges: Vec<(String, String, u64)> = doc["edges"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| {
+                (
+                    e["parent"].as_str().unwrap().to_owned(),
+                    e["child"].as_str().unwrap().to_owned(),
+                    e["inserts"].as_u64().unwrap(),
+                )
+            })
+            .collect();
+        want_edges.sort();
+        got_edges.sort();
+        assert_eq!(got_edges, want_edges, "{bag}");
+        // The text names each finding's check and edge.
+        let text = run(&["inspect", rrd.to_str().unwrap()]);
+        for f in audit_doc["findings"].as_array().unwrap() {
+            assert!(
+                text.stdout.contains(f["check"].as_str().unwrap()),
+                "{bag}: {}",
+                text.stdout
+            );
+        }
+    }
+}
+
+#[test]
+fn a_diagnosis_recording_names_the_edge_and_the_mistake() {
+    let dir = tempfile::tempdir().unwrap();
+    let expect = true_point("1,0.2,0.5");
+    let rrd = dir.path().join("diagnosis.rrd");
+    let mut args = vec!["--json".to_owned()];
+    args.extend(diagnose_args("diagnose/inverted_mount.yaml", &expect));
+    let diagnosed = record(&args, &rrd);
+    assert_eq!(diagnosed.status, 1, "{}", diagnosed.stderr);
+    let best = json(&diagnosed)["hypotheses"][0].clone();
+    let out = run(&["inspect", "--json", rrd.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    let doc = json(&out);
+    let diagnosis = &doc["diagnosis"];
+    assert_eq!(diagnosis["severity"], "warn", "{diagnosis}");
+    let first = &diagnosis["hypotheses"][0];
+    for key in ["parent", "child", "mistake"] {
+        assert_eq!(first[key], best[key], "{key}: {diagnosis}");
+    }
+    let text = run(&["inspect", rrd.to_str().unwrap()]);
+    let named = format!(
+        "the edge: {} -> {}, the mistake: {}",
+        best["parent"].as_str().unwrap(),
+        best["child"].as_str().unwrap(),
+        best["mistake"].as_str().unwrap()
+    );
+    assert!(text.stdout.contains(&named), "{}", text.stdout);
+
+    // The same point through the correct mount: no diagnosis, a clean recording.
+    let clean = dir.path().join("no_diagnosis.rrd");
+    let out = record(
+        &diagnose_args("diagnose/correct_mount.yaml", &expect),
+        &clean,
+    );
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let out = run(&["inspect", "--json", clean.to_str().unwrap()]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    assert_eq!(json(&out)["diagnosis"]["severity"], "info");
+}
+
+#[test]
+fn inspect_and_replay_name_the_same_lookup_by_the_same_number() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("check.rrd");
+    let evidence = dir.path().join("check.json");
+    let out = run(&[
+        "--rrd",
+        rrd.to_str().unwrap(),
+        "--evidence",
+        evidence.to_str().unwrap(),
+        "check",
+        &data("mistakes.yaml"),
+    ]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    // The numbers by definition: 1-based positions in the evidence record of the lookups
+    // with the unit mistake.
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&evidence).unwrap()).unwrap();
+    let by_record: Vec<i64> = record["lookups"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| {
+            l["failures"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|f| f["check"] == "unit_plausibility")
+        })
+        .map(|(i, _)| i as i64 + 1)
+        .collect();
+    assert!(!by_record.is_empty());
+
+    let inspected = json(&run(&["inspect", "--json", rrd.to_str().unwrap()]));
+    let by_inspect: Vec<i64> = inspected["failing_lookups"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|l| {
+            l["checks"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|c| c == "unit_plausibility")
+        })
+        .map(|l| l["lookup"].as_i64().unwrap())
+        .collect();
+    assert_eq!(by_inspect, by_record);
+
+    // A robot large enough for the mistaken mount: the replay no longer finds it, and
+    // names the lookups it changed.
+    let tolerances = dir.path().join("large.yaml");
+    std::fs::write(&tolerances, "robot_extent_m: 1000.0\n").unwrap();
+    let args = [
+        "replay",
+        rrd.to_str().unwrap(),
+        "--tolerances",
+        tolerances.to_str().unwrap(),
+    ];
+    let replayed = run(&args);
+    assert_eq!(replayed.status, 1, "{}", replayed.stderr);
+    let mut json_args = vec!["--json"];
+    json_args.extend(args);
+    let replayed_doc = json(&run(&json_args));
+    let by_replay: Vec<i64> = replayed_doc["differences"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|d| d["kind"] == "findings")
+        .map(|d| d["lookup"].as_i64().unwrap())
+        .collect();
+    assert_eq!(by_replay, by_record);
+    let text = run(&["inspect", rrd.to_str().unwrap()]);
+    for n in &by_record {
+        assert!(
+            replayed
+                .stdout
+                .contains(&format!("lookup #{n}: no longer found: unit_plausibility")),
+            "{}",
+            replayed.stdout
+        );
+        assert!(text.stdout.contains(&format!("#{n} at")), "{}", text.stdout);
+    }
+}
