@@ -512,3 +512,32 @@ fn inspect_and_replay_name_the_same_lookup_by_the_same_number() {
         assert!(text.stdout.contains(&format!("#{n} at")), "{}", text.stdout);
     }
 }
+
+#[test]
+fn recordings_without_evidence_are_refused_with_what_they_are() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    // A diagnosis logged by a program without a recorder, and a recorder's from a
+    // version that wrote no evidence rows: both read back with inspect.
+    for (file, what) in [
+        ("recordings/reach_diagnosis.rrd", "a diagnosis recording"),
+        (
+            "tests/data/rrd/correct_before_evidence.rrd",
+            "without the evidence record",
+        ),
+    ] {
+        let path = root.join(file);
+        let path = path.to_str().unwrap();
+        let inspected = run(&["inspect", path]);
+        assert!(inspected.status <= 1, "{file}: {}", inspected.stderr);
+        for out in [run(&["replay", path]), run(&["compare", path, path])] {
+            assert_eq!(out.status, 2, "{file}: {}", out.stderr);
+            for words in [path, what, "frame-audit inspect"] {
+                assert!(
+                    out.stderr.contains(words),
+                    "{file}: {words}: {}",
+                    out.stderr
+                );
+            }
+        }
+    }
+}

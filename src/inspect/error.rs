@@ -67,15 +67,18 @@ pub enum InspectError {
     /// A frame-audit recording from a run that wrote no evidence rows (older versions).
     #[error(
         "{}: a frame-audit recording without the evidence record (made by a version that \
-         did not write it, or cut before it): replay and compare need it",
+         did not write it, or cut before it): replay and compare need it. `frame-audit \
+         inspect {}` still reads what it holds; record the run again with this version to \
+         replay or compare it",
+        path.display(),
         path.display()
     )]
     NoEvidence {
         /// The file.
         path: PathBuf,
     },
-    /// A frame-audit recording of a kind that holds no evidence record: a bag audit's
-    /// (it audits the bag's messages, not lookups).
+    /// A frame-audit recording of a kind that holds no evidence record: a bag audit's (it
+    /// audits the bag's messages, not lookups), or a diagnosis logged without a recorder.
     #[error(
         "{}: {what}, which holds no evidence record (no lookups were audited): replay and \
          compare need one. Read this file with `frame-audit inspect {}`; to replay or \

@@ -38,7 +38,8 @@ impl Recording {
     ///
     /// # Errors
     ///
-    /// [`InspectError::NotReplayable`] for a bag audit's recording (it holds no lookups),
+    /// [`InspectError::NotReplayable`] for a bag audit's recording, or a diagnosis logged
+    /// without a recorder (neither holds lookups),
     /// [`InspectError::NoEvidence`] for another recording without evidence rows (made
     /// before frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
     /// record (no header, a header of an unknown schema). `path` names the file in them.
@@ -65,7 +66,7 @@ impl Recording {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn evidence_record(&self, path: &Path) -> Result<EvidenceRecord, InspectError> {
-        if self.evidence.is_empty() && self.kind == RecordingKind::BagAudit {
+        if self.evidence.is_empty() && self.kind != RecordingKind::Recorder {
             return Err(InspectError::NotReplayable {
                 path: path.to_owned(),
                 kind: self.kind,
