@@ -155,8 +155,14 @@ fn print_text(out: &Output, file: &str, report: &Report) {
             (Some(a), _) => format!("stamp {}", seconds(a)),
             _ => String::new(),
         };
+        // A bag audit looks nothing up: its edges have samples, not hops.
+        let uses = if report.kind == RecordingKind::BagAudit {
+            format!("samples {}", e.inserts)
+        } else {
+            format!("inserts {}, used in {} hops", e.inserts, e.hop_uses)
+        };
         println!(
-            "  {} -> {}  [{}] {} {}  inserts {}, used in {} hops  {stamps}",
+            "  {} -> {}  [{}] {} {}  {uses}  {stamps}",
             e.parent,
             e.child,
             e.unit.as_deref().unwrap_or("?"),
@@ -165,8 +171,6 @@ fn print_text(out: &Output, file: &str, report: &Report) {
                 .as_deref()
                 .map(|a| format!("from {a}"))
                 .unwrap_or_default(),
-            e.inserts,
-            e.hop_uses
         );
     }
     if report.kind == RecordingKind::BagAudit {
