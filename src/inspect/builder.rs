@@ -154,8 +154,9 @@ impl Builder {
                 .iter()
                 .map(|row| (row.entity.as_str(), row.json.as_str())),
         );
-        if let Ok(record) = record {
-            Numbering::of(&record).apply(&mut lookups, &mut hops, &mut findings);
+        let record = record.ok();
+        if let Some(record) = &record {
+            Numbering::of(record).apply(&mut lookups, &mut hops, &mut findings);
             lookups.sort_by_key(|l| l.lookup);
             hops.sort_by_key(|h| (h.lookup, h.hop));
         }
@@ -185,6 +186,7 @@ impl Builder {
             evidence: self.evidence,
             logged_findings: self.logged_findings,
             diagnosis,
+            record,
         }
     }
 }

@@ -33,7 +33,7 @@ pub(super) fn rows<'t>(
 
 impl Recording {
     /// The evidence record rebuilt from the recording's evidence rows
-    /// ([`crate::evidence::rows::assemble`]). From a file cut short it holds the lookups read
+    /// ([`crate::evidence::rows::assemble`], once, when the file was read). From a file cut short it holds the lookups read
     /// before the cut; [`EvidenceRecord::gaps`] names what could not be resolved.
     ///
     /// # Errors
@@ -76,6 +76,9 @@ impl Recording {
             return Err(InspectError::NoEvidence {
                 path: path.to_owned(),
             });
+        }
+        if let Some(record) = &self.record {
+            return Ok(record.clone());
         }
         assemble(
             self.evidence
@@ -127,5 +130,9 @@ impl Recording {
 /// ```
 pub fn read_evidence(path: impl AsRef<Path>) -> Result<EvidenceRecord, InspectError> {
     let path = path.as_ref();
-    read_recording(path)?.evidence_record(path)
+    let mut recording = read_recording(path)?;
+    match recording.record.take() {
+        Some(record) => Ok(record),
+        None => recording.evidence_record(path),
+    }
 }

@@ -54,4 +54,8 @@ pub struct Recording {
     pub logged_findings: Vec<LoggedFinding>,
     /// The diagnosis of a diagnosis recording.
     pub diagnosis: Option<DiagnosisRow>,
+    /// The evidence record assembled from `evidence` while reading (the numbering needs
+    /// it), kept so [`Recording::evidence_record`] does not assemble it again.
+    #[serde(skip)]
+    pub(super) record: Option<crate::evidence::EvidenceRecord>,
 }
