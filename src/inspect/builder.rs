@@ -76,7 +76,7 @@ impl Builder {
         let entity = entity_of(chunk);
         let table = Table::new(chunk);
         self.entities.insert(entity.clone());
-        if self.bag {
+        if self.bag && is_bag_entity(&entity) {
             self.add_bag(&entity, &table);
             return;
         }
@@ -118,10 +118,9 @@ impl Builder {
 
     /// A chunk of a bag audit's recording: the tree's samples, the frames, the findings
     /// log (rate and delay series count as the recording's but add no rows here).
+    /// Anything else in it (evidence rows, a findings table, should a bag recording hold
+    /// them) is read as in any frame-audit recording.
     fn add_bag(&mut self, entity: &str, table: &Table<'_>) {
-        if !is_bag_entity(entity) {
-            return;
-        }
         self.frame_audit_chunks += 1;
         if is_under(entity, layout::TREE) {
             let is_static = entity
