@@ -5,7 +5,7 @@ use std::path::Path;
 use serde::Serialize;
 
 use super::columns::Table;
-use super::{InspectError, Recording, read_recording};
+use super::{InspectError, Recording, RecordingKind, read_recording};
 use crate::evidence::EvidenceRecord;
 use crate::evidence::rows::assemble;
 
@@ -33,13 +33,15 @@ pub(super) fn rows<'t>(
 
 impl Recording {
     /// The evidence record rebuilt from the recording's evidence rows
-    /// ([`crate::evidence::rows::assemble`]). From a file cut short it holds the lookups read
+    /// ([`crate::evidence::rows::assemble`], once, when the file was read). From a file cut short it holds the lookups read
     /// before the cut; [`EvidenceRecord::gaps`] names what could not be resolved.
     ///
     /// # Errors
     ///
-    /// [`InspectError::NoEvidence`] for a recording without evidence rows (made before
-    /// frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
+    /// [`InspectError::NotReplayable`] for a bag audit's recording, or a diagnosis logged
+    /// without a recorder (neither holds lookups),
+    /// [`InspectError::NoEvidence`] for another recording without evidence rows (made
+    /// before frame-audit wrote them), [`InspectError::Evidence`] for rows that do not make a
     /// record (no header, a header of an unknown schema). `path` names the file in them.
     ///
     /// # Examples
@@ -64,10 +66,19 @@ impl Recording {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn evidence_record(&self, path: &Path) -> Result<EvidenceRecord, InspectError> {
+        if self.evidence.is_empty() && self.kind != RecordingKind::Recorder {
+            return Err(InspectError::NotReplayable {
+                path: path.to_owned(),
+                kind: self.kind,
+            });
+        }
         if self.evidence.is_empty() {
             return Err(InspectError::NoEvidence {
                 path: path.to_owned(),
             });
+        }
+        if let Some(record) = &self.record {
+            return Ok(record.clone());
         }
         assemble(
             self.evidence
@@ -119,5 +130,9 @@ impl Recording {
 /// ```
 pub fn read_evidence(path: impl AsRef<Path>) -> Result<EvidenceRecord, InspectError> {
     let path = path.as_ref();
-    read_recording(path)?.evidence_record(path)
+    let mut recording = read_recording(path)?;
+    match recording.record.take() {
+        Some(record) => Ok(record),
+        None => recording.evidence_record(path),
+    }
 }
