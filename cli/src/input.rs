@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
+use frame_audit::check::{self, Tolerances};
 use frame_audit::spec::{self, FileFinding, FileFormat, JointValues, TreeFile, urdf};
 use frame_audit::tree::FrameTree;
 
@@ -87,5 +88,48 @@ impl InputArgs {
             tree,
             refused,
         })
+    }
+}
+
+/// The robot's scale, its world frames and the tolerances, for the commands that judge
+/// edges (`check`, `bag`). The file is read first; the flags then win over it.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ToleranceArgs {
+    /// The robot's size, metres: an edge between two of its own frames longer than this is
+    /// named as a probable unit mistake (default 2 m).
+    #[arg(long, value_name = "METRES", allow_hyphen_values = true)]
+    pub robot_extent: Option<f64>,
+    /// A frame the robot moves in, whose edges may be any length (repeatable); added to
+    /// the default world frames map, odom, earth and world.
+    #[arg(long = "world-frame", value_name = "FRAME")]
+    pub world_frames: Vec<String>,
+    /// A tolerances file (YAML or JSON) naming the fields to change, e.g.
+    /// `max_age_ns: 50000000`; the others keep their defaults (as `replay --tolerances`).
+    #[arg(long, value_name = "FILE")]
+    pub tolerances: Option<PathBuf>,
+}
+
+impl ToleranceArgs {
+    /// The tolerances: the defaults, the file's fields, then the flags.
+    pub fn tolerances(&self) -> anyhow::Result<Tolerances> {
+        let mut tolerances = match &self.tolerances {
+            Some(path) => check::read_tolerances(path, &Tolerances::default())?,
+            None => Tolerances::default(),
+        };
+        if let Some(extent) = self.robot_extent {
+            if !(extent.is_finite() && extent > 0.0) {
+                anyhow::bail!("--robot-extent {extent}: expected a positive number of metres");
+            }
+            tolerances.robot_extent_m = extent;
+        }
+        for frame in &self.world_frames {
+            if frame.trim().is_empty() {
+                anyhow::bail!("--world-frame: expected a frame name");
+            }
+            if !tolerances.is_world_frame(frame) {
+                tolerances.world_frames.push(frame.clone());
+            }
+        }
+        Ok(tolerances)
     }
 }

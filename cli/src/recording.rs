@@ -34,13 +34,24 @@ fn viewer_on_path() -> bool {
 }
 
 /// The recorder the flags ask for: a file, a spawned viewer, or none.
-#[cfg(feature = "rerun")]
 pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+    open_judged(out, loaded, &frame_audit::check::Tolerances::default())
+}
+
+/// [`open`], its checks judged with `tolerances` (the command's own, so the recording
+/// and the printed report agree).
+#[cfg(feature = "rerun")]
+pub fn open_judged(
+    out: &Output,
+    loaded: &Loaded,
+    tolerances: &frame_audit::check::Tolerances,
+) -> anyhow::Result<Recorder> {
     use frame_audit::record::RecorderOptions;
     // No nominal tree: the file is the only source of values, so a residual against it
     // would be zero at every hop.
     let options = RecorderOptions {
         evidence_json: out.evidence.clone(),
+        tolerances: tolerances.clone(),
         ..RecorderOptions::default()
     };
     let recorder = match (&out.rrd, out.spawn) {
@@ -78,7 +89,11 @@ pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
 }
 
 #[cfg(not(feature = "rerun"))]
-pub fn open(out: &Output, _loaded: &Loaded) -> anyhow::Result<Recorder> {
+pub fn open_judged(
+    out: &Output,
+    _loaded: &Loaded,
+    _tolerances: &frame_audit::check::Tolerances,
+) -> anyhow::Result<Recorder> {
     if out.rrd.is_some() || out.spawn || out.evidence.is_some() {
         anyhow::bail!(
             "this frame-audit was built without the rerun feature; --rrd, --spawn and \

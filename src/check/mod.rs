@@ -28,6 +28,9 @@ mod known_point;
 mod rigidity;
 pub(crate) use rigidity::passes_rigidity;
 mod timing;
+// YAML needs serde-saphyr, which comes with any feature that reads files.
+#[cfg(any(feature = "spec", feature = "bag", feature = "rerun"))]
+mod tolerances_file;
 mod units;
 
 use serde::{Deserialize, Serialize};
@@ -48,6 +51,8 @@ pub use rigidity::{
     quaternion_norm, rotation_angle_rad,
 };
 pub use timing::timestamps;
+#[cfg(any(feature = "spec", feature = "bag", feature = "rerun"))]
+pub use tolerances_file::{ToleranceFileError, read_tolerances, tolerances_from_str};
 pub use units::{mixed_units, unit_plausibility};
 
 /// Every tolerance the checks use, in one place. The defaults suit f64 data and f32 data

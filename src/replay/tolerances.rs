@@ -1,16 +1,34 @@
 //! A tolerances file for a replay: YAML or JSON naming some [`Tolerances`] fields; the
-//! fields it does not name keep the recorded values.
+//! fields it does not name keep the recorded values. The parser is
+//! [`check::tolerances_from_str`], shared with `check` and `bag`; here its errors become
+//! [`ReplayError`]s.
 
 use std::path::Path;
 
-use crate::check::Tolerances;
+use crate::check::{self, ToleranceFileError, Tolerances};
 
 use super::ReplayError;
 
-fn known_fields(base: &Tolerances) -> Vec<String> {
-    match serde_json::to_value(base) {
-        Ok(serde_json::Value::Object(map)) => map.keys().cloned().collect(),
-        _ => Vec::new(),
+impl From<ToleranceFileError> for ReplayError {
+    fn from(error: ToleranceFileError) -> Self {
+        match error {
+            ToleranceFileError::Io { file, reason } => ReplayError::ToleranceFile { file, reason },
+            ToleranceFileError::Unknown { file, field, known } => {
+                ReplayError::UnknownTolerance { file, field, known }
+            }
+            ToleranceFileError::Value {
+                file,
+                field,
+                reason,
+            } => ReplayError::ToleranceValue {
+                file,
+                field,
+                reason,
+            },
+            ToleranceFileError::Syntax { file, reason } => {
+                ReplayError::ToleranceSyntax { file, reason }
+            }
+        }
     }
 }
 
@@ -41,54 +59,7 @@ pub fn tolerances_from_str(
     text: &str,
     base: &Tolerances,
 ) -> Result<Tolerances, ReplayError> {
-    let syntax = |reason: String| ReplayError::ToleranceSyntax {
-        file: file.to_owned(),
-        reason,
-    };
-    // JSON is YAML, but JSON's own parser gives its own line and column.
-    let given: serde_json::Value = if text.trim_start().starts_with('{') {
-        serde_json::from_str(text).map_err(|e| syntax(e.to_string()))?
-    } else {
-        serde_saphyr::from_str(text).map_err(|e| syntax(e.to_string()))?
-    };
-    let given = match given {
-        serde_json::Value::Object(map) => map,
-        // An empty YAML document changes nothing.
-        serde_json::Value::Null => serde_json::Map::new(),
-        other => {
-            return Err(syntax(format!(
-                "expected a map of tolerance fields, found {other}"
-            )));
-        }
-    };
-    let known = known_fields(base);
-    let mut merged = match serde_json::to_value(base) {
-        Ok(serde_json::Value::Object(map)) => map,
-        _ => serde_json::Map::new(),
-    };
-    for (field, value) in given {
-        if !known.contains(&field) {
-            return Err(ReplayError::UnknownTolerance {
-                file: file.to_owned(),
-                field,
-                known: known.join(", "),
-            });
-        }
-        let parsed: Result<Tolerances, _> = {
-            let mut probe = merged.clone();
-            probe.insert(field.clone(), value.clone());
-            serde_json::from_value(serde_json::Value::Object(probe))
-        };
-        if let Err(e) = parsed {
-            return Err(ReplayError::ToleranceValue {
-                file: file.to_owned(),
-                field,
-                reason: e.to_string(),
-            });
-        }
-        merged.insert(field, value);
-    }
-    serde_json::from_value(serde_json::Value::Object(merged)).map_err(|e| syntax(e.to_string()))
+    Ok(check::tolerances_from_str(file, text, base)?)
 }
 
 /// [`tolerances_from_str`] on a file.
@@ -118,10 +89,5 @@ pub fn read_tolerances(
     path: impl AsRef<Path>,
     base: &Tolerances,
 ) -> Result<Tolerances, ReplayError> {
-    let path = path.as_ref();
-    let text = std::fs::read_to_string(path).map_err(|e| ReplayError::ToleranceFile {
-        file: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
-    tolerances_from_str(&path.display().to_string(), &text, base)
+    Ok(check::read_tolerances(path, base)?)
 }

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use anyhow::Context;
 use frame_audit::bag::{self, BagOptions};
 
+use crate::input::ToleranceArgs;
 use crate::output::{BadInput, Outcome, Output, Status};
 
 #[derive(Debug, clap::Args)]
@@ -16,6 +17,8 @@ pub struct Args {
     /// Another tf2_msgs/msg/TFMessage topic to read besides /tf and /tf_static (repeat it).
     #[arg(long = "topic")]
     topics: Vec<String>,
+    #[command(flatten)]
+    judged: ToleranceArgs,
 }
 
 fn status_of(has_problems: bool) -> Status {
@@ -30,6 +33,7 @@ impl Args {
     pub fn run(self, out: &Output) -> Outcome {
         let mut options = BagOptions::default();
         options.extra_topics = self.topics.clone();
+        options.tolerances = self.judged.tolerances()?;
         let mut paths = Vec::new();
         let mut unreadable = Vec::new();
         for path in &self.paths {

@@ -9,7 +9,7 @@ use frame_audit::spec::{self, EdgeEntry, FileFinding, TreeFile};
 use serde::Serialize;
 use serde_json::json;
 
-use crate::input::InputArgs;
+use crate::input::{InputArgs, ToleranceArgs};
 use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
@@ -25,6 +25,8 @@ enum FailOn {
 pub struct Args {
     #[command(flatten)]
     input: InputArgs,
+    #[command(flatten)]
+    judged: ToleranceArgs,
     /// The least severity that makes the exit status 1.
     #[arg(long, value_enum, default_value = "warn")]
     fail_on: FailOn,
@@ -203,9 +205,9 @@ const CHAIN_CHECKS: [CheckKind; 5] = [
 
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
+        let tolerances = self.judged.tolerances()?;
         let loaded = self.input.load_lenient()?;
-        let recorder = recording::open(out, &loaded)?;
-        let tolerances = Tolerances::default();
+        let recorder = recording::open_judged(out, &loaded, &tolerances)?;
         let mut report = Report::default();
         for finding in &loaded.findings {
             report.file_finding(finding);
