@@ -1,7 +1,10 @@
-//! The JSON shapes the commands share: error kinds and lookup answers.
+//! The JSON shapes the commands share: error kinds, lookup answers, and the findings on a
+//! lookup's chain.
 
-use frame_audit::Transform;
-use frame_audit::tree::{HopDirection, HopSamples, LookupTrace, Side, TreeError};
+use frame_audit::check::{self, Severity, Tolerances};
+use frame_audit::spec::FileFinding;
+use frame_audit::tree::{HopDirection, HopSamples, LookupTime, LookupTrace, Side, TreeError};
+use frame_audit::{Stamp, Transform};
 use serde::Serialize;
 
 /// Reports a lookup the tree could not answer: the error object on stdout with `--json`,
@@ -79,6 +82,7 @@ struct FullAnswer<'a> {
     rpy_deg: [f64; 3],
     matrix: [[f64; 4]; 4],
     chain: &'a [ChainHop],
+    findings: &'a [FindingRow],
 }
 
 /// One hop of a lookup's chain, for JSON.
@@ -158,9 +162,9 @@ pub fn short_answer(transform: &Transform) -> String {
     to_json(&short_of(transform))
 }
 
-/// The full answer of a single lookup: the short answer plus roll-pitch-yaw, the matrix
-/// and the chain.
-pub fn full_answer(transform: &Transform, chain: &[ChainHop]) -> String {
+/// The full answer of a single lookup: the short answer plus roll-pitch-yaw, the matrix,
+/// the chain and the findings on it.
+pub fn full_answer(transform: &Transform, chain: &[ChainHop], findings: &[FindingRow]) -> String {
     let rpy = transform.rpy().unwrap_or([0.0; 3]);
     to_json(&FullAnswer {
         short: short_of(transform),
@@ -168,6 +172,7 @@ pub fn full_answer(transform: &Transform, chain: &[ChainHop]) -> String {
         rpy_deg: rpy.map(f64::to_degrees),
         matrix: matrix_m(transform),
         chain,
+        findings,
     })
 }
 
@@ -182,4 +187,107 @@ pub fn matrix_m(transform: &Transform) -> [[f64; 4]; 4] {
             [linear[(r, 0)], linear[(r, 1)], linear[(r, 2)], t[r]]
         }
     })
+}
+
+/// One finding on a lookup's chain, as `lookup` and `trace` report it: a line on stderr,
+/// an object of the `findings` array with `--json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct FindingRow {
+    /// The check's snake_case name (`unit_plausibility`, `joint_limit`, ...).
+    pub check: String,
+    pub severity: Severity,
+    /// The edge or chain it concerns, `a_from_b`.
+    pub subject: String,
+    pub message: String,
+    /// The measured value and the threshold, in the unit the message states.
+    pub measured: f64,
+    pub threshold: f64,
+}
+
+/// The time a lookup's stamps are checked against, as the recording checks them: the time
+/// asked for, or for `latest` the newest of the answer's stamp and the file's newest
+/// dynamic stamp (an edge that stopped long before the others is stale at "now").
+pub fn check_time(at: LookupTime, evaluated: Stamp, newest_in_file: Option<Stamp>) -> Stamp {
+    match at {
+        LookupTime::At(stamp) => stamp,
+        LookupTime::Latest => newest_in_file.map_or(evaluated, |newest| newest.max(evaluated)),
+    }
+}
+
+/// The findings on a chain (composition order), from the checks the recording runs on the
+/// same lookup ([`check::audit_chain`]: every edge check on every hop, mixed units, and
+/// given a query time the stamps). One way to judge a chain.
+pub fn chain_findings(
+    chain: &[Transform],
+    query: Option<Stamp>,
+    tolerances: &Tolerances,
+) -> Vec<FindingRow> {
+    if chain.is_empty() {
+        return Vec::new(); // a frame looked up from itself: nothing to judge
+    }
+    match check::audit_chain(chain, query, tolerances) {
+        Ok(findings) => findings
+            .into_iter()
+            .map(|f| FindingRow {
+                check: f.check.name().to_owned(),
+                severity: f.severity,
+                subject: f.subject.name(),
+                message: f.message,
+                measured: f.measured,
+                threshold: f.threshold,
+            })
+            .collect(),
+        Err(e) => vec![FindingRow {
+            check: "chain".to_owned(),
+            severity: Severity::Error,
+            subject: String::new(),
+            message: e.to_string(),
+            measured: 0.0,
+            threshold: 0.0,
+        }],
+    }
+}
+
+/// What reading the file said (joint values, for a URDF) that concerns a lookup: every
+/// warning (a value the user gave), and the notes about edges on the chain (a joint not
+/// given, taken at its limit).
+pub fn file_findings(findings: &[FileFinding], chain: &[ChainHop]) -> Vec<FindingRow> {
+    findings
+        .iter()
+        .filter(|f| {
+            f.severity >= Severity::Warn
+                || chain.iter().any(|hop| {
+                    f.parent.as_deref() == Some(hop.parent.as_str())
+                        && f.child.as_deref() == Some(hop.child.as_str())
+                })
+        })
+        .map(|f| FindingRow {
+            check: f.check.to_owned(),
+            severity: f.severity,
+            subject: match (&f.parent, &f.child) {
+                (Some(parent), Some(child)) => format!("{parent}_from_{child}"),
+                (None, Some(frame)) => frame.clone(),
+                _ => String::new(),
+            },
+            message: f.message.clone(),
+            measured: f.measured,
+            threshold: f.threshold,
+        })
+        .collect()
+}
+
+/// The findings, one line each on stderr (text output; `--json` carries them in the
+/// answer instead).
+pub fn print_findings(out: &crate::output::Output, findings: &[FindingRow]) {
+    if out.json {
+        return;
+    }
+    for f in findings {
+        eprintln!(
+            "{} {}: {}",
+            out.severity(f.severity, &format!("{}:", f.severity)),
+            f.check,
+            f.message
+        );
+    }
 }

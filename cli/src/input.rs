@@ -39,6 +39,19 @@ pub struct Loaded {
     pub refused: Vec<spec::SpecError>,
 }
 
+impl Loaded {
+    /// The newest stamp of any dynamic edge of the file.
+    pub fn newest_dynamic_stamp(&self) -> Option<frame_audit::Stamp> {
+        self.file
+            .edges
+            .iter()
+            .filter(|e| !e.is_static)
+            .filter_map(|e| e.stamp_range())
+            .map(|(_, newest)| newest)
+            .max()
+    }
+}
+
 impl InputArgs {
     /// Reads and validates the input; anything the tree refuses is bad input.
     pub fn load(&self) -> anyhow::Result<Loaded> {

@@ -6,7 +6,11 @@
 //!   given), the rotation as a quaternion, and the two factors kept as `composed_from`.
 //!   Axes are normalised (a negative or oblique axis is fine; a zero axis is an error).
 //! - `mimic` joints follow their master: `value = multiplier * master + offset`.
-//! - A value outside a joint's limits is used as given, with a finding.
+//! - A joint nobody gives a value is at zero, or at the limit nearest zero when zero is
+//!   outside its limits (a `joint_default` note, not a warning).
+//! - A value the user gave outside a joint's limits is used as given, with a `joint_limit`
+//!   warning; one that reads as degrees (beyond a full turn, or outside the limits where
+//!   the same number in degrees fits) gets a `degrees_as_radians` warning instead.
 //! - `floating` and `planar` joints stay at their origin, with a finding.
 //!
 //! Why not the `urdf-rs` crate: it parses through RustyXML 0.3 (no release since 2017) and
@@ -267,7 +271,8 @@ pub fn read_urdf_path(path: &std::path::Path, values: &JointValues) -> Result<Ur
 /// let mut values = JointValues::default();
 /// values.set_assignment("shoulder=1.5")?;
 /// let robot = urdf::read_urdf_str("arm.urdf", text, &values)?;
-/// assert_eq!(robot.findings.len(), 1); // 1.5 rad is past the upper limit of 1 rad
+/// assert_eq!(robot.findings.len(), 1); // 1.5 rad is past the upper limit of 1 rad (1.5 deg is not)
+/// assert_eq!(robot.findings[0].check, "degrees_as_radians");
 /// let tree = spec::to_tree(&robot.file, "arm.urdf")?;
 /// let p = tree.lookup("base", "upper", frame_audit::tree::LookupTime::Latest)?.apply_point([1.0, 0.0, 0.0]);
 /// // A negative axis turns the other way: +1.5 rad about -z.
@@ -324,35 +329,9 @@ pub fn read_urdf_str(file: &str, text: &str, values: &JointValues) -> Result<Urd
     let mut findings = Vec::new();
     let mut edges = Vec::new();
     let mut states = Vec::new();
-    for (joint, &value) in joints.iter().zip(&evaluated) {
-        if let Some((lower, upper)) = joint.limits
-            && !(lower..=upper).contains(&value)
-        {
-            let past = if value < lower {
-                value - lower
-            } else {
-                value - upper
-            };
-            findings.push(FileFinding {
-                check: "joint_limit",
-                severity: Severity::Warn,
-                parent: Some(joint.parent.clone()),
-                child: Some(joint.child.clone()),
-                measured: value,
-                threshold: if value < lower { lower } else { upper },
-                message: format!(
-                    "joint {} is at {value} {}, {:.6} past its limits [{lower}, {upper}]; the \
-                     value is used as given",
-                    joint.name,
-                    if joint.kind == "prismatic" {
-                        "m"
-                    } else {
-                        "rad"
-                    },
-                    past.abs()
-                ),
-            });
-        }
+    for (joint, (value, source)) in joints.iter().zip(&evaluated) {
+        let value = *value;
+        findings.extend(value_finding(joint, value, source));
         if joint.kind == "floating" || joint.kind == "planar" {
             findings.push(FileFinding {
                 check: "joint_limit",
@@ -386,6 +365,124 @@ pub fn read_urdf_str(file: &str, text: &str, values: &JointValues) -> Result<Urd
         joints: states,
         findings,
     })
+}
+
+/// What a joint's value is worth saying: a value the user gave that reads as degrees, a
+/// value the user gave outside the limits (a warning: the user can fix it), or a default
+/// moved off zero to the nearest limit (a note: nobody did anything wrong).
+fn value_finding(joint: &Joint, value: f64, source: &ValueSource) -> Option<FileFinding> {
+    let unit = if joint.kind == "prismatic" {
+        "m"
+    } else {
+        "rad"
+    };
+    let within = |v: f64| {
+        joint
+            .limits
+            .is_none_or(|(lower, upper)| (lower..=upper).contains(&v))
+    };
+    let limits_text = joint
+        .limits
+        .map(|(lower, upper)| format!(" [{lower}, {upper}]"))
+        .unwrap_or_default();
+    let finding = |check: &'static str, severity: Severity, threshold: f64, message: String| {
+        Some(FileFinding {
+            check,
+            severity,
+            parent: Some(joint.parent.clone()),
+            child: Some(joint.child.clone()),
+            measured: value,
+            threshold,
+            message,
+        })
+    };
+    let given_by = match source {
+        ValueSource::Given(origin) => format!("given by {origin}"),
+        ValueSource::Mimics(master, origin) => {
+            format!("from {master}'s value given by {origin} (it mimics {master})")
+        }
+        ValueSource::Default => {
+            let (lower, upper) = joint.limits?;
+            if let Some((master, _, _)) = &joint.mimic {
+                // A mimic follows its master's default; the URDF's own offset put it here.
+                return (!within(value)).then(|| FileFinding {
+                    check: "joint_default",
+                    severity: Severity::Info,
+                    parent: Some(joint.parent.clone()),
+                    child: Some(joint.child.clone()),
+                    measured: value,
+                    threshold: if value < lower { lower } else { upper },
+                    message: format!(
+                        "joint {} mimics {master}, which was not given a value; it is at \
+                         {value} {unit}, outside its limits [{lower}, {upper}]",
+                        joint.name
+                    ),
+                });
+            }
+            if value == 0.0 {
+                return None;
+            }
+            return finding(
+                "joint_default",
+                Severity::Info,
+                value,
+                format!(
+                    "joint {} was not given a value and 0 {unit} is outside its limits \
+                     [{lower}, {upper}]; it is taken at {value} {unit}, the limit nearest 0 \
+                     (give --joint {}=VALUE to choose)",
+                    joint.name, joint.name
+                ),
+            );
+        }
+    };
+    // Degrees read as radians: beyond a full turn, or outside the limits where the same
+    // number in degrees is within them (`elbow=90`).
+    let revolves = joint.kind == "revolute" || joint.kind == "continuous";
+    let full_turn = std::f64::consts::TAU;
+    let as_radians = value.to_radians();
+    let beyond_turn = value.abs() > full_turn + 1e-9;
+    let degrees_fit = !within(value) && within(as_radians);
+    if revolves && (beyond_turn || degrees_fit) {
+        let why = if beyond_turn {
+            "more than a full turn".to_owned()
+        } else {
+            format!("outside its limits{limits_text}")
+        };
+        let fits = if joint.limits.is_some() && within(as_radians) {
+            format!(", which is within its limits{limits_text}")
+        } else {
+            String::new()
+        };
+        return finding(
+            "degrees_as_radians",
+            Severity::Warn,
+            full_turn,
+            format!(
+                "joint {} is at {value} rad ({given_by}): degrees? That is {why}; {value} deg \
+                 is {as_radians:.6} rad{fits}. Joint values are radians",
+                joint.name
+            ),
+        );
+    }
+    let (lower, upper) = joint.limits?;
+    if within(value) {
+        return None;
+    }
+    let (past, threshold) = if value < lower {
+        (lower - value, lower)
+    } else {
+        (value - upper, upper)
+    };
+    finding(
+        "joint_limit",
+        Severity::Warn,
+        threshold,
+        format!(
+            "joint {} is at {value} {unit} ({given_by}), {past:.6} past its limits [{lower}, \
+             {upper}]; the value is used as given",
+            joint.name
+        ),
+    )
 }
 
 /// Every joint names declared links, no link has two parent joints, no joint names one
@@ -453,9 +550,34 @@ fn check_structure(
     Ok(())
 }
 
-/// Each joint's value: given, mimicked or zero. Values given for unknown, fixed or mimic
-/// joints are refused.
-fn joint_values(file: &str, joints: &[Joint], values: &JointValues) -> Result<Vec<f64>, SpecError> {
+/// Where a joint's value came from.
+#[derive(Debug, Clone, PartialEq)]
+enum ValueSource {
+    /// The user gave it (a joints file or `--joint`, named here).
+    Given(String),
+    /// It follows a mimic master whose value the user gave (`(master, origin)`).
+    Mimics(String, String),
+    /// Nobody gave it: zero, or the limit nearest zero when zero is outside the limits.
+    Default,
+}
+
+/// The value of a joint nobody set: zero, or the limit nearest zero when zero is outside
+/// the limits (Panda's elbow is limited to [-3.07, -0.07]; a value the robot cannot reach
+/// would be a false alarm blamed on the user).
+fn default_value(joint: &Joint) -> f64 {
+    match joint.limits {
+        Some((lower, upper)) if lower <= upper => 0.0_f64.clamp(lower, upper),
+        _ => 0.0,
+    }
+}
+
+/// Each joint's value and where it came from: given, mimicked or the default. Values given
+/// for unknown, fixed or mimic joints are refused.
+fn joint_values(
+    file: &str,
+    joints: &[Joint],
+    values: &JointValues,
+) -> Result<Vec<(f64, ValueSource)>, SpecError> {
     let index: BTreeMap<&str, &Joint> = joints.iter().map(|j| (j.name.as_str(), j)).collect();
     let movable: Vec<&str> = joints
         .iter()
@@ -499,8 +621,17 @@ fn joint_values(file: &str, joints: &[Joint], values: &JointValues) -> Result<Ve
             let (mut scale, mut shift) = (1.0, 0.0);
             for _ in 0..=joints.len() {
                 let Some((master, multiplier, offset)) = &current.mimic else {
-                    let own = values.values.get(&current.name).map_or(0.0, |v| v.0);
-                    return Ok(scale * own + shift);
+                    let (own, source) = match values.values.get(&current.name) {
+                        Some((value, origin)) if std::ptr::eq(current, joint) => {
+                            (*value, ValueSource::Given(origin.clone()))
+                        }
+                        Some((value, origin)) => (
+                            *value,
+                            ValueSource::Mimics(current.name.clone(), origin.clone()),
+                        ),
+                        None => (default_value(current), ValueSource::Default),
+                    };
+                    return Ok((scale * own + shift, source));
                 };
                 let Some(next) = index.get(master.as_str()) else {
                     return Err(SpecError::Syntax {

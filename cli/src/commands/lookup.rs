@@ -6,12 +6,13 @@ use std::path::PathBuf;
 
 use anyhow::Context as _;
 use frame_audit::Transform;
+use frame_audit::check::Tolerances;
 use frame_audit::tree::{FrameTree, LookupTime, TreeError};
 use serde::Deserialize;
 
 use super::parse_time;
 use crate::answer::{self, ChainHop};
-use crate::input::InputArgs;
+use crate::input::{InputArgs, Loaded};
 use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
@@ -92,13 +93,24 @@ struct Request<'a> {
     fixed: Option<&'a str>,
 }
 
+/// A lookup's answer: the transform, its hops for printing, and its factors in composition
+/// order (`chain[0]` maps into the target) for the checks.
+struct Answered {
+    transform: Transform,
+    hops: Vec<ChainHop>,
+    chain: Vec<Transform>,
+}
+
 impl Request<'_> {
-    fn answer(&self, tree: &FrameTree) -> Result<(Transform, Vec<ChainHop>), TreeError> {
+    fn answer(&self, tree: &FrameTree) -> Result<Answered, TreeError> {
         match self.fixed {
             None => {
                 let trace = tree.lookup_traced(self.target, self.source, self.target_at)?;
-                let chain = answer::chain_of(&trace);
-                Ok((trace.transform, chain))
+                Ok(Answered {
+                    hops: answer::chain_of(&trace),
+                    chain: trace.chain(),
+                    transform: trace.transform,
+                })
             }
             Some(fixed) => {
                 let transform = tree.lookup_at_times(
@@ -110,16 +122,38 @@ impl Request<'_> {
                 )?;
                 // The chain: source up to the fixed frame at the source time, then the fixed
                 // frame to the target at the target time.
-                let mut chain =
-                    answer::chain_of(&tree.lookup_traced(fixed, self.source, self.source_at)?);
-                chain.extend(answer::chain_of(&tree.lookup_traced(
-                    self.target,
-                    fixed,
-                    self.target_at,
-                )?));
-                Ok((transform, chain))
+                let source_side = tree.lookup_traced(fixed, self.source, self.source_at)?;
+                let target_side = tree.lookup_traced(self.target, fixed, self.target_at)?;
+                let mut hops = answer::chain_of(&source_side);
+                hops.extend(answer::chain_of(&target_side));
+                let mut chain = target_side.chain();
+                chain.extend(source_side.chain());
+                Ok(Answered {
+                    transform,
+                    hops,
+                    chain,
+                })
             }
         }
+    }
+
+    /// The findings on the answer's chain, judged as the recording judges the same lookup.
+    /// Time travel mixes two times on purpose: its stamps are not checked for age.
+    fn findings(&self, answered: &Answered, loaded: &Loaded) -> Vec<answer::FindingRow> {
+        let query = self.fixed.is_none().then(|| {
+            answer::check_time(
+                self.target_at,
+                answered.transform.stamp(),
+                loaded.newest_dynamic_stamp(),
+            )
+        });
+        let mut findings = answer::file_findings(&loaded.findings, &answered.hops);
+        findings.extend(answer::chain_findings(
+            &answered.chain,
+            query,
+            &Tolerances::default(),
+        ));
+        findings
     }
 }
 
@@ -148,7 +182,7 @@ fn query_answer(tree: &FrameTree, line: &str) -> (String, bool) {
         fixed: query.fixed.as_deref(),
     };
     match request.answer(tree) {
-        Ok((transform, _)) => (answer::short_answer(&transform), true),
+        Ok(answered) => (answer::short_answer(&answered.transform), true),
         Err(e) => (
             answer::error_json(answer::error_kind(&e), &e.to_string()),
             false,
@@ -162,7 +196,7 @@ impl Args {
         let recorder = recording::open(out, &loaded)?;
         let status = match &self.queries {
             Some(path) => answer_queries(&loaded.tree, path, out, &recorder)?,
-            None => self.answer_one(&loaded.tree, out, &recorder)?,
+            None => self.answer_one(&loaded, out, &recorder)?,
         };
         recording::finish(&recorder, out)?;
         Ok(status)
@@ -170,7 +204,7 @@ impl Args {
 
     fn answer_one(
         &self,
-        tree: &FrameTree,
+        loaded: &Loaded,
         out: &Output,
         recorder: &recording::Recorder,
     ) -> anyhow::Result<Status> {
@@ -185,15 +219,21 @@ impl Args {
             source_at: self.source_time.unwrap_or(self.at),
             fixed: self.fixed.as_deref(),
         };
+        let tree = &loaded.tree;
         if request.fixed.is_none() {
             recording::lookup(recorder, tree, target, source, request.target_at);
         }
         match request.answer(tree) {
-            Ok((transform, chain)) => {
+            Ok(answered) => {
+                let findings = request.findings(&answered, loaded);
                 if out.json {
-                    println!("{}", answer::full_answer(&transform, &chain));
+                    println!(
+                        "{}",
+                        answer::full_answer(&answered.transform, &answered.hops, &findings)
+                    );
                 } else {
-                    print_answer(out, &transform, &chain, &request);
+                    print_answer(out, &answered.transform, &answered.hops, &request);
+                    answer::print_findings(out, &findings);
                 }
                 Ok(Status::Clean)
             }

@@ -49,6 +49,9 @@ impl Args {
             };
         let chain = trace.chain();
         let tolerances = Tolerances::default();
+        let query = answer::check_time(self.at, trace.stamp, loaded.newest_dynamic_stamp());
+        let mut findings = answer::file_findings(&loaded.findings, &answer::chain_of(&trace));
+        findings.extend(answer::chain_findings(&chain, Some(query), &tolerances));
         // Without an expected point the replay is only shown: expect where it lands.
         let landed = trace.transform.apply_point(self.point);
         let expected = self.expect.unwrap_or(landed);
@@ -90,6 +93,7 @@ impl Args {
                 "expected_m": self.expect,
                 "residual_m": residual_m,
                 "tolerance_m": tolerances.known_point_m,
+                "findings": findings,
             });
             println!("{document}");
         } else {
@@ -122,6 +126,7 @@ impl Args {
                     tolerances.known_point_m
                 );
             }
+            answer::print_findings(out, &findings);
         }
         recording::finish(&recorder, out)?;
         Ok(if missed {
