@@ -24,6 +24,7 @@
 //! `composed_from` provenance, so a diagnosis can ask how the numbers were written (a
 //! quaternion in which order, angles in which unit), not only what they are.
 
+mod angles;
 mod conventions;
 mod error;
 mod format;
@@ -34,6 +35,7 @@ mod read;
 pub mod urdf;
 mod write;
 
+pub use angles::degrees_as_radians_findings;
 pub use conventions::{FileFinding, declared_convention_findings};
 pub use error::{Position, SpecError};
 pub use format::{

@@ -9,8 +9,9 @@
 //! - A joint nobody gives a value is at zero, or at the limit nearest zero when zero is
 //!   outside its limits (a `joint_default` note, not a warning).
 //! - A value the user gave outside a joint's limits is used as given, with a `joint_limit`
-//!   warning; one that reads as degrees (beyond a full turn, or outside the limits where
-//!   the same number in degrees fits) gets a `degrees_as_radians` warning instead.
+//!   warning; one that reads as degrees (beyond a full turn, or a whole number outside the
+//!   limits where the same number in degrees fits) gets a `degrees_as_radians` warning
+//!   instead.
 //! - `floating` and `planar` joints stay at their origin, with a finding.
 //!
 //! Why not the `urdf-rs` crate: it parses through RustyXML 0.3 (no release since 2017) and
@@ -271,8 +272,7 @@ pub fn read_urdf_path(path: &std::path::Path, values: &JointValues) -> Result<Ur
 /// let mut values = JointValues::default();
 /// values.set_assignment("shoulder=1.5")?;
 /// let robot = urdf::read_urdf_str("arm.urdf", text, &values)?;
-/// assert_eq!(robot.findings.len(), 1); // 1.5 rad is past the upper limit of 1 rad (1.5 deg is not)
-/// assert_eq!(robot.findings[0].check, "degrees_as_radians");
+/// assert_eq!(robot.findings.len(), 1); // 1.5 rad is past the upper limit of 1 rad
 /// let tree = spec::to_tree(&robot.file, "arm.urdf")?;
 /// let p = tree.lookup("base", "upper", frame_audit::tree::LookupTime::Latest)?.apply_point([1.0, 0.0, 0.0]);
 /// // A negative axis turns the other way: +1.5 rad about -z.
@@ -435,13 +435,16 @@ fn value_finding(joint: &Joint, value: f64, source: &ValueSource) -> Option<File
             );
         }
     };
-    // Degrees read as radians: beyond a full turn, or outside the limits where the same
-    // number in degrees is within them (`elbow=90`).
+    // Degrees read as radians: beyond a full turn (`elbow=90`), or a whole number outside
+    // the limits where the same number in degrees is within them (`elbow=5` on a +-1.7 rad
+    // joint). A fraction just past a limit (3.3 on +-3.14) is a value past its limit: any
+    // small number read as degrees fits, so that alone says nothing.
     let revolves = joint.kind == "revolute" || joint.kind == "continuous";
     let full_turn = std::f64::consts::TAU;
     let as_radians = value.to_radians();
     let beyond_turn = value.abs() > full_turn + 1e-9;
-    let degrees_fit = !within(value) && within(as_radians);
+    let round_degrees = value.fract() == 0.0 && value.abs() >= 2.0;
+    let degrees_fit = round_degrees && !within(value) && within(as_radians);
     if revolves && (beyond_turn || degrees_fit) {
         let why = if beyond_turn {
             "more than a full turn".to_owned()

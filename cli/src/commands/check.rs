@@ -215,6 +215,9 @@ impl Args {
         for finding in spec::declared_convention_findings(&loaded.file, &tolerances) {
             report.file_finding(&finding);
         }
+        for finding in spec::degrees_as_radians_findings(&loaded.file, &loaded.name) {
+            report.file_finding(&finding);
+        }
         for refused in &loaded.refused {
             let subject = match refused {
                 spec::SpecError::Edge { parent, child, .. } => Subject::Edge {
