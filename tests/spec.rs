@@ -230,3 +230,102 @@ proptest! {
         prop_assert_eq!(latest, again);
     }
 }
+
+/// A two-joint URDF: `elbow` is limited to [lower, upper], `finger` mimics it.
+fn limited_arm(lower: f64, upper: f64) -> String {
+    format!(
+        r#"<robot name="arm">
+  <link name="base"/><link name="forearm"/><link name="finger"/>
+  <joint name="elbow" type="revolute">
+    <parent link="base"/><child link="forearm"/><axis xyz="0 0 1"/>
+    <limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/>
+  </joint>
+  <joint name="finger" type="revolute">
+    <parent link="forearm"/><child link="finger"/><axis xyz="0 0 1"/>
+    <mimic joint="elbow" multiplier="2" offset="0"/>
+    <limit lower="-10" upper="10" effort="1" velocity="1"/>
+  </joint>
+</robot>"#
+    )
+}
+
+fn read_arm(lower: f64, upper: f64, given: &[&str]) -> Result<spec::urdf::UrdfTree, SpecError> {
+    let mut values = spec::JointValues::default();
+    for assignment in given {
+        values.set_assignment(assignment)?;
+    }
+    spec::urdf::read_urdf_str("arm.urdf", &limited_arm(lower, upper), &values)
+}
+
+#[test]
+fn a_joint_nobody_set_sits_at_the_limit_nearest_zero_with_a_note() {
+    let robot = read_arm(-3.0718, -0.0698, &[]).unwrap();
+    assert_eq!(robot.joints[0].value, -0.0698);
+    // The mimic follows the default master.
+    assert!((robot.joints[1].value - 2.0 * -0.0698).abs() < 1e-15);
+    assert_eq!(robot.findings.len(), 1, "{:?}", robot.findings);
+    assert_eq!(robot.findings[0].check, "joint_default");
+    assert_eq!(
+        robot.findings[0].severity,
+        frame_audit::check::Severity::Info
+    );
+    // Zero within the limits: zero, and nothing to say.
+    let straight = read_arm(-1.0, 1.0, &[]).unwrap();
+    assert_eq!(straight.joints[0].value, 0.0);
+    assert!(straight.findings.is_empty(), "{:?}", straight.findings);
+    let above = read_arm(0.5, 2.0, &[]).unwrap();
+    assert_eq!(above.joints[0].value, 0.5);
+}
+
+#[test]
+fn only_values_the_user_gave_are_warned_about() {
+    let past = read_arm(-3.0718, -0.0698, &["elbow=0"]).unwrap();
+    assert_eq!(past.joints[0].value, 0.0, "a given value is used as given");
+    assert_eq!(past.findings.len(), 1, "{:?}", past.findings);
+    assert_eq!(past.findings[0].check, "joint_limit");
+    assert_eq!(
+        past.findings[0].severity,
+        frame_audit::check::Severity::Warn
+    );
+    assert!(past.findings[0].message.contains("given by --joint"));
+    let degrees = read_arm(-1.7, 1.7, &["elbow=90"]).unwrap();
+    let checks: Vec<&str> = degrees.findings.iter().map(|f| f.check).collect();
+    // The elbow's degrees once; the finger it drives to 180 rad is past its own limits.
+    assert_eq!(
+        checks,
+        ["degrees_as_radians", "joint_limit"],
+        "{:?}",
+        degrees.findings
+    );
+    assert!(degrees.findings[0].message.contains("90 rad"));
+    assert!(degrees.findings[1].message.contains("it mimics elbow"));
+    let inside = read_arm(-1.7, 1.7, &["elbow=1.5"]).unwrap();
+    assert!(inside.findings.is_empty(), "{:?}", inside.findings);
+}
+
+#[test]
+fn an_rpy_in_degrees_is_a_file_finding() {
+    let one_edge = |rpy: &str| {
+        yaml(&format!(
+            "schema_version: 1\nedges:\n  - {{parent: base_link, child: camera, static: true, \
+             rpy: {rpy}, translation: [0.1, 0, 0.3]}}\n"
+        ))
+        .unwrap()
+    };
+    let file = one_edge("[0, 15, 0]");
+    let findings = spec::degrees_as_radians_findings(&file, "robot.yaml");
+    assert_eq!(findings.len(), 1);
+    assert_eq!(findings[0].child.as_deref(), Some("camera"));
+    assert_eq!(findings[0].measured, 15.0);
+    for correct in [
+        "[1.5708, 0, 0]",
+        "[0, 0, 3.14159]",
+        "[0, 0, 0]",
+        "[0, 0, 1]",
+    ] {
+        assert!(
+            spec::degrees_as_radians_findings(&one_edge(correct), "robot.yaml").is_empty(),
+            "{correct}"
+        );
+    }
+}

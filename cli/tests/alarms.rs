@@ -47,7 +47,10 @@ fn warnings(findings: &[Value]) -> Vec<&Value> {
 /// `tests/data/robot.yaml` with the camera mount's millimetres declared as metres.
 fn millimetres_as_metres(dir: &std::path::Path) -> String {
     let text = std::fs::read_to_string(data("robot.yaml")).unwrap();
-    assert!(text.contains("unit: mm"), "the fixture has a millimetre mount");
+    assert!(
+        text.contains("unit: mm"),
+        "the fixture has a millimetre mount"
+    );
     let path = dir.join("mm_as_m.yaml");
     std::fs::write(&path, text.replace("unit: mm", "unit: m")).unwrap();
     path.display().to_string()
@@ -66,10 +69,50 @@ fn every_real_robot_passes_check_without_a_warning() {
 }
 
 #[test]
+fn every_real_robot_passes_lookup_and_trace_to_each_leaf_without_a_warning() {
+    for robot in REAL_ROBOTS {
+        let path = real(robot);
+        let tree = json(&run(&["tree", &path, "--json"]));
+        let edges = tree["edges"].as_array().unwrap();
+        let frame = |e: &Value, side: &str| e[side].as_str().unwrap().to_owned();
+        let children: Vec<String> = edges.iter().map(|e| frame(e, "child")).collect();
+        let parents: Vec<String> = edges.iter().map(|e| frame(e, "parent")).collect();
+        let roots: Vec<&String> = parents.iter().filter(|p| !children.contains(p)).collect();
+        let leaves: Vec<&String> = children.iter().filter(|c| !parents.contains(c)).collect();
+        let root = roots[0];
+        assert!(!leaves.is_empty(), "{robot}");
+        for leaf in &leaves {
+            let out = run(&[
+                "lookup", &path, "--target", root, "--source", leaf, "--json",
+            ]);
+            assert_eq!(out.status, 0, "{robot} {root}_from_{leaf}: {}", out.stdout);
+            let answer = json(&out);
+            assert!(
+                warnings(&findings(&answer)).is_empty(),
+                "{robot} {root}_from_{leaf}: {answer}"
+            );
+        }
+        let leaf = leaves[leaves.len() / 2];
+        let trace = run(&[
+            "trace", &path, "--target", root, "--source", leaf, "--point", "0,0,0",
+        ]);
+        assert_eq!(trace.status, 0, "{robot}: {}", trace.stdout);
+        assert!(
+            !trace.stderr.contains("warn:") && !trace.stderr.contains("error:"),
+            "{robot} {root}_from_{leaf}: {}",
+            trace.stderr
+        );
+    }
+}
+
+#[test]
 fn joints_whose_limits_exclude_zero_sit_at_the_nearest_limit_with_a_note() {
     for (robot, joints) in [
         ("panda.urdf", &["panda_joint4"][..]),
-        ("talos_full_v2.urdf", &["arm_left_2_joint", "arm_right_2_joint"][..]),
+        (
+            "talos_full_v2.urdf",
+            &["arm_left_2_joint", "arm_right_2_joint"][..],
+        ),
     ] {
         let document = json(&run(&["check", &real(robot), "--json"]));
         let notes = with_check(&findings(&document), "joint_default");
@@ -77,7 +120,10 @@ fn joints_whose_limits_exclude_zero_sit_at_the_nearest_limit_with_a_note() {
         for (note, joint) in notes.iter().zip(joints) {
             assert_eq!(note["severity"], "info", "{note}");
             let message = note["message"].as_str().unwrap();
-            assert!(message.contains(joint) && message.contains("limit nearest 0"), "{message}");
+            assert!(
+                message.contains(joint) && message.contains("limit nearest 0"),
+                "{message}"
+            );
         }
     }
     // The default is the limit itself: the same pose as giving -0.0698 by hand, and not
@@ -120,7 +166,9 @@ fn a_value_the_user_gave_past_a_limit_warns_in_check_lookup_and_trace() {
     let check = run(&["check", &panda, given[0], given[1]]);
     assert_eq!(check.status, 1, "{}", check.stdout);
     assert!(
-        check.stdout.contains("joint panda_joint4 is at 0 rad (given by --joint)"),
+        check
+            .stdout
+            .contains("joint panda_joint4 is at 0 rad (given by --joint)"),
         "{}",
         check.stdout
     );
@@ -179,7 +227,13 @@ fn a_joint_value_in_degrees_is_named_as_degrees() {
         "{}",
         lookup.stderr
     );
-    let check = json(&run(&["check", &arm, "--joint", "elbow_joint=90", "--json"]));
+    let check = json(&run(&[
+        "check",
+        &arm,
+        "--joint",
+        "elbow_joint=90",
+        "--json",
+    ]));
     let degrees = with_check(&findings(&check), "degrees_as_radians");
     assert_eq!(degrees.len(), 1, "{check}");
     assert_eq!(degrees[0]["severity"], "warn");
@@ -187,7 +241,13 @@ fn a_joint_value_in_degrees_is_named_as_degrees() {
     let five = json(&run(&["check", &arm, "--joint", "elbow_joint=5", "--json"]));
     assert_eq!(with_check(&findings(&five), "degrees_as_radians").len(), 1);
     // A fraction just past a limit is a value past its limit, not degrees.
-    let past = json(&run(&["check", &arm, "--joint", "elbow_joint=3.3", "--json"]));
+    let past = json(&run(&[
+        "check",
+        &arm,
+        "--joint",
+        "elbow_joint=3.3",
+        "--json",
+    ]));
     assert!(with_check(&findings(&past), "degrees_as_radians").is_empty());
     assert_eq!(with_check(&findings(&past), "joint_limit").len(), 1);
     // A value within the limits is just a value.
@@ -199,12 +259,7 @@ fn a_joint_value_in_degrees_is_named_as_degrees() {
 fn lookup_and_trace_name_a_millimetre_mount_declared_in_metres() {
     let dir = tempfile::tempdir().unwrap();
     let wrong = millimetres_as_metres(dir.path());
-    let args = [
-        "--target",
-        "map",
-        "--source",
-        "camera_optical_frame",
-    ];
+    let args = ["--target", "map", "--source", "camera_optical_frame"];
     let text = run(&[&["lookup", wrong.as_str()][..], &args].concat());
     assert_eq!(text.status, 0, "the lookup is answered: {}", text.stderr);
     let lines: Vec<&str> = text.stderr.lines().collect();
@@ -215,7 +270,9 @@ fn lookup_and_trace_name_a_millimetre_mount_declared_in_metres() {
         "{}",
         lines[0]
     );
-    let document = json(&run(&[&["lookup", wrong.as_str(), "--json"][..], &args].concat()));
+    let document = json(&run(
+        &[&["lookup", wrong.as_str(), "--json"][..], &args].concat()
+    ));
     let found = findings(&document);
     assert_eq!(warnings(&found).len(), 1, "{document}");
     assert_eq!(found[0]["check"], "unit_plausibility");
@@ -231,7 +288,11 @@ fn lookup_and_trace_name_a_millimetre_mount_declared_in_metres() {
         "{trace}"
     );
     // The correct file: the same lookup has no warning (its chain mixes mm and m: a note).
-    let correct = json(&run(&[&["lookup", &data("robot.yaml"), "--json"][..], &args].concat()));
+    let correct = json(&run(&[
+        &["lookup", &data("robot.yaml"), "--json"][..],
+        &args,
+    ]
+    .concat()));
     let notes = findings(&correct);
     assert!(warnings(&notes).is_empty(), "{correct}");
     assert_eq!(with_check(&notes, "mixed_units").len(), 1, "{correct}");
@@ -378,7 +439,10 @@ fn robot_extent_world_frame_and_tolerances_change_what_bag_concludes() {
     };
     let (status, checks) = bag(&unit, &[]);
     assert_eq!(status, 1);
-    assert!(checks.iter().any(|c| c == "unit_plausibility"), "{checks:?}");
+    assert!(
+        checks.iter().any(|c| c == "unit_plausibility"),
+        "{checks:?}"
+    );
     assert_eq!(bag(&unit, &["--robot-extent", "1000"]), (0, vec![]));
     assert_eq!(bag(&unit, &["--world-frame", "base_link"]), (0, vec![]));
     let delay = data("bags/fault_delay.mcap");

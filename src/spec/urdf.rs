@@ -439,7 +439,9 @@ fn value_finding(joint: &Joint, value: f64, source: &ValueSource) -> Option<File
     // the limits where the same number in degrees is within them (`elbow=5` on a +-1.7 rad
     // joint). A fraction just past a limit (3.3 on +-3.14) is a value past its limit: any
     // small number read as degrees fits, so that alone says nothing.
-    let revolves = joint.kind == "revolute" || joint.kind == "continuous";
+    // A mimic's value is its master's, which is judged on the master itself.
+    let revolves = (joint.kind == "revolute" || joint.kind == "continuous")
+        && matches!(source, ValueSource::Given(_));
     let full_turn = std::f64::consts::TAU;
     let as_radians = value.to_radians();
     let beyond_turn = value.abs() > full_turn + 1e-9;
