@@ -118,6 +118,8 @@ mod tests {
     use super::degrees_sign;
 
     #[test]
+    // The rounded constants are the point: files hold 1.5708 and 3.14159, not PI.
+    #[allow(clippy::approx_constant)]
     fn degrees_are_told_from_common_radians() {
         for radians in [
             [0.0, 0.0, 0.0],
