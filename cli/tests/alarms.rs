@@ -406,6 +406,17 @@ fn robot_extent_world_frame_and_tolerances_change_what_check_concludes() {
     assert_eq!(status, 1);
     assert!(found >= 1);
     assert_eq!(unit_findings(&["--robot-extent", "1000"]), (0, 0));
+    // The recording judges with the same tolerances: clean with the flag, a warning without.
+    for (extra, inspected_status) in [(&["--robot-extent", "1000"][..], 0), (&[][..], 1)] {
+        let rrd = dir.path().join("check.rrd").display().to_string();
+        run(&[&["check", wrong.as_str(), "--rrd", rrd.as_str()][..], extra].concat());
+        let inspect = run(&["inspect", &rrd]);
+        assert_eq!(
+            inspect.status, inspected_status,
+            "{extra:?}: {}",
+            inspect.stdout
+        );
+    }
     assert_eq!(unit_findings(&["--world-frame", "base_link"]), (0, 0));
     let tolerances = dir.path().join("big.yaml");
     std::fs::write(&tolerances, "robot_extent_m: 1000.0\n").unwrap();
