@@ -15,7 +15,8 @@ pub struct InputArgs {
     /// The file's format when its extension does not say.
     #[arg(long, value_parser = ["yaml", "json", "urdf"])]
     pub format: Option<String>,
-    /// URDF joint values: a YAML or JSON map `name: value` (radians or metres).
+    /// URDF joint values: a YAML or JSON map `name: value` (radians or metres). A joint not
+    /// given is at 0, or at its limit nearest 0 when 0 is outside its limits.
     #[arg(long, value_name = "FILE")]
     pub joints: Option<PathBuf>,
     /// A URDF joint value, `NAME=VALUE` (radians or metres); repeatable, wins over --joints.
