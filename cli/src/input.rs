@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context as _;
+use frame_audit::check::{self, Tolerances};
 use frame_audit::spec::{self, FileFinding, FileFormat, JointValues, TreeFile, urdf};
 use frame_audit::tree::FrameTree;
 
@@ -14,7 +15,8 @@ pub struct InputArgs {
     /// The file's format when its extension does not say.
     #[arg(long, value_parser = ["yaml", "json", "urdf"])]
     pub format: Option<String>,
-    /// URDF joint values: a YAML or JSON map `name: value` (radians or metres).
+    /// URDF joint values: a YAML or JSON map `name: value` (radians or metres). A joint not
+    /// given is at 0, or at its limit nearest 0 when 0 is outside its limits.
     #[arg(long, value_name = "FILE")]
     pub joints: Option<PathBuf>,
     /// A URDF joint value, `NAME=VALUE` (radians or metres); repeatable, wins over --joints.
@@ -36,6 +38,19 @@ pub struct Loaded {
     /// What the tree refused (a non-rigid matrix, a repeated stamp): `check` reports these
     /// as findings, the other commands refuse the input.
     pub refused: Vec<spec::SpecError>,
+}
+
+impl Loaded {
+    /// The newest stamp of any dynamic edge of the file.
+    pub fn newest_dynamic_stamp(&self) -> Option<frame_audit::Stamp> {
+        self.file
+            .edges
+            .iter()
+            .filter(|e| !e.is_static)
+            .filter_map(|e| e.stamp_range())
+            .map(|(_, newest)| newest)
+            .max()
+    }
 }
 
 impl InputArgs {
@@ -87,5 +102,48 @@ impl InputArgs {
             tree,
             refused,
         })
+    }
+}
+
+/// The robot's scale, its world frames and the tolerances, for the commands that judge
+/// edges (`check`, `bag`). The file is read first; the flags then win over it.
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct ToleranceArgs {
+    /// The robot's size, metres: an edge between two of its own frames longer than this is
+    /// named as a probable unit mistake (default 2 m).
+    #[arg(long, value_name = "METRES", allow_hyphen_values = true)]
+    pub robot_extent: Option<f64>,
+    /// A frame the robot moves in, whose edges may be any length (repeatable); added to
+    /// the default world frames map, odom, earth and world.
+    #[arg(long = "world-frame", value_name = "FRAME")]
+    pub world_frames: Vec<String>,
+    /// A tolerances file (YAML or JSON) naming the fields to change, e.g.
+    /// `max_age_ns: 50000000`; the others keep their defaults (as `replay --tolerances`).
+    #[arg(long, value_name = "FILE")]
+    pub tolerances: Option<PathBuf>,
+}
+
+impl ToleranceArgs {
+    /// The tolerances: the defaults, the file's fields, then the flags.
+    pub fn tolerances(&self) -> anyhow::Result<Tolerances> {
+        let mut tolerances = match &self.tolerances {
+            Some(path) => check::read_tolerances(path, &Tolerances::default())?,
+            None => Tolerances::default(),
+        };
+        if let Some(extent) = self.robot_extent {
+            if !(extent.is_finite() && extent > 0.0) {
+                anyhow::bail!("--robot-extent {extent}: expected a positive number of metres");
+            }
+            tolerances.robot_extent_m = extent;
+        }
+        for frame in &self.world_frames {
+            if frame.trim().is_empty() {
+                anyhow::bail!("--world-frame: expected a frame name");
+            }
+            if !tolerances.is_world_frame(frame) {
+                tolerances.world_frames.push(frame.clone());
+            }
+        }
+        Ok(tolerances)
     }
 }
