@@ -119,7 +119,7 @@ fn different_outputs_on_the_same_inputs_exit_one() {
         "{}",
         out.stdout
     );
-    assert!(out.stdout.contains("outputs: lookup #0"), "{}", out.stdout);
+    assert!(out.stdout.contains("outputs: lookup #1"), "{}", out.stdout);
     let doc = json(&run(&["compare", "--json", &a, &b]));
     assert_eq!(doc["same_inputs_and_configuration"], true);
     assert_eq!(doc["equal"], false);

@@ -53,7 +53,7 @@ use thiserror::Error;
 
 use crate::check::Tolerances;
 
-pub use compare::{Comparison, Difference};
+pub use compare::{Comparison, Difference, EdgeChange, EdgeSide, LookupPair};
 pub use config::{Configuration, MetricDefinition, RecorderSettings};
 pub use label::{FailureCategory, FailureLabel};
 #[cfg(feature = "rerun")]

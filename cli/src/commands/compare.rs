@@ -3,9 +3,13 @@
 //! evidence JSON file or a recording (.rrd) that carries the evidence rows.
 
 use std::collections::BTreeSet;
+use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use frame_audit::evidence::{Comparison, Difference, EvidenceRecord};
+use frame_audit::evidence::{
+    Comparison, Difference, EdgeChange, EdgeSide, EvidenceRecord, LookupEvidence, LookupPair,
+    QueryTime,
+};
 use serde::Serialize;
 
 use super::evidence_file;
@@ -16,8 +20,11 @@ use crate::output::{Outcome, Output, Status};
 #[command(after_help = "\
 A and B are each an evidence record (.json, as written with the recorder's evidence_json \
 option) or a recording (.rrd) made by a frame-audit that writes the evidence rows. \
-Differences are grouped by kind (configuration, lookup count, inputs, outputs, findings), \
-one line each with the lookups concerned.
+Lookups are paired by what they asked (kind, target, source, time), not by position, and \
+named by their numbers: a lookup's 1-based position in its record, in recorded order (#1 is \
+the first), as `inspect` and `replay` number them. Differences are grouped by kind \
+(configuration, lookups on one side only, inputs, outputs, findings), with the lookups \
+concerned and the edges whose values differ.
 
 Exit status: 0 when the two records are equal, 1 when they differ, 2 on bad input (a \
 file that cannot be read or is not evidence, or a record that is incomplete: a truncated \
@@ -41,6 +48,12 @@ struct Answer<'a> {
     same_inputs_and_configuration: bool,
     incomplete: Vec<String>,
     differences: &'a [Difference],
+    /// The lookups paired by query (target, source, time, kind), by their numbers.
+    pairs: &'a [LookupPair],
+    /// Numbers of the left record's lookups the right one never asked.
+    left_only: &'a [usize],
+    /// Numbers of the right record's lookups the left one never asked.
+    right_only: &'a [usize],
 }
 
 impl Args {
@@ -75,6 +88,9 @@ impl Args {
                     same_inputs_and_configuration: comparison.same_inputs_and_configuration(),
                     incomplete: incomplete.clone(),
                     differences: &comparison.differences,
+                    pairs: &comparison.pairs,
+                    left_only: &comparison.left_only,
+                    right_only: &comparison.right_only,
                 })
             );
         } else {
@@ -102,13 +118,61 @@ fn yes_no(b: bool) -> &'static str {
     if b { "yes" } else { "no" }
 }
 
-/// `#a .. #b (n lookups)` for lookup indices.
-fn span(indices: &[usize]) -> String {
-    match (indices.first(), indices.last()) {
-        (Some(a), Some(b)) if a == b => format!("lookup #{a}"),
-        (Some(a), Some(b)) => format!("{} lookups, #{a} .. #{b}", indices.len()),
+/// How many lookup lines each kind of difference prints before it summarises.
+const SHOWN_PER_KIND: usize = 10;
+
+/// `lookup #a` or `n lookups, #a .. #b` for lookup numbers.
+fn span(numbers: &[usize]) -> String {
+    match (numbers.first(), numbers.last()) {
+        (Some(a), Some(_)) if numbers.len() == 1 => format!("lookup #{a}"),
+        (Some(a), Some(b)) => format!("{} lookups, #{a} .. #{b}", numbers.len()),
         _ => String::new(),
     }
+}
+
+/// `odom <- camera_link at 1.500000000 s (lookup)`.
+fn query_text(lookup: &LookupEvidence) -> String {
+    let q = &lookup.query;
+    let time = match q.time {
+        QueryTime::Latest => "latest".to_owned(),
+        QueryTime::At(ns) => format!("{:.9} s", ns as f64 * 1e-9),
+    };
+    format!("{} <- {} at {time} ({})", q.target, q.source, q.kind)
+}
+
+/// `#3` when both sides number the lookup alike, `#3 (right #5)` when they do not.
+fn pair_text(left: usize, right: usize) -> String {
+    if left == right {
+        format!("#{left}")
+    } else {
+        format!("#{left} (right #{right})")
+    }
+}
+
+/// `edge base_link -> camera_link: parent_from_child 0.010000 m, 0.00 deg apart`.
+fn edges_text(edges: &[EdgeChange]) -> String {
+    if edges.is_empty() {
+        return "the same edges, another answer (another frame-audit or a damaged record?)"
+            .to_owned();
+    }
+    let mut text = String::new();
+    for (i, e) in edges.iter().enumerate() {
+        if i > 0 {
+            text.push_str("; ");
+        }
+        let _ = write!(text, "edge {} -> {}: ", e.parent, e.child);
+        match e.side {
+            EdgeSide::LeftOnly => text.push_str("only in the left chain"),
+            EdgeSide::RightOnly => text.push_str("only in the right chain"),
+            EdgeSide::Both => {
+                text.push_str(&e.fields.join(", "));
+                if let (Some(t), Some(r)) = (e.translation_apart_m, e.rotation_apart_rad) {
+                    let _ = write!(text, " ({t:.6} m, {:.3} deg apart)", r.to_degrees());
+                }
+            }
+        }
+    }
+    text
 }
 
 fn print_text(
@@ -126,6 +190,12 @@ fn print_text(
         "right: {right_name} ({} lookups, frame-audit {})",
         right.lookups.len(),
         right.frame_audit_version
+    );
+    println!(
+        "paired by query: {} lookups; only left: {}; only right: {}",
+        comparison.pairs.len(),
+        comparison.left_only.len(),
+        comparison.right_only.len()
     );
     println!(
         "same inputs and configuration: {}",
@@ -153,12 +223,39 @@ fn print_text(
             Difference::LookupCount { left, right } => {
                 println!("  lookup count: {left} on the left, {right} on the right")
             }
-            Difference::Inputs { lookup } => inputs.push(*lookup),
+            Difference::Unpaired {
+                left_only,
+                right_only,
+            } => {
+                for (side, numbers, record) in
+                    [("left", left_only, left), ("right", right_only, right)]
+                {
+                    if numbers.is_empty() {
+                        continue;
+                    }
+                    println!("  only on the {side}: {}", span(numbers));
+                    for n in numbers.iter().take(SHOWN_PER_KIND) {
+                        if let Some(lookup) = record.lookups.get(n - 1) {
+                            println!("    #{n}: {}", query_text(lookup));
+                        }
+                    }
+                    if numbers.len() > SHOWN_PER_KIND {
+                        println!("    ... and {} more", numbers.len() - SHOWN_PER_KIND);
+                    }
+                }
+            }
+            Difference::Inputs {
+                lookup,
+                right_lookup,
+                edges,
+            } => inputs.push((*lookup, *right_lookup, edges)),
             Difference::Outputs {
                 lookup,
+                right_lookup,
                 probe_distance_m,
+                edges,
             } => {
-                outputs.push(*lookup);
+                outputs.push((*lookup, *right_lookup, edges));
                 if let Some(d) = probe_distance_m {
                     largest_m = Some(largest_m.map_or(*d, |m: f64| m.max(*d)));
                 }
@@ -167,6 +264,7 @@ fn print_text(
                 lookup,
                 only_left: l,
                 only_right: r,
+                ..
             } => {
                 findings.push(*lookup);
                 only_left.extend(l.iter().cloned());
@@ -175,14 +273,27 @@ fn print_text(
             other => println!("  {other:?}"),
         }
     }
+    let detail = |list: &[(usize, usize, &Vec<EdgeChange>)]| {
+        for (l, r, edges) in list.iter().take(SHOWN_PER_KIND) {
+            let query = left.lookups.get(l - 1).map(query_text).unwrap_or_default();
+            println!("    {} {query}: {}", pair_text(*l, *r), edges_text(edges));
+        }
+        if list.len() > SHOWN_PER_KIND {
+            println!("    ... and {} more", list.len() - SHOWN_PER_KIND);
+        }
+    };
     if !inputs.is_empty() {
-        println!("  inputs (query or edges): {}", span(&inputs));
+        let numbers: Vec<usize> = inputs.iter().map(|(l, _, _)| *l).collect();
+        println!("  inputs (query or edges): {}", span(&numbers));
+        detail(&inputs);
     }
     if !outputs.is_empty() {
+        let numbers: Vec<usize> = outputs.iter().map(|(l, _, _)| *l).collect();
         let distance = largest_m
             .map(|m| format!("; the probe point up to {m:.6} m apart"))
             .unwrap_or_default();
-        println!("  outputs: {}{distance}", span(&outputs));
+        println!("  outputs: {}{distance}", span(&numbers));
+        detail(&outputs);
     }
     if !findings.is_empty() {
         let names = |set: &BTreeSet<(String, String, String)>| {

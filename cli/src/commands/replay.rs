@@ -164,6 +164,7 @@ fn print_differences(out: &Output, reproduced: bool, differences: &[Difference])
                 lookup,
                 only_left,
                 only_right,
+                ..
             } => {
                 let names = |v: &[(String, String, String)]| {
                     v.iter()
