@@ -404,22 +404,30 @@ pub fn recorder_options() -> Result<RecorderOptions, DemoError> {
     })
 }
 
-/// Runs the loop with `mistake` injected, recording to `out`: one line attaches the
-/// recorder to the loop's tree; each reach adds the target, the cup and a line saying
-/// whether it missed.
+/// Runs the loop with `mistake` injected, recording to `out` (and the evidence record to
+/// `evidence_json`, when given): one line attaches the recorder to the loop's tree; each
+/// reach adds the target, the cup and a line saying whether it missed.
 ///
 /// # Errors
 ///
 /// [`DemoError::Directory`] or [`DemoError::Record`] when the recording cannot be
 /// written; the loop's errors otherwise.
-pub fn run(mistake: Mistake, out: &Path) -> Result<DemoOutcome, DemoError> {
+pub fn run(
+    mistake: Mistake,
+    out: &Path,
+    evidence_json: Option<&Path>,
+) -> Result<DemoOutcome, DemoError> {
     if let Some(dir) = out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| DemoError::Directory {
             path: dir.display().to_string(),
             reason: e.to_string(),
         })?;
     }
-    let recorder = Recorder::to_file(out, recorder_options()?)?;
+    let options = RecorderOptions {
+        evidence_json: evidence_json.map(Path::to_path_buf),
+        ..recorder_options()?
+    };
+    let recorder = Recorder::to_file(out, options)?;
     let tree = FrameTree::new();
     tree.attach(&recorder); // the audit: one line
     let mut log = ReachLog::new(&recorder);

@@ -9,7 +9,7 @@
 
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
 use output::Report as _;
 
 mod answer;
@@ -71,25 +71,43 @@ fn end_quietly_on_a_closed_pipe() {
 fn main() -> ExitCode {
     #[cfg(unix)]
     end_quietly_on_a_closed_pipe();
-    let cli = Cli::parse();
+    let matches = Cli::command().get_matches();
+    let cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
     let out = output::Output::new(&cli.output);
+    if let Some(why) = matches
+        .subcommand_name()
+        .and_then(|name| output::refusal(name, &cli.output))
+    {
+        return output::Outcome::Err(output::BadInput(anyhow::anyhow!(why))).report(&out);
+    }
     match cli.command {
         Command::Audit(command) => command.run(&out).report(&out),
-        other => match run_builtin(other) {
+        other => match run_builtin(other, &cli.output) {
             Ok(()) => ExitCode::SUCCESS,
-            Err(e) => {
-                eprintln!("error: {}", output::message_of(&e));
-                ExitCode::from(2)
-            }
+            Err(e) => output::Outcome::Err(output::BadInput(e)).report(&out),
         },
     }
 }
 
-fn run_builtin(command: Command) -> anyhow::Result<()> {
+fn run_builtin(command: Command, output: &output::OutputArgs) -> anyhow::Result<()> {
     match command {
         #[cfg(feature = "rerun")]
         Command::Demo { mistake, out } => {
-            let outcome = demo::run(mistake, &out)?;
+            let outcome = demo::run(mistake, &out, output.evidence.as_deref())?;
+            if output.json {
+                println!(
+                    "{}",
+                    answer::to_json(&serde_json::json!({
+                        "ok": true,
+                        "mistake": mistake.to_string(),
+                        "worst_miss_m": outcome.worst_miss_m,
+                        "dropped_records": outcome.dropped_records,
+                        "recording": out.display().to_string(),
+                        "evidence": output.evidence.as_ref().map(|p| p.display().to_string()),
+                    }))
+                );
+                return Ok(());
+            }
             println!(
                 "demo: injected mistake {mistake}; the gripper misses the cup by up to {:.3} m",
                 outcome.worst_miss_m
@@ -116,4 +134,34 @@ fn fragments() -> anyhow::Result<()> {
         println!("{line}");
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use clap::CommandFactory;
+
+    use super::Cli;
+    use crate::output::HONOURED;
+
+    /// A command missing from the table would take every global option silently.
+    #[test]
+    fn every_command_says_which_global_options_it_honours() {
+        let commands: Vec<String> = Cli::command()
+            .get_subcommands()
+            .map(|c| c.get_name().to_owned())
+            .filter(|name| name != "help")
+            .collect();
+        for name in &commands {
+            assert!(
+                HONOURED.iter().any(|(n, _)| n == name),
+                "`{name}` is not in output::HONOURED"
+            );
+        }
+        for (name, _) in HONOURED {
+            // A feature-gated command (demo, inspect, replay) may be absent from this build.
+            if !["demo", "inspect", "replay"].contains(name) {
+                assert!(commands.iter().any(|c| c == name), "no command `{name}`");
+            }
+        }
+    }
 }

@@ -25,6 +25,117 @@ pub struct OutputArgs {
     pub evidence: Option<PathBuf>,
 }
 
+/// The options every command takes (`OutputArgs`), in the order of [`HONOURED`]'s columns.
+pub const GLOBAL_OPTIONS: [&str; 4] = ["--json", "--rrd", "--spawn", "--evidence"];
+
+/// What a command does with one global option.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Support {
+    /// The command does what the option asks.
+    Honoured,
+    /// The command cannot, for this reason (it exits 2 before doing anything).
+    Refused(&'static str),
+}
+
+use Support::{Honoured, Refused};
+
+const NO_RECORDING: &str = "it reads recordings and writes none";
+const NO_EVIDENCE_READ: &str = "it reads evidence and writes none";
+
+/// Which command honours which global option (`--json`, `--rrd`, `--spawn`, `--evidence`):
+/// the one place that says so. An option a command cannot honour is refused with exit 2
+/// instead of being ignored: a user who asked for a file and got none was told nothing.
+pub const HONOURED: &[(&str, [Support; 4])] = &[
+    (
+        "demo",
+        [
+            Honoured,
+            Refused("it writes its recording to --out PATH"),
+            Refused("it writes its recording to --out PATH; open it with `rerun PATH`"),
+            Honoured,
+        ],
+    ),
+    (
+        "fragments",
+        [
+            Refused("it prints the checklist's worked fragments as prose"),
+            Refused("it prints text and records nothing"),
+            Refused("it prints text and records nothing"),
+            Refused("it prints text and records nothing"),
+        ],
+    ),
+    ("check", [Honoured; 4]),
+    ("lookup", [Honoured; 4]),
+    ("trace", [Honoured; 4]),
+    ("tree", [Honoured; 4]),
+    ("diagnose", [Honoured; 4]),
+    (
+        "bag",
+        [
+            Honoured,
+            Honoured,
+            Refused(
+                "it writes its recording to a file only; give --rrd PATH and open it with `rerun PATH`",
+            ),
+            Refused(
+                "a bag audit makes no lookups, so it has no evidence record; its findings are in --json",
+            ),
+        ],
+    ),
+    (
+        "inspect",
+        [
+            Honoured,
+            Refused(NO_RECORDING),
+            Refused(NO_RECORDING),
+            Refused("it reads recordings and writes no evidence; replay --evidence PATH does"),
+        ],
+    ),
+    (
+        "compare",
+        [
+            Honoured,
+            Refused(NO_EVIDENCE_READ),
+            Refused(NO_EVIDENCE_READ),
+            Refused(NO_EVIDENCE_READ),
+        ],
+    ),
+    (
+        "replay",
+        [
+            Honoured,
+            Honoured,
+            Refused(
+                "it writes its recording to a file only; give --rrd PATH and open it with `rerun PATH`",
+            ),
+            Honoured,
+        ],
+    ),
+];
+
+/// The first global option given to `command` that it cannot honour, as the sentence to
+/// print: `` `frame-audit bag` cannot honour --evidence: ... ``. `None` when every option
+/// given is honoured (or `command` is not in the table, which a test rules out).
+pub fn refusal(command: &str, args: &OutputArgs) -> Option<String> {
+    let (_, supports) = HONOURED.iter().find(|(name, _)| *name == command)?;
+    let given = [
+        args.json,
+        args.rrd.is_some(),
+        args.spawn,
+        args.evidence.is_some(),
+    ];
+    GLOBAL_OPTIONS
+        .iter()
+        .zip(given)
+        .zip(supports)
+        .find_map(|((option, given), support)| match support {
+            Refused(why) if given => Some(format!(
+                "`frame-audit {command}` cannot honour {option}: {why}"
+            )),
+            _ => None,
+        })
+}
+
 /// How a command prints.
 #[derive(Debug, Clone)]
 pub struct Output {
