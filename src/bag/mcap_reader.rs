@@ -84,26 +84,106 @@ fn dispatch(record: Record<'_>, auditor: &mut Auditor) {
     }
 }
 
-/// Walks the records of a decompressed chunk (opcode, u64 length, body).
-fn read_chunk_records(data: &[u8], auditor: &mut Auditor) -> Result<(), String> {
+/// Walks the records of a decompressed chunk (opcode, u64 length, body), handing each to
+/// the auditor. Returns how many were messages; a record that does not fit or parse ends
+/// the walk with that count (the records before it were handed on) and why.
+fn read_chunk_records(data: &[u8], auditor: &mut Auditor) -> Result<u64, (u64, String)> {
     let mut rest = data;
+    let mut messages = 0;
     while !rest.is_empty() {
         let (Some(&opcode), Some(len_bytes)) = (rest.first(), rest.get(1..9)) else {
-            return Err("a record header is cut off inside a chunk".into());
+            return Err((messages, "a record header is cut off inside a chunk".into()));
         };
         let mut len = [0u8; 8];
         len.copy_from_slice(len_bytes);
         let len = usize::try_from(u64::from_le_bytes(len)).unwrap_or(usize::MAX);
         let Some(body) = rest.get(9..).and_then(|r| r.get(..len)) else {
-            return Err(format!(
-                "a record of {len} bytes runs past the end of its chunk"
+            return Err((
+                messages,
+                format!("a record of {len} bytes runs past the end of its chunk"),
             ));
         };
-        let record = mcap::parse_record(opcode, body).map_err(|e| e.to_string())?;
+        let record = mcap::parse_record(opcode, body).map_err(|e| (messages, e.to_string()))?;
+        if matches!(record, Record::Message { .. }) {
+            messages += 1;
+        }
         dispatch(record, auditor);
         rest = rest.get(9 + len..).unwrap_or(&[]);
     }
-    Ok(())
+    Ok(messages)
+}
+
+/// The chunk the file ends inside: what its header says and the records' bytes that are
+/// there, decompressed as far as they go.
+struct CutChunk {
+    /// Where the chunk record starts in the file.
+    offset: u64,
+    /// The chunk's records, decompressed, as far as the bytes present allow.
+    records: Vec<u8>,
+    /// The uncompressed size the chunk's header gives.
+    uncompressed_size: u64,
+    /// Compressed bytes present, of those the header gives.
+    present: (u64, u64),
+    /// The chunk's compression (`zstd`, `lz4`, or empty for none).
+    compression: String,
+}
+
+/// Little-endian reader over a chunk record's body that may be cut anywhere.
+struct Fields<'a>(&'a [u8]);
+
+impl<'a> Fields<'a> {
+    fn take(&mut self, n: usize) -> Option<&'a [u8]> {
+        let (head, rest) = (self.0.get(..n)?, self.0.get(n..)?);
+        self.0 = rest;
+        Some(head)
+    }
+    fn u64(&mut self) -> Option<u64> {
+        self.take(8)?.try_into().ok().map(u64::from_le_bytes)
+    }
+    fn u32(&mut self) -> Option<u32> {
+        self.take(4)?.try_into().ok().map(u32::from_le_bytes)
+    }
+}
+
+/// The chunk record cut short at the end of the file (`record` is its opcode, length and
+/// as much of the body as the file holds): its header, and its compressed records
+/// decompressed as far as a streaming decoder gets (zstd and lz4 give out every whole block
+/// before the cut; plain records are there as they are). `None` when the record is not a
+/// chunk or its header itself is cut.
+fn cut_chunk(offset: u64, record: &[u8]) -> Option<CutChunk> {
+    let mut fields = Fields(record);
+    if fields.take(1)? != [mcap::records::op::CHUNK] {
+        return None;
+    }
+    let _record_len = fields.u64()?;
+    let (_start, _end) = (fields.u64()?, fields.u64()?);
+    let uncompressed_size = fields.u64()?;
+    let _crc = fields.u32()?;
+    let compression_len = usize::try_from(fields.u32()?).ok()?;
+    let compression = fields.take(compression_len)?;
+    let records_len = fields.u64()?;
+    let present = &fields.0[..fields.0.len().min(usize::try_from(records_len).ok()?)];
+    let size = usize::try_from(uncompressed_size).ok()?.min(RECORD_LIMIT);
+    let limit = size as u64;
+    let mut records = Vec::with_capacity(size.min(INITIAL_CHUNK_CAPACITY));
+    // The decoders fail at the cut; what they gave out before it is kept.
+    let _ = match compression {
+        b"" => {
+            records.extend_from_slice(&present[..present.len().min(size)]);
+            Ok(0)
+        }
+        b"zstd" => zstd::stream::read::Decoder::new(present)
+            .and_then(|d| d.take(limit).read_to_end(&mut records)),
+        b"lz4" => lz4::Decoder::new(present).and_then(|d| d.take(limit).read_to_end(&mut records)),
+        _ => return None,
+    };
+    Some(CutChunk {
+        offset,
+        records,
+        uncompressed_size,
+        present: (present.len() as u64, records_len),
+        compression: String::from_utf8_lossy(compression).into_owned(),
+    })
 }
 
 /// What the reading stage hands the auditing stage, in file order.
@@ -112,10 +192,60 @@ enum Piece {
     Chunk(Vec<u8>),
     /// One record outside any chunk.
     Record { opcode: u8, body: Vec<u8> },
-    /// Reading stopped: where (bytes read) and why.
+    /// Reading stopped: where (the start of the record that could not be read) and why.
     Stopped { offset: u64, reason: String },
+    /// The file ends inside a chunk: what of it could be recovered.
+    Cut(CutChunk),
     /// The file is not an MCAP file at all.
     Fatal(BagError),
+}
+
+/// The file's bytes from the start of the record being read on, and that start's offset.
+#[derive(Default)]
+struct Unread {
+    bytes: Vec<u8>,
+    /// Where `bytes[start]` is in the file.
+    offset: u64,
+    start: usize,
+}
+
+impl Unread {
+    fn extend(&mut self, read: &[u8]) {
+        // Drop what was consumed once it is most of the buffer: each byte moves once.
+        if self.start > self.bytes.len() / 2 {
+            self.bytes.drain(..self.start);
+            self.start = 0;
+        }
+        self.bytes.extend_from_slice(read);
+    }
+
+    fn consume(&mut self, n: usize) {
+        let n = n.min(self.bytes.len() - self.start);
+        self.start += n;
+        self.offset += n as u64;
+    }
+
+    fn bytes(&self) -> &[u8] {
+        self.bytes.get(self.start..).unwrap_or_default()
+    }
+}
+
+/// What is lost with a record the file ends inside that is not a recoverable chunk.
+fn cut_record(record: &[u8]) -> String {
+    use mcap::records::op;
+    let lost = match record.first().copied() {
+        Some(op::CHUNK) => "a chunk whose header is cut: its messages are lost",
+        Some(op::MESSAGE) => "a message: it is lost",
+        Some(op::MESSAGE_INDEX | op::CHUNK_INDEX | op::STATISTICS | op::SUMMARY_OFFSET) => {
+            "an index record, which holds no message: every message before it was read"
+        }
+        Some(op::DATA_END | op::FOOTER) => "the end of the data: every message was read",
+        _ => "a record that holds no message",
+    };
+    format!(
+        "the file ends {} bytes into {lost}; anything after it is missing",
+        record.len()
+    )
 }
 
 /// The reading stage: file -> records -> decompressed chunks, sent in order. Returns when
@@ -126,8 +256,10 @@ fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
         .with_skip_end_magic(false)
         .with_record_length_limit(RECORD_LIMIT);
     let mut reader = LinearReader::new_with_options(options);
-    let mut offset: u64 = 0;
     let mut records: u64 = 0;
+    // The bytes from the start of the record being read (the magic, at first) on: what the
+    // reader holds but does not show, kept to recover a chunk the file ends inside.
+    let mut unread = Unread::default();
     let stop = |offset: u64, reason: String| Piece::Stopped { offset, reason };
     while let Some(event) = reader.next_event() {
         let piece = match event {
@@ -135,8 +267,8 @@ fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
                 let buffer = reader.insert(need.clamp(1, READ_PIECE));
                 match file.read(buffer) {
                     Ok(read) => {
+                        unread.extend(buffer.get(..read).unwrap_or_default());
                         reader.notify_read(read);
-                        offset += read as u64;
                         continue;
                     }
                     Err(source) => Piece::Fatal(BagError::Io {
@@ -147,6 +279,11 @@ fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
             }
             Ok(LinearReadEvent::Record { opcode, data }) => {
                 records += 1;
+                let offset = unread.offset;
+                if records == 1 {
+                    unread.consume(MAGIC.len());
+                }
+                unread.consume(9 + data.len());
                 if records == 1 && opcode != mcap::records::op::HEADER {
                     Piece::Fatal(BagError::Mcap {
                         path: path.to_owned(),
@@ -179,24 +316,33 @@ fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
                 }
             }
             Err(e) => {
+                let offset = unread.offset;
+                let cut = match (&e, records) {
+                    (mcap::McapError::UnexpectedEof, 1..) => cut_chunk(offset, unread.bytes()),
+                    _ => None,
+                };
                 let reason = match e {
-                    mcap::McapError::UnexpectedEof => {
-                        "the file ends inside a record or before its footer".to_owned()
+                    mcap::McapError::UnexpectedEof if unread.bytes().is_empty() => {
+                        "the file ends before its footer".to_owned()
                     }
+                    mcap::McapError::UnexpectedEof => cut_record(unread.bytes()),
                     other => other.to_string(),
                 };
-                if records == 0 {
-                    Piece::Fatal(BagError::Mcap {
+                match cut {
+                    Some(cut) => Piece::Cut(cut),
+                    None if records == 0 => Piece::Fatal(BagError::Mcap {
                         path: path.to_owned(),
                         offset,
                         reason,
-                    })
-                } else {
-                    stop(offset, reason)
+                    }),
+                    None => stop(offset, reason),
                 }
             }
         };
-        let last = matches!(piece, Piece::Stopped { .. } | Piece::Fatal(_));
+        let last = matches!(
+            piece,
+            Piece::Stopped { .. } | Piece::Cut(_) | Piece::Fatal(_)
+        );
         if out.send(piece).is_err() || last {
             return;
         }
@@ -213,8 +359,8 @@ fn audit_stage(
     for piece in pieces {
         let stopped = match piece {
             Piece::Chunk(data) => match read_chunk_records(&data, auditor) {
-                Ok(()) => None,
-                Err(reason) => Some((None, format!("a chunk is corrupt: {reason}"))),
+                Ok(_) => None,
+                Err((_, reason)) => Some((None, format!("a chunk is corrupt: {reason}"))),
             },
             Piece::Record { opcode, body } => match mcap::parse_record(opcode, &body) {
                 Ok(record) => {
@@ -227,11 +373,15 @@ fn audit_stage(
                 )),
             },
             Piece::Stopped { offset, reason } => Some((Some(offset), reason)),
+            Piece::Cut(cut) => Some((Some(cut.offset), recover(&cut, auditor))),
             Piece::Fatal(error) => return Err(error),
         };
         if let Some((offset, reason)) = stopped {
             let at = match offset {
-                Some(offset) => format!("byte {offset} of {file_len} of {}", path.display()),
+                Some(offset) => format!(
+                    "the record at byte {offset} of {file_len} of {}",
+                    path.display()
+                ),
                 None => format!("a record of {}", path.display()),
             };
             auditor.stopped(&at, &reason);
@@ -239,6 +389,43 @@ fn audit_stage(
         }
     }
     Ok(())
+}
+
+/// Audits the intact messages of the chunk the file ends inside, and says what was
+/// recovered and what was lost.
+fn recover(cut: &CutChunk, auditor: &mut Auditor) -> String {
+    let (messages, ended) = match read_chunk_records(&cut.records, auditor) {
+        Ok(messages) => (messages, None),
+        Err((messages, why)) => (messages, Some(why)),
+    };
+    let (present, whole) = cut.present;
+    log::info!(
+        "recovered {messages} message(s) from a cut chunk ({} of {} bytes decompressed{})",
+        cut.records.len(),
+        cut.uncompressed_size,
+        ended.map(|why| format!("; then {why}")).unwrap_or_default()
+    );
+    let lost_bytes = cut
+        .uncompressed_size
+        .saturating_sub(cut.records.len() as u64);
+    let kept = if cut.compression.is_empty() {
+        format!(
+            "{present} of its {whole} bytes of records are there; recovered {messages} intact \
+             message(s) from them"
+        )
+    } else {
+        format!(
+            "{present} of its {whole} {} bytes are there, which decompress to {} of its {} \
+             bytes; recovered {messages} intact message(s) from them",
+            cut.compression,
+            cut.records.len(),
+            cut.uncompressed_size
+        )
+    };
+    format!(
+        "the file ends inside this chunk ({kept}). Lost: the rest of the chunk ({lost_bytes} \
+         bytes of records), and any later chunk and the summary"
+    )
 }
 
 /// Reads the MCAP file at `path` into `auditor`.
