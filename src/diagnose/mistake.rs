@@ -120,6 +120,23 @@ impl Mistake {
     }
 }
 
+impl Mistake {
+    /// For the unit mistakes: the unit the numbers were written in and the one they were
+    /// declared in, as people write them (`("in", "m")` for inch numbers declared as
+    /// metres).
+    pub fn unit_reading(self) -> Option<(&'static str, &'static str)> {
+        match self {
+            Mistake::TranslationMmAsM => Some(("mm", "m")),
+            Mistake::TranslationCmAsM => Some(("cm", "m")),
+            Mistake::TranslationInchesAsM => Some(("in", "m")),
+            Mistake::TranslationMAsMm => Some(("m", "mm")),
+            Mistake::TranslationMAsCm => Some(("m", "cm")),
+            Mistake::TranslationMAsInches => Some(("m", "in")),
+            _ => None,
+        }
+    }
+}
+
 impl fmt::Display for Mistake {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

@@ -56,7 +56,11 @@
 //!   all**: no hypothesis, [`Diagnosis::chain_is_correct`].
 //! - `explained: true` when the best hypothesis brings every point within the tolerance.
 //!   Its confidence is the margin to the next one: two hypotheses that fit equally well
-//!   (a mistake that one point cannot tell from another) both show, with confidence 0.
+//!   (a mistake that one point cannot tell from another) both show, with confidence 0,
+//!   each naming the others by rank ([`Hypothesis::tied_with`], "tie with #2"). Among
+//!   them, one on an edge whose own checks fail ([`Hypothesis::edge_findings`]: a 450 m
+//!   mount, an optical frame without its rotation) ranks first, then the catalogue's
+//!   order decides.
 //! - `explained: false` when nothing fits: then the closest hypotheses are listed for
 //!   reference, and none of them should be believed.
 //! - When no single hypothesis fits, pairs of mistakes on two edges are tried; a pair
@@ -81,6 +85,7 @@
 
 mod chain;
 pub mod correction;
+mod edge_checks;
 mod error;
 mod mistake;
 mod provenance;
@@ -94,6 +99,7 @@ pub use provenance::{
 };
 pub use result::{Companion, Diagnosis, Hypothesis, Parameters, PointUsed, StoredChain};
 
+use crate::check::Tolerances;
 use crate::frame::{FrameError, FrameId, FrameRef, Stamp};
 use crate::tree::{FrameTree, LookupTime};
 use chain::{Chain, Clamp};
@@ -180,6 +186,10 @@ pub struct Options {
     pub max_hypotheses: usize,
     /// Whether to try pairs of mistakes when no single one fits (default true).
     pub search_pairs: bool,
+    /// The tolerances of the checks run on each edge of the chain (default
+    /// [`Tolerances::default`]): hypotheses that fit equally well are ranked by whether
+    /// their edge's own checks fail (see [`Hypothesis::edge_findings`]).
+    pub checks: Tolerances,
 }
 
 impl Default for Options {
@@ -188,6 +198,7 @@ impl Default for Options {
             tolerance_m: 0.02,
             max_hypotheses: 5,
             search_pairs: true,
+            checks: Tolerances::default(),
         }
     }
 }
@@ -336,8 +347,10 @@ pub fn diagnose(
     }
     let sources: Vec<[f64; 3]> = points.iter().map(|p| p.source_m).collect();
     let scorer = score::Scorer::new(tree, &chain, provenance, points);
+    let edge_checks = edge_checks::failing_checks(&chain, &options.checks);
     let ranking = score::rank(
         &scorer,
+        &edge_checks,
         options.tolerance_m,
         options.max_hypotheses,
         options.search_pairs,

@@ -106,6 +106,16 @@ pub struct Hypothesis {
     /// `1 - (after + f) / (next_after + f)` with `f` a quarter of the tolerance, so two
     /// hypotheses that fit equally well have confidence 0.
     pub confidence: f64,
+    /// The ranks (1-based, among the hypotheses reported) of the other hypotheses that
+    /// explain the points exactly as well: the points cannot tell them apart, so this
+    /// one's confidence is 0. Left out of the JSON when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub tied_with: Vec<usize>,
+    /// The checks ([`crate::check::audit_transform`]) that warn or fail on the stored
+    /// value of the edge (or edges) this hypothesis changes; among tied hypotheses, one
+    /// with failing checks ranks first. Left out of the JSON when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub edge_findings: Vec<&'static str>,
     /// Where the chain without the mistake puts each known point (target frame, metres).
     #[serde(skip)]
     pub corrected_m: Vec<[f64; 3]>,
@@ -132,6 +142,16 @@ impl Hypothesis {
 }
 
 impl Hypothesis {
+    /// `confidence 0.87`, or `tie with #2` when other hypotheses fit exactly as well
+    /// (then the confidence is 0 for all of them, and says nothing about which is right).
+    pub fn confidence_text(&self) -> String {
+        if self.tied_with.is_empty() {
+            return format!("confidence {:.2}", self.confidence);
+        }
+        let ranks: Vec<String> = self.tied_with.iter().map(|r| format!("#{r}")).collect();
+        format!("tie with {}", ranks.join(", "))
+    }
+
     /// `parent -> child: mistake`, with the second edge of a pair.
     pub fn headline(&self) -> String {
         let mut text = format!("{} -> {}: {}", self.parent, self.child, self.mistake);
@@ -223,11 +243,18 @@ impl Diagnosis {
         }
         match (self.explained, self.hypotheses.first()) {
             (true, Some(best)) => format!(
-                "{} explains the {:.3} m miss (residual after {:.4} m, confidence {:.2})",
+                "{} explains the {:.3} m miss (residual after {:.4} m, {}{})",
                 best.headline(),
                 before,
                 best.residual_after_m,
-                best.confidence
+                best.confidence_text(),
+                match (best.tied_with.is_empty(), best.edge_findings.is_empty()) {
+                    (false, false) => format!(
+                        "; ranked first as its edge's own checks fail: {}",
+                        best.edge_findings.join(", ")
+                    ),
+                    _ => String::new(),
+                }
             ),
             _ => format!(
                 "not explained: no single mistake (and no pair) brings the points within {:.4} m of the {:.3} m miss",
@@ -235,6 +262,36 @@ impl Diagnosis {
             ),
         }
     }
+}
+
+/// A factor as people write it: `1000`, `39.37`.
+fn factor_text(factor: f64) -> String {
+    if (factor - factor.round()).abs() < 1e-9 {
+        format!("{factor:.0}")
+    } else {
+        let text = format!("{factor:.2}");
+        text.trim_end_matches('0').trim_end_matches('.').to_owned()
+    }
+}
+
+/// `translation 39.37 times too long (in to m)`, inch numbers declared as metres, for a
+/// stored translation `scale` times too long; a scale below 1 is said as too short.
+fn scale_text(scale: f64) -> String {
+    let reading = Mistake::ALL.into_iter().find_map(|m| {
+        let (written, declared) = m.unit_reading()?;
+        let s = m.translation_scale()?;
+        ((s - scale).abs() <= 1e-9 * s.max(1.0)).then_some((written, declared))
+    });
+    let (factor, way) = if scale >= 1.0 {
+        (scale, "long")
+    } else {
+        (1.0 / scale, "short")
+    };
+    let mut text = format!("translation {} times too {way}", factor_text(factor));
+    if let Some((written, declared)) = reading {
+        text.push_str(&format!(" ({written} to {declared})"));
+    }
+    text
 }
 
 fn seconds(ns: i64) -> String {
@@ -254,7 +311,7 @@ impl fmt::Display for Parameters {
             parts.push(format!("optical end: {side}"));
         }
         if let Some(scale) = self.translation_scale {
-            parts.push(format!("translation {scale} times too long"));
+            parts.push(scale_text(scale));
         }
         if let (Some(used), Some(right)) = (self.stamp_used_ns, self.stamp_right_ns) {
             parts.push(format!(
@@ -297,14 +354,21 @@ impl fmt::Display for Diagnosis {
         for (rank, h) in self.hypotheses.iter().enumerate() {
             writeln!(
                 f,
-                "{:>3}. {}  residual {:.4} m -> {:.4} m  confidence {:.2}",
+                "{:>3}. {}  residual {:.4} m -> {:.4} m  {}",
                 rank + 1,
                 h.headline(),
                 h.residual_before_m,
                 h.residual_after_m,
-                h.confidence
+                h.confidence_text()
             )?;
             writeln!(f, "     {}", h.parameters)?;
+            if !h.edge_findings.is_empty() {
+                writeln!(
+                    f,
+                    "     the edge's own checks fail: {}",
+                    h.edge_findings.join(", ")
+                )?;
+            }
             if let Some(other) = &h.parameters.together_with {
                 writeln!(f, "     second edge: {}", other.parameters)?;
             }

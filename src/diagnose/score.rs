@@ -509,6 +509,7 @@ impl<'a> Scorer<'a> {
     /// Ranks and keeps the best `keep`, with confidences and corrected points.
     fn ranked(
         &self,
+        edge_checks: &[Vec<&'static str>],
         mut scored: Vec<Scored>,
         keep: usize,
         residual_before_m: f64,
@@ -532,14 +533,40 @@ impl<'a> Scorer<'a> {
         // A hypothesis that leaves the points further off than no change at all is no
         // alternative.
         scored.retain(|s| s.residual_m < residual_before_m);
-        // Keys equal to a nanometre are a tie, broken by the catalogue's order (an exact
-        // tie is an equivalence one point cannot split, not a rounding accident).
-        scored.sort_by(|a, b| {
-            quantized(key(a))
-                .cmp(&quantized(key(b)))
-                .then_with(|| order_key(a).cmp(&order_key(b)))
+        // The checks that fail on the edges a hypothesis changes.
+        let findings_of = |s: &Scored| -> Vec<&'static str> {
+            let mut names: Vec<&'static str> = s
+                .changes
+                .iter()
+                .flat_map(|c| edge_checks.get(c.hop).into_iter().flatten().copied())
+                .collect();
+            names.sort_unstable();
+            names.dedup();
+            names
+        };
+        // Keys equal to a nanometre are a tie (an exact tie is an equivalence the points
+        // cannot split, not a rounding accident), broken first by the edges' own checks
+        // (an edge whose checks fail is the likelier culprit), then by the catalogue's
+        // order.
+        let failing_edges = |s: &Scored| {
+            s.changes
+                .iter()
+                .filter(|c| {
+                    edge_checks
+                        .get(c.hop)
+                        .is_some_and(|names| !names.is_empty())
+                })
+                .count()
+        };
+        scored.sort_by_cached_key(|s| {
+            (
+                quantized(key(s)),
+                std::cmp::Reverse(failing_edges(s)),
+                order_key(s),
+            )
         });
         let next_key = |i: usize| scored.get(i + 1).map_or(residual_before_m, key);
+        let shown = scored.len().min(keep);
         scored
             .iter()
             .take(keep)
@@ -558,7 +585,13 @@ impl<'a> Scorer<'a> {
                     }));
                 }
                 let (this, next) = (key(s), next_key(i));
-                let confidence = if quantized(next) <= quantized(this) {
+                // Every other hypothesis that fits exactly as well (ties are next to each
+                // other once sorted), by rank; one beyond the shown ones still makes this
+                // one's confidence 0.
+                let tied = |j: &usize| *j != i && quantized(key(&scored[*j])) == quantized(this);
+                let tied_with: Vec<usize> = (0..shown).filter(tied).map(|j| j + 1).collect();
+                let previous_ties = i > 0 && tied(&(i - 1));
+                let confidence = if previous_ties || quantized(next) <= quantized(this) {
                     0.0
                 } else {
                     (1.0 - (this + floor_m) / (next + floor_m)).clamp(0.0, 1.0)
@@ -576,6 +609,8 @@ impl<'a> Scorer<'a> {
                     residual_before_m,
                     residual_after_m: s.residual_m,
                     confidence,
+                    tied_with,
+                    edge_findings: findings_of(s),
                     corrected_m,
                     with_mistake_m,
                     chain_origins_m: self.origins_with(&s.changes),
@@ -610,6 +645,7 @@ pub(crate) struct Ranking {
 /// Singles first; pairs only when no single candidate fits within `tolerance_m`.
 pub(crate) fn rank(
     scorer: &Scorer<'_>,
+    edge_checks: &[Vec<&'static str>],
     tolerance_m: f64,
     keep: usize,
     search_pairs: bool,
@@ -627,7 +663,15 @@ pub(crate) fn rank(
         let explained = best_single.is_some_and(|r| r <= tolerance_m);
         return Ranking {
             explained,
-            hypotheses: scorer.ranked(singles, keep, residual_before_m, floor_m, sources, stored),
+            hypotheses: scorer.ranked(
+                edge_checks,
+                singles,
+                keep,
+                residual_before_m,
+                floor_m,
+                sources,
+                stored,
+            ),
         };
     }
     let pairs = scorer.pairs();
@@ -638,12 +682,28 @@ pub(crate) fn rank(
     if best_pair <= tolerance_m {
         Ranking {
             explained: true,
-            hypotheses: scorer.ranked(pairs, keep, residual_before_m, floor_m, sources, stored),
+            hypotheses: scorer.ranked(
+                edge_checks,
+                pairs,
+                keep,
+                residual_before_m,
+                floor_m,
+                sources,
+                stored,
+            ),
         }
     } else {
         Ranking {
             explained: false,
-            hypotheses: scorer.ranked(singles, keep, residual_before_m, floor_m, sources, stored),
+            hypotheses: scorer.ranked(
+                edge_checks,
+                singles,
+                keep,
+                residual_before_m,
+                floor_m,
+                sources,
+                stored,
+            ),
         }
     }
 }
