@@ -87,11 +87,13 @@ fn a_tie_says_so_and_gives_every_tied_hypothesis_confidence_zero() {
     );
     assert!(!text.contains("confidence 1.00"), "{text}");
     let json = serde_json::to_value(&d).unwrap();
-    assert_eq!(
-        json["hypotheses"][mount]["tied_with"][0].as_u64().is_some(),
-        true,
-        "{json}"
-    );
+    let tied: Vec<u64> = json["hypotheses"][mount]["tied_with"]
+        .as_array()
+        .unwrap_or_else(|| panic!("tied_with in the JSON: {json}"))
+        .iter()
+        .filter_map(|r| r.as_u64())
+        .collect();
+    assert!(tied.contains(&(odometry as u64 + 1)), "{json}");
 }
 
 #[test]

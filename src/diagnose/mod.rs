@@ -346,11 +346,10 @@ pub fn diagnose(
         return Ok(diagnosis);
     }
     let sources: Vec<[f64; 3]> = points.iter().map(|p| p.source_m).collect();
-    let scorer = score::Scorer::new(tree, &chain, provenance, points);
-    let edge_checks = edge_checks::failing_checks(&chain, &options.checks);
+    let scorer = score::Scorer::new(tree, &chain, provenance, points)
+        .with_edge_checks(edge_checks::failing_checks(&chain, &options.checks));
     let ranking = score::rank(
         &scorer,
-        &edge_checks,
         options.tolerance_m,
         options.max_hypotheses,
         options.search_pairs,

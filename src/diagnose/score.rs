@@ -90,6 +90,9 @@ pub(crate) struct Scorer<'a> {
     /// Whether any observed point differs from the stored chain's, so the reading "the
     /// stored chain is correct" can do better than no change at all.
     try_correct_reading: bool,
+    /// Per hop, the checks that fail on the edge's stored value (see `edge_checks.rs`):
+    /// they break ties. Empty until [`Scorer::with_edge_checks`].
+    edge_checks: Vec<Vec<&'static str>>,
 }
 
 /// `pose^-1 * x`, without building the inverse: `R^T (x - t)`.
@@ -174,7 +177,14 @@ impl<'a> Scorer<'a> {
             stored_vs_observed,
             stored_vs_expected,
             try_correct_reading,
+            edge_checks: Vec::new(),
         }
+    }
+
+    /// The checks that fail on each hop's edge, to break ties with.
+    pub(crate) fn with_edge_checks(mut self, edge_checks: Vec<Vec<&'static str>>) -> Self {
+        self.edge_checks = edge_checks;
+        self
     }
 
     fn rms(&self, sum_squared: f64) -> f64 {
@@ -509,7 +519,6 @@ impl<'a> Scorer<'a> {
     /// Ranks and keeps the best `keep`, with confidences and corrected points.
     fn ranked(
         &self,
-        edge_checks: &[Vec<&'static str>],
         mut scored: Vec<Scored>,
         keep: usize,
         residual_before_m: f64,
@@ -533,6 +542,7 @@ impl<'a> Scorer<'a> {
         // A hypothesis that leaves the points further off than no change at all is no
         // alternative.
         scored.retain(|s| s.residual_m < residual_before_m);
+        let edge_checks = &self.edge_checks;
         // The checks that fail on the edges a hypothesis changes.
         let findings_of = |s: &Scored| -> Vec<&'static str> {
             let mut names: Vec<&'static str> = s
@@ -645,7 +655,6 @@ pub(crate) struct Ranking {
 /// Singles first; pairs only when no single candidate fits within `tolerance_m`.
 pub(crate) fn rank(
     scorer: &Scorer<'_>,
-    edge_checks: &[Vec<&'static str>],
     tolerance_m: f64,
     keep: usize,
     search_pairs: bool,
@@ -663,15 +672,7 @@ pub(crate) fn rank(
         let explained = best_single.is_some_and(|r| r <= tolerance_m);
         return Ranking {
             explained,
-            hypotheses: scorer.ranked(
-                edge_checks,
-                singles,
-                keep,
-                residual_before_m,
-                floor_m,
-                sources,
-                stored,
-            ),
+            hypotheses: scorer.ranked(singles, keep, residual_before_m, floor_m, sources, stored),
         };
     }
     let pairs = scorer.pairs();
@@ -682,28 +683,12 @@ pub(crate) fn rank(
     if best_pair <= tolerance_m {
         Ranking {
             explained: true,
-            hypotheses: scorer.ranked(
-                edge_checks,
-                pairs,
-                keep,
-                residual_before_m,
-                floor_m,
-                sources,
-                stored,
-            ),
+            hypotheses: scorer.ranked(pairs, keep, residual_before_m, floor_m, sources, stored),
         }
     } else {
         Ranking {
             explained: false,
-            hypotheses: scorer.ranked(
-                edge_checks,
-                singles,
-                keep,
-                residual_before_m,
-                floor_m,
-                sources,
-                stored,
-            ),
+            hypotheses: scorer.ranked(singles, keep, residual_before_m, floor_m, sources, stored),
         }
     }
 }
