@@ -167,9 +167,9 @@ fn chunk(messages: &[Message], storage: Storage) -> (Vec<u8>, Vec<usize>) {
 
 /// A whole MCAP file: header, schemas and channels, then the messages in two chunks (the
 /// first half plain, the second stored as `storage`), the data end, footer and magic.
-/// Returns it with the first half's length and, for each message of the second chunk,
-/// the file offset at which the data holding it ends.
-fn bag_file(source: &Source, storage: Storage) -> (Vec<u8>, usize, Vec<usize>) {
+/// Returns it with the first half's length, where the second chunk starts and, for each
+/// message of the second chunk, the file offset at which the data holding it ends.
+fn bag_file(source: &Source, storage: Storage) -> (Vec<u8>, usize, usize, Vec<usize>) {
     const MAGIC: &[u8] = b"\x89MCAP0\r\n";
     let mut file = MAGIC.to_vec();
     let mut header = Vec::new();
@@ -205,7 +205,12 @@ fn bag_file(source: &Source, storage: Storage) -> (Vec<u8>, usize, Vec<usize>) {
     footer.extend_from_slice(&0u32.to_le_bytes());
     record(&mut file, 0x02, &footer);
     file.extend_from_slice(MAGIC);
-    (file, half, ends.into_iter().map(|e| start + e).collect())
+    (
+        file,
+        half,
+        start,
+        ends.into_iter().map(|e| start + e).collect(),
+    )
 }
 
 fn audit(dir: &Path, name: &str, bytes: &[u8]) -> BagReport {
@@ -226,7 +231,7 @@ fn check_cut(source: &Source, storage: Storage, pick: impl Fn(&[usize]) -> (usiz
         }
     ));
     std::fs::create_dir_all(&dir).unwrap();
-    let (file, half, ends) = bag_file(source, storage);
+    let (file, half, _, ends) = bag_file(source, storage);
     let whole = audit(&dir, "whole.mcap", &file);
     assert!(whole.findings.is_empty(), "{:#?}", whole.findings);
     assert_eq!(whole.bag.messages, source.messages.len() as u64);
@@ -297,4 +302,82 @@ fn a_zstd_chunk_cut_short_gives_up_its_whole_frames() {
     // Frames of 8 messages; the cut falls 3 bytes into the 4th frame (inside its header),
     // so exactly the first 3 frames decode.
     check_cut(&source, Storage::ZstdFramesOf(8), |ends| (ends[23] + 3, 24));
+}
+
+/// The source's messages `times` over, each copy later by the source's duration (the
+/// payloads, and so their stamps, are repeated as they are: only the counts matter here).
+fn repeated(source: &Source, times: u64) -> Vec<Message> {
+    let first = source.messages.first().unwrap().log_ns;
+    let span = source.messages.last().unwrap().log_ns - first + 50_000_000;
+    (0..times)
+        .flat_map(|k| {
+            source.messages.iter().map(move |m| Message {
+                channel: m.channel,
+                log_ns: m.log_ns + k * span,
+                data: m.data.clone(),
+            })
+        })
+        .collect()
+}
+
+#[test]
+fn one_zstd_frame_cut_short_gives_up_its_whole_blocks() {
+    // As a recorder writes it: one zstd frame per chunk, here of about a megabyte, which
+    // zstd stores as blocks of 128 KiB. The file is cut halfway into the chunk.
+    let mut source = source();
+    source.messages = repeated(&source, 60);
+    let total = source.messages.len();
+    let (file, half, start, ends) = bag_file(&source, Storage::ZstdFramesOf(usize::MAX));
+    let second: Vec<usize> = source.messages[half..]
+        .iter()
+        .map(|m| message_record(m).len())
+        .scan(0, |end, len| {
+            *end += len;
+            Some(*end)
+        })
+        .collect();
+    // The frame ends where the chunk does.
+    let cut = start + (ends[0] - start) / 2;
+    let dir =
+        std::env::temp_dir().join(format!("frame-audit-bag-one-frame-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let report = audit(&dir, "cut.mcap", &file[..cut]);
+    let _ = std::fs::remove_dir_all(&dir);
+    let note = report
+        .findings
+        .iter()
+        .find(|f| f.check.name() == "truncated")
+        .expect("a truncated note");
+    // "... which decompress to D of its N bytes; recovered K intact message(s) ...".
+    let number_after = |text: &str, marker: &str| -> usize {
+        let rest = &text[text
+            .find(marker)
+            .unwrap_or_else(|| panic!("{marker}: {text}"))
+            + marker.len()..];
+        rest.split(|c: char| !c.is_ascii_digit())
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let decompressed = number_after(&note.message, "which decompress to ");
+    let recovered = number_after(&note.message, "recovered ");
+    // Whole blocks only, and some of them.
+    assert!(
+        decompressed > 0 && decompressed % (128 << 10) == 0,
+        "{}",
+        note.message
+    );
+    // Exactly the messages whose records end inside what decompressed, by the layout.
+    let intact = second.iter().filter(|&&end| end <= decompressed).count();
+    assert_eq!(recovered, intact, "{}", note.message);
+    assert_eq!(report.bag.messages as usize, half + intact, "{report}");
+    assert_eq!(
+        report.bag.transforms,
+        source.transforms(&source.messages[..half + intact])
+    );
+    eprintln!(
+        "one frame: {} of {total} messages read ({} before: the whole chunks only), {} transforms",
+        report.bag.messages, half, report.bag.transforms
+    );
 }
