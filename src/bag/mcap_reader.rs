@@ -3,6 +3,13 @@
 //! file read in bounded pieces. Two stages on two cores: a thread reads the file and
 //! decompresses the chunks (zstd, lz4), the caller's thread audits them in file order; a
 //! bounded channel between them keeps a few chunks in memory at most.
+//!
+//! A file that ends inside a chunk (a recorder killed mid-write, a copy cut short) keeps
+//! that chunk's intact messages: the reading stage keeps the bytes of the record being read
+//! (the linear reader does not show them), and at the cut decompresses what is there with a
+//! streaming decoder, which gives out every whole zstd or lz4 block before the cut; the
+//! records are read up to the first incomplete one. The `truncated` note names where the
+//! cut record starts, what was recovered and what was lost.
 
 use std::io::Read;
 use std::path::Path;
