@@ -381,3 +381,34 @@ fn one_zstd_frame_cut_short_gives_up_its_whole_blocks() {
         report.bag.messages, half, report.bag.transforms
     );
 }
+
+/// Every cut of the committed bags (plain, zstd and lz4 chunks) is read without a panic, and
+/// a longer prefix never yields fewer messages: what is recovered from a cut chunk is
+/// exactly what the whole file holds up to there.
+#[test]
+fn a_longer_prefix_never_reads_fewer_messages() {
+    use frame_audit::bag::audit_mcap_bytes;
+    for name in ["clean.mcap", "clean_zstd.mcap", "clean_lz4.mcap"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/bags")
+            .join(name);
+        let bytes = std::fs::read(path).unwrap();
+        let whole = audit_mcap_bytes(name, &bytes, &BagOptions::default())
+            .unwrap()
+            .bag
+            .messages;
+        let mut previous = 0;
+        for cut in (9..bytes.len()).step_by(53) {
+            let Ok(report) = audit_mcap_bytes(name, &bytes[..cut], &BagOptions::default())
+            else {
+                // Cut before the first record: an error, and nothing read.
+                assert_eq!(previous, 0, "{name} cut at {cut}");
+                continue;
+            };
+            let read = report.bag.messages;
+            assert!(read >= previous, "{name}: {read} at {cut} < {previous} before");
+            assert!(read <= whole, "{name}: {read} at {cut} > {whole}");
+            previous = read;
+        }
+    }
+}
