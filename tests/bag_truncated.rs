@@ -399,14 +399,16 @@ fn a_longer_prefix_never_reads_fewer_messages() {
             .messages;
         let mut previous = 0;
         for cut in (9..bytes.len()).step_by(53) {
-            let Ok(report) = audit_mcap_bytes(name, &bytes[..cut], &BagOptions::default())
-            else {
+            let Ok(report) = audit_mcap_bytes(name, &bytes[..cut], &BagOptions::default()) else {
                 // Cut before the first record: an error, and nothing read.
                 assert_eq!(previous, 0, "{name} cut at {cut}");
                 continue;
             };
             let read = report.bag.messages;
-            assert!(read >= previous, "{name}: {read} at {cut} < {previous} before");
+            assert!(
+                read >= previous,
+                "{name}: {read} at {cut} < {previous} before"
+            );
             assert!(read <= whole, "{name}: {read} at {cut} > {whole}");
             previous = read;
         }

@@ -126,9 +126,13 @@ fn a_lookup_on_one_side_only_is_named_and_the_moved_edge_too() {
     // Left #1 is right #3, and the mount is the edge that moved.
     assert!(
         text.contains(
-            "#1 (right #3) odom <- camera_link at 1.500000000 s (lookup): \
-             edge base_link -> camera_link: parent_from_child, source (0.010000 m, 0.000 deg apart)"
+            "edge base_link -> camera_link differs in 1 lookup: parent_from_child, source \
+             (up to 0.010000 m, 0.000 deg apart)"
         ),
+        "{text}"
+    );
+    assert!(
+        text.contains("#1 (right #3) odom <- camera_link at 1.500000000 s (lookup)\n"),
         "{text}"
     );
     let doc = json(&run(&["compare", "--json", &a, &b]));

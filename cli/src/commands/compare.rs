@@ -2,8 +2,7 @@
 //! how do their outputs and findings differ (`EvidenceRecord::compare`). Each side is an
 //! evidence JSON file or a recording (.rrd) that carries the evidence rows.
 
-use std::collections::BTreeSet;
-use std::fmt::Write as _;
+use std::collections::{BTreeMap, BTreeSet};
 use std::path::PathBuf;
 
 use frame_audit::evidence::{
@@ -119,7 +118,7 @@ fn yes_no(b: bool) -> &'static str {
 }
 
 /// How many lookup lines each kind of difference prints before it summarises.
-const SHOWN_PER_KIND: usize = 10;
+const SHOWN_PER_KIND: usize = 3;
 
 /// `lookup #a` or `n lookups, #a .. #b` for lookup numbers.
 fn span(numbers: &[usize]) -> String {
@@ -149,30 +148,68 @@ fn pair_text(left: usize, right: usize) -> String {
     }
 }
 
-/// `edge base_link -> camera_link: parent_from_child 0.010000 m, 0.00 deg apart`.
-fn edges_text(edges: &[EdgeChange]) -> String {
-    if edges.is_empty() {
-        return "the same edges, another answer (another frame-audit or a damaged record?)"
-            .to_owned();
+/// The edges that differ across a list of paired lookups, each once: its fields, the
+/// largest distances between its two values, and in how many lookups it differs.
+#[derive(Default)]
+struct EdgeSummary {
+    fields: BTreeSet<&'static str>,
+    translation_m: Option<f64>,
+    rotation_rad: Option<f64>,
+    lookups: usize,
+}
+
+fn larger(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
+        (Some(a), Some(b)) => Some(a.max(b)),
+        (a, b) => a.or(b),
     }
-    let mut text = String::new();
-    for (i, e) in edges.iter().enumerate() {
-        if i > 0 {
-            text.push_str("; ");
+}
+
+/// `edge base_link -> camera_link differs in 30 lookups: parent_from_child, source (up to
+/// 0.010000 m, 0.000 deg apart)`, one line per edge.
+fn edge_lines(list: &[(usize, usize, &Vec<EdgeChange>)]) -> Vec<String> {
+    let mut edges: BTreeMap<(&str, &str, &'static str), EdgeSummary> = BTreeMap::new();
+    for (_, _, changes) in list {
+        for e in changes.iter() {
+            let side = match e.side {
+                EdgeSide::Both => "both",
+                EdgeSide::LeftOnly => "only in the left chain",
+                EdgeSide::RightOnly => "only in the right chain",
+            };
+            let summary = edges
+                .entry((e.parent.as_str(), e.child.as_str(), side))
+                .or_default();
+            summary.fields.extend(e.fields.iter().copied());
+            summary.translation_m = larger(summary.translation_m, e.translation_apart_m);
+            summary.rotation_rad = larger(summary.rotation_rad, e.rotation_apart_rad);
+            summary.lookups += 1;
         }
-        let _ = write!(text, "edge {} -> {}: ", e.parent, e.child);
-        match e.side {
-            EdgeSide::LeftOnly => text.push_str("only in the left chain"),
-            EdgeSide::RightOnly => text.push_str("only in the right chain"),
-            EdgeSide::Both => {
-                text.push_str(&e.fields.join(", "));
-                if let (Some(t), Some(r)) = (e.translation_apart_m, e.rotation_apart_rad) {
-                    let _ = write!(text, " ({t:.6} m, {:.3} deg apart)", r.to_degrees());
+    }
+    edges
+        .into_iter()
+        .map(|((parent, child, side), e)| {
+            let what = if side == "both" {
+                let fields: Vec<&str> = e.fields.into_iter().collect();
+                let apart = match (e.translation_m, e.rotation_rad) {
+                    (Some(t), Some(r)) => {
+                        format!(" (up to {t:.6} m, {:.3} deg apart)", r.to_degrees())
+                    }
+                    _ => String::new(),
+                };
+                format!("{}{apart}", fields.join(", "))
+            } else {
+                side.to_owned()
+            };
+            format!(
+                "edge {parent} -> {child} differs in {}: {what}",
+                if e.lookups == 1 {
+                    "1 lookup".to_owned()
+                } else {
+                    format!("{} lookups", e.lookups)
                 }
-            }
-        }
-    }
-    text
+            )
+        })
+        .collect()
 }
 
 fn print_text(
@@ -273,10 +310,19 @@ fn print_text(
             other => println!("  {other:?}"),
         }
     }
+    // The edges that differ, each once, then the lookups concerned (a few).
     let detail = |list: &[(usize, usize, &Vec<EdgeChange>)]| {
+        for line in edge_lines(list) {
+            println!("    {line}");
+        }
         for (l, r, edges) in list.iter().take(SHOWN_PER_KIND) {
             let query = left.lookups.get(l - 1).map(query_text).unwrap_or_default();
-            println!("    {} {query}: {}", pair_text(*l, *r), edges_text(edges));
+            let why = if edges.is_empty() {
+                ": the same edges, another answer (another frame-audit, or a damaged record?)"
+            } else {
+                ""
+            };
+            println!("    {} {query}{why}", pair_text(*l, *r));
         }
         if list.len() > SHOWN_PER_KIND {
             println!("    ... and {} more", list.len() - SHOWN_PER_KIND);
