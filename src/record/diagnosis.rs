@@ -71,12 +71,12 @@ fn report_markdown(diagnosis: &Diagnosis) -> String {
     }
     for (rank, h) in diagnosis.hypotheses.iter().enumerate() {
         text.push_str(&format!(
-            "{}. **{}**: residual {:.4} m -> {:.4} m, confidence {:.2}; {}\n",
+            "{}. **{}**: residual {:.4} m -> {:.4} m, {}; {}\n",
             rank + 1,
             h.headline(),
             h.residual_before_m,
             h.residual_after_m,
-            h.confidence,
+            h.confidence_text(),
             h.parameters
         ));
     }
