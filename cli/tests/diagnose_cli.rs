@@ -366,3 +366,71 @@ fn urdf_input_is_diagnosed() {
     assert_eq!(code, 1, "{stdout}{stderr}");
     assert!(!json(&stdout)["hypotheses"].as_array().unwrap().is_empty());
 }
+
+/// Two hypotheses the point cannot tell apart: an inverted odometry edge (224.775 m from
+/// odom) and a camera mount in millimetres declared as metres (450 m for 0.45 m) both put
+/// the camera's origin at 225.225 m. Both say "tie with", neither claims confidence 1, and
+/// the mount, whose own unit check fails, ranks first.
+#[test]
+fn a_tie_is_named_and_broken_by_the_edges_checks() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("tie.yaml");
+    std::fs::write(
+        &file,
+        "schema_version: 1\nedges:\n\
+         - {parent: odom, child: base_link, static: true, rpy: [0, 0, 0], translation: [224.775, 0, 0]}\n\
+         - {parent: base_link, child: camera_link, static: true, rpy: [0, 0, 0], translation: [450, 0, 0]}\n",
+    )
+    .unwrap();
+    let args = |json: bool| {
+        let mut v = vec![
+            file.to_str().unwrap().to_owned(),
+            "--target".into(),
+            "odom".into(),
+            "--source".into(),
+            "camera_link".into(),
+            "--at".into(),
+            "0".into(),
+            "--point".into(),
+            "0,0,0".into(),
+            "--expect".into(),
+            "225.225,0,0".into(),
+        ];
+        if json {
+            v.push("--json".into());
+        }
+        v
+    };
+    let text_args = args(false);
+    let (code, stdout, stderr) = run(&text_args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "{stdout}{stderr}");
+    let first = stdout.lines().nth(1).unwrap();
+    assert!(
+        first.starts_with("base_link -> camera_link: translation_mm_as_m explains"),
+        "{stdout}"
+    );
+    assert!(first.contains("tie with #2"), "{stdout}");
+    assert!(
+        first.contains("ranked first as its edge's own checks fail: unit_plausibility"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("  2. odom -> base_link: inverted_edge"),
+        "{stdout}"
+    );
+    assert!(!stdout.contains("confidence 1.00"), "{stdout}");
+    let json_args = args(true);
+    let (_, stdout, _) = run(&json_args.iter().map(String::as_str).collect::<Vec<_>>());
+    let doc = json(&stdout);
+    let hypotheses = doc["hypotheses"].as_array().unwrap();
+    assert_eq!(hypotheses[0]["edge_findings"][0], "unit_plausibility");
+    assert_eq!(hypotheses[0]["confidence"], 0.0);
+    assert_eq!(hypotheses[1]["confidence"], 0.0);
+    assert!(
+        hypotheses[1]["tied_with"]
+            .as_array()
+            .unwrap()
+            .contains(&serde_json::json!(1)),
+        "{doc}"
+    );
+}
