@@ -32,15 +32,16 @@ pub struct Replayed {
     /// is the original's lookup `numbers[i]`.
     pub numbers: Vec<i64>,
     /// The original (without the skipped lookups) compared with the replay: equal when the
-    /// case reproduced bit for bit with the same tolerances. Its differences index the
-    /// replayed lookups; [`Replayed::number_of`] gives the number to show.
+    /// case reproduced bit for bit with the same tolerances. Its differences number the
+    /// replayed lookups from 1; [`Replayed::number_of`] gives the original's number to show.
     pub comparison: Comparison,
 }
 
 impl Replayed {
-    /// The number in the original record of the `index`-th replayed lookup (0-based, as
-    /// the comparison's differences count them); `None` past the end.
-    pub fn number_of(&self, index: usize) -> Option<i64> {
-        self.numbers.get(index).copied()
+    /// The number in the original record of the comparison's lookup `compared` (the
+    /// comparison numbers the replayed lookups from 1, as its differences' `lookup` does);
+    /// `None` for 0 or past the end.
+    pub fn number_of(&self, compared: usize) -> Option<i64> {
+        self.numbers.get(compared.checked_sub(1)?).copied()
     }
 }

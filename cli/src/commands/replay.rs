@@ -160,7 +160,7 @@ fn print_text(out: &Output, path: &Path, replayed: &EvidenceRecord, skipped: &[S
     let _ = out;
 }
 
-/// The lookup a difference is about: its index among the replayed lookups.
+/// The lookup a difference is about: its number among the replayed lookups, from 1.
 fn index_of(difference: &Difference) -> Option<usize> {
     match difference {
         Difference::Inputs { lookup }
@@ -170,13 +170,15 @@ fn index_of(difference: &Difference) -> Option<usize> {
     }
 }
 
-/// `difference` as JSON with its `lookup` the record's lookup number (the comparison
-/// counts the replayed lookups from 0).
+/// `difference` as JSON with its `lookup` the original record's lookup number (the
+/// comparison numbers the replayed lookups, which skip some, from 1). `right_lookup`, the
+/// replay's own number, is left out: the original's number names the lookup.
 fn numbered(difference: &Difference, replayed: &Replayed) -> serde_json::Value {
     let mut value = serde_json::to_value(difference).unwrap_or(serde_json::Value::Null);
     let number = index_of(difference).and_then(|i| replayed.number_of(i));
     if let (Some(number), Some(object)) = (number, value.as_object_mut()) {
         object.insert("lookup".to_owned(), number.into());
+        object.remove("right_lookup");
     }
     value
 }
@@ -198,6 +200,7 @@ fn print_differences(out: &Output, reproduced: bool, replayed: &Replayed) {
                 lookup,
                 only_left,
                 only_right,
+                ..
             } => {
                 let names = |v: &[(String, String, String)]| {
                     v.iter()
