@@ -57,12 +57,6 @@ struct Answer<'a> {
 
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
-        if out.rrd.is_some() || out.spawn {
-            return Err(anyhow::anyhow!(
-                "--rrd and --spawn record what a command computes; this one writes no recording"
-            )
-            .into());
-        }
         let left = evidence_file::read(&self.left)?;
         let right = evidence_file::read(&self.right)?;
         let comparison = left.record.compare(&right.record);

@@ -67,12 +67,6 @@ pub fn read_recording_quietly(path: &std::path::Path) -> Result<inspect::Recordi
 
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
-        if out.rrd.is_some() || out.spawn {
-            return Err(anyhow::anyhow!(
-                "--rrd and --spawn record what a command computes; this one writes no recording"
-            )
-            .into());
-        }
         let recording = match read_recording_quietly(&self.recording) {
             Ok(recording) => recording,
             Err(error) => {

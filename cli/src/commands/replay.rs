@@ -163,7 +163,7 @@ fn print_text(out: &Output, path: &Path, replayed: &EvidenceRecord, skipped: &[S
 /// The lookup a difference is about: its number among the replayed lookups, from 1.
 fn index_of(difference: &Difference) -> Option<usize> {
     match difference {
-        Difference::Inputs { lookup }
+        Difference::Inputs { lookup, .. }
         | Difference::Outputs { lookup, .. }
         | Difference::Findings { lookup, .. } => Some(*lookup),
         _ => None,
