@@ -74,10 +74,10 @@ fn a_tie_says_so_and_gives_every_tied_hypothesis_confidence_zero() {
     // ones that fit.
     for (i, h) in d.hypotheses.iter().enumerate() {
         for &j in &h.tied_with {
-            assert!(
-                d.hypotheses[j - 1].tied_with.contains(&(i + 1)),
-                "ties are mutual: {d}"
-            );
+            let Some(partner) = d.hypotheses.get(j - 1) else {
+                continue; // cut off by `top`: its side of the tie is not reported
+            };
+            assert!(partner.tied_with.contains(&(i + 1)), "ties are mutual: {d}");
         }
     }
     let text = d.to_string();
@@ -227,4 +227,31 @@ fn unit_factors_print_as_people_write_them() {
         .as_f64()
         .unwrap();
     assert_eq!(scale, 0.0254);
+}
+
+#[test]
+fn a_tie_with_a_hypothesis_cut_off_by_the_limit_is_still_named() {
+    let point = KnownPoint::new([0.0; 3], [224.775 + 0.45, 0.0, 0.0]);
+    let query = Query::new("odom", "camera_link", Stamp::ZERO).unwrap();
+    let options = Options {
+        max_hypotheses: 1,
+        ..Options::default()
+    };
+    let d = diagnose::diagnose(
+        &tied_robot(),
+        &query,
+        &[point],
+        &Provenance::new(),
+        &options,
+    )
+    .unwrap();
+    assert_eq!(d.hypotheses.len(), 1, "{d}");
+    let only = &d.hypotheses[0];
+    // Its partners rank past the one reported, and the tie still makes it unconfident.
+    assert!(!only.tied_with.is_empty(), "{d}");
+    assert!(only.tied_with.iter().all(|&rank| rank > 1), "{d}");
+    assert_eq!(only.confidence, 0.0, "{d}");
+    assert!(d.to_string().contains("tie with #"), "{d}");
+    // With the partners unseen, the text does not claim the checks broke the tie.
+    assert!(!d.findings_line().contains("ranked first"), "{d}");
 }

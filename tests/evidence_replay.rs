@@ -281,7 +281,7 @@ fn a_replay_reproduces_every_tree_lookup() {
 #[test]
 fn raising_the_unit_tolerance_clears_exactly_the_unit_findings() {
     let record = record_loop(&scratch("tolerant.rrd"));
-    let tolerances = replay::tolerances_from_str(
+    let tolerances = frame_audit::check::tolerances_from_str(
         "raise.yaml",
         "robot_extent_m: 1000.0\n",
         &record.configuration.tolerances,

@@ -115,9 +115,9 @@ fn inspect_and_replay_number_lookups_by_their_place_in_the_record() {
     let recorder = Recorder::disabled_with(replay::recorder_options(&record, Some(&tolerances)));
     let replayed = replay::replay(&record, &recorder).unwrap();
     assert_eq!(replayed.numbers, [1, 3, 4]);
-    let skipped: Vec<i64> = replayed.skipped.iter().map(|s| s.number).collect();
+    let skipped: Vec<usize> = replayed.skipped.iter().map(|s| s.number).collect();
     assert_eq!(skipped, [2]);
-    let changed: Vec<i64> = replayed
+    let changed: Vec<usize> = replayed
         .comparison
         .differences
         .iter()
@@ -128,13 +128,17 @@ fn inspect_and_replay_number_lookups_by_their_place_in_the_record() {
             _ => None,
         })
         .collect();
+    let failing: Vec<usize> = failing
+        .iter()
+        .map(|&n| usize::try_from(n).unwrap())
+        .collect();
     assert_eq!(changed, failing);
     std::fs::remove_file(&path).ok();
 }
 
 #[test]
 fn the_number_is_the_position_from_one() {
-    assert_eq!(inspect::lookup_number(0), 1);
-    assert_eq!(inspect::lookup_number(6), 7);
-    assert_eq!(inspect::lookup_number(usize::MAX), i64::MAX);
+    assert_eq!(frame_audit::evidence::lookup_number(0), 1);
+    assert_eq!(frame_audit::evidence::lookup_number(6), 7);
+    assert_eq!(frame_audit::evidence::lookup_number(usize::MAX), usize::MAX);
 }

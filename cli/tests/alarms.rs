@@ -323,8 +323,14 @@ fn lookup_judges_its_chain_as_its_recording_does() {
         names.sort();
         names
     };
+    let printed = names(&findings(&answer));
+    // The mount's 450 m is a warning on both sides, not an agreement on saying nothing.
+    assert!(
+        printed.iter().any(|n| n.contains("unit_plausibility")),
+        "{answer}"
+    );
     assert_eq!(
-        names(&findings(&answer)),
+        printed,
         names(&findings(&inspected)),
         "printed {answer}\nrecorded {inspected}"
     );

@@ -132,6 +132,11 @@ fn every_command_honours_or_refuses_every_global_option() {
                         }
                         assert!(!out.stdout.trim().is_empty(), "{context}");
                     }
+                    "--evidence" => {
+                        // A record that reads back, not merely a file.
+                        frame_audit::evidence::EvidenceRecord::read_file(&file)
+                            .unwrap_or_else(|e| panic!("{e}: {context}"));
+                    }
                     _ => assert!(file.is_file(), "no {} written: {context}", file.display()),
                 }
             } else {

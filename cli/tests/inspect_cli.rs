@@ -232,9 +232,5 @@ fn recording_flags_are_refused_rather_than_ignored() {
     let path = repo("recordings/correct.rrd");
     let out = run(&["inspect", "--rrd", "/nonexistent/out.rrd", &path]);
     assert_eq!(out.status, 2);
-    assert!(
-        out.stderr.contains("cannot honour --rrd"),
-        "{}",
-        out.stderr
-    );
+    assert!(out.stderr.contains("cannot honour --rrd"), "{}", out.stderr);
 }

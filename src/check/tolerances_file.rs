@@ -55,6 +55,20 @@ fn known_fields(base: &Tolerances) -> Vec<String> {
     }
 }
 
+/// Why a tolerance's number cannot be used, if it cannot: every tolerance is a bound or a
+/// length, so a negative one would make every edge a finding without saying why, and a
+/// robot of no size would make every edge a unit mistake.
+fn out_of_range(field: &str, value: &serde_json::Value) -> Option<String> {
+    let number = value.as_f64()?;
+    if !number.is_finite() || number < 0.0 {
+        return Some(format!("{number}: expected a number of at least 0"));
+    }
+    if field == "robot_extent_m" && number == 0.0 {
+        return Some("0: expected a positive number of metres".to_owned());
+    }
+    None
+}
+
 /// `base` with the fields given in `text` (YAML or JSON, an object of [`Tolerances`]
 /// fields) replaced; `file` names the text in errors.
 ///
@@ -62,7 +76,8 @@ fn known_fields(base: &Tolerances) -> Vec<String> {
 ///
 /// [`ToleranceFileError::Syntax`] for text that is not a YAML/JSON object,
 /// [`ToleranceFileError::Unknown`] for a field [`Tolerances`] does not have, and
-/// [`ToleranceFileError::Value`] for a value of the wrong type.
+/// [`ToleranceFileError::Value`] for a value of the wrong type, a negative number, or a
+/// `robot_extent_m` of 0.
 ///
 /// # Examples
 ///
@@ -77,6 +92,8 @@ fn known_fields(base: &Tolerances) -> Vec<String> {
 /// assert!(matches!(typo, Err(ToleranceFileError::Unknown { ref field, .. }) if field == "robot_extend_m"));
 /// let wrong = tolerances_from_str("wrong.json", r#"{"max_age_ns": "soon"}"#, &base);
 /// assert!(matches!(wrong, Err(ToleranceFileError::Value { .. })));
+/// let negative = tolerances_from_str("neg.yaml", "max_age_ns: -5\n", &base);
+/// assert!(matches!(negative, Err(ToleranceFileError::Value { ref field, .. }) if field == "max_age_ns"));
 /// # Ok::<(), ToleranceFileError>(())
 /// ```
 pub fn tolerances_from_str(
@@ -127,6 +144,13 @@ pub fn tolerances_from_str(
                 file: file.to_owned(),
                 field,
                 reason: e.to_string(),
+            });
+        }
+        if let Some(reason) = out_of_range(&field, &value) {
+            return Err(ToleranceFileError::Value {
+                file: file.to_owned(),
+                field,
+                reason,
             });
         }
         merged.insert(field, value);

@@ -106,9 +106,10 @@ pub struct Hypothesis {
     /// `1 - (after + f) / (next_after + f)` with `f` a quarter of the tolerance, so two
     /// hypotheses that fit equally well have confidence 0.
     pub confidence: f64,
-    /// The ranks (1-based, among the hypotheses reported) of the other hypotheses that
-    /// explain the points exactly as well: the points cannot tell them apart, so this
-    /// one's confidence is 0. Left out of the JSON when empty.
+    /// The ranks (1-based) of the other hypotheses that explain the points exactly as
+    /// well: the points cannot tell them apart, so this one's confidence is 0. A rank past
+    /// the hypotheses reported names one `top` cut off (a larger `top` shows it). Left out
+    /// of the JSON when empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub tied_with: Vec<usize>,
     /// The checks ([`crate::check::audit_transform`]) that warn or fail on the stored
@@ -232,6 +233,18 @@ impl Diagnosis {
         self.hypotheses.first().filter(|_| self.explained)
     }
 
+    /// Whether `best` leads its tie because the checks fail on its edge and on no tied
+    /// partner's (every partner reported, so the claim can be seen to hold).
+    fn checks_broke_the_tie(&self, best: &Hypothesis) -> bool {
+        !best.tied_with.is_empty()
+            && !best.edge_findings.is_empty()
+            && best.tied_with.iter().all(|rank| {
+                self.hypotheses
+                    .get(rank.wrapping_sub(1))
+                    .is_some_and(|partner| partner.edge_findings.is_empty())
+            })
+    }
+
     /// The findings line: names the edge and the mistake, or says why there is none.
     pub fn findings_line(&self) -> String {
         let before = self.residual_before_m;
@@ -248,12 +261,13 @@ impl Diagnosis {
                 before,
                 best.residual_after_m,
                 best.confidence_text(),
-                match (best.tied_with.is_empty(), best.edge_findings.is_empty()) {
-                    (false, false) => format!(
+                if self.checks_broke_the_tie(best) {
+                    format!(
                         "; ranked first as its edge's own checks fail: {}",
                         best.edge_findings.join(", ")
-                    ),
-                    _ => String::new(),
+                    )
+                } else {
+                    String::new()
                 }
             ),
             _ => format!(

@@ -576,7 +576,6 @@ impl<'a> Scorer<'a> {
             )
         });
         let next_key = |i: usize| scored.get(i + 1).map_or(residual_before_m, key);
-        let shown = scored.len().min(keep);
         scored
             .iter()
             .take(keep)
@@ -596,10 +595,10 @@ impl<'a> Scorer<'a> {
                 }
                 let (this, next) = (key(s), next_key(i));
                 // Every other hypothesis that fits exactly as well (ties are next to each
-                // other once sorted), by rank; one beyond the shown ones still makes this
-                // one's confidence 0.
+                // other once sorted), by rank, the ones `keep` cuts off too: a tie must
+                // not read as a confident answer under a small `top`.
                 let tied = |j: &usize| *j != i && quantized(key(&scored[*j])) == quantized(this);
-                let tied_with: Vec<usize> = (0..shown).filter(tied).map(|j| j + 1).collect();
+                let tied_with: Vec<usize> = (0..scored.len()).filter(tied).map(|j| j + 1).collect();
                 let previous_ties = i > 0 && tied(&(i - 1));
                 let confidence = if previous_ties || quantized(next) <= quantized(this) {
                     0.0

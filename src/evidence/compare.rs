@@ -9,7 +9,7 @@ use std::collections::{BTreeMap, VecDeque};
 
 use serde::Serialize;
 
-use super::{EdgeEvidence, EvidenceRecord, LookupEvidence, PoseEvidence, QueryTime};
+use super::{EdgeEvidence, EvidenceRecord, LookupEvidence, PoseEvidence, QueryTime, lookup_number};
 
 /// What pairs two lookups: the call, the frames and the time asked for (and, for time
 /// travel, the source side's time and the fixed frame). The times a lookup was evaluated
@@ -64,13 +64,13 @@ fn pair_lookups(
             .and_then(VecDeque::pop_front)
         {
             Some(r) => pairs.push(LookupPair {
-                left: index + 1,
-                right: r + 1,
+                left: lookup_number(index),
+                right: lookup_number(r),
             }),
-            None => left_only.push(index + 1),
+            None => left_only.push(lookup_number(index)),
         }
     }
-    let mut right_only: Vec<usize> = waiting.into_values().flatten().map(|r| r + 1).collect();
+    let mut right_only: Vec<usize> = waiting.into_values().flatten().map(lookup_number).collect();
     right_only.sort_unstable();
     (pairs, left_only, right_only)
 }

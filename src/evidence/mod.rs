@@ -44,6 +44,7 @@ mod compare;
 mod config;
 mod label;
 mod lookup;
+mod numbering;
 pub mod rows;
 
 use std::path::{Path, PathBuf};
@@ -62,6 +63,7 @@ pub use lookup::{
     EdgeEvidence, HopSource, LookupEvidence, OutputEvidence, PoseEvidence, Query, QueryTime,
     ReferenceEvidence, SampleEvidence, TimeTravelEvidence,
 };
+pub use numbering::lookup_number;
 use rows::EvidenceGap;
 
 /// The schema version this build writes and reads.

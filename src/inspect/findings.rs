@@ -8,7 +8,7 @@ use crate::record::layout::{TIMELINE_LOOKUP, TIMELINE_STAMP};
 /// One finding: a row of the `findings/table`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FindingRow {
-    /// The number of the lookup it was found in ([`super::lookup_number`]: its 1-based position among the evidence record's lookups; for a refused insert, the
+    /// The number of the lookup it was found in ([`crate::evidence::lookup_number`]: its 1-based position among the evidence record's lookups; for a refused insert, the
     /// insert's own number). Without a readable evidence record, the `lookup` timeline.
     pub lookup: i64,
     /// Its time on the `stamp` timeline, ns.

@@ -10,7 +10,7 @@ use crate::record::layout::TIMELINE_LOOKUP;
 /// One hop of one lookup: a row of the `lookup/hops` table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HopRow {
-    /// The number of the lookup it belongs to ([`super::lookup_number`]).
+    /// The number of the lookup it belongs to ([`crate::evidence::lookup_number`]).
     pub lookup: i64,
     /// Its number in application order, from 1 at the source end.
     pub hop: i64,

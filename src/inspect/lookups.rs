@@ -8,7 +8,7 @@ use crate::record::layout::{TIMELINE_LOOKUP, TIMELINE_STAMP};
 /// One audited lookup (or chain, composition): a row of the `lookups` table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LookupRow {
-    /// Its number, from 1 ([`super::lookup_number`]: its 1-based position among the evidence record's lookups).
+    /// Its number, from 1 ([`crate::evidence::lookup_number`]: its 1-based position among the evidence record's lookups).
     /// Without a readable evidence record, its place on the `lookup` timeline (the same
     /// until the first refused insert or a program's own findings).
     pub lookup: i64,

@@ -65,7 +65,6 @@ pub use hops::HopRow;
 pub use kind::{BAG_APPLICATION_ID, RecordingKind};
 pub use logged::LoggedFinding;
 pub use lookups::LookupRow;
-pub use numbering::lookup_number;
 pub use recording::{Recording, Truncation};
 pub use summary::{
     FailingLookup, FaultBasis, FaultyHop, FindingGroup, RESIDUAL_TOLERANCE_M, Report, TimeRef,

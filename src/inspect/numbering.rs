@@ -1,7 +1,5 @@
-//! One numbering for every output of every command: **a lookup's number is its 1-based
-//! position among the lookups of the recording's evidence record, in recorded order**
-//! (#1 is the first). `inspect` numbers its rows with it, `replay` its replayed and
-//! skipped lookups; both through [`lookup_number`].
+//! `inspect` numbers its rows by the evidence record ([`crate::evidence::lookup_number`]:
+//! a lookup's 1-based position among the record's lookups), as `replay` and `compare` do.
 //!
 //! The recording's `lookup` timeline counts audited lookups only, while the evidence
 //! record also holds refused inserts and findings a program logged itself: the two agree
@@ -10,18 +8,14 @@
 
 use std::collections::HashMap;
 
+use crate::evidence::lookup_number;
+
 use super::{FindingRow, HopRow, LookupRow};
 use crate::evidence::EvidenceRecord;
 
-/// The number of the lookup at `position` (0-based) in an evidence record's lookups.
-///
-/// # Examples
-///
-/// ```
-/// assert_eq!(frame_audit::inspect::lookup_number(0), 1);
-/// ```
-pub fn lookup_number(position: usize) -> i64 {
-    i64::try_from(position).map_or(i64::MAX, |p| p.saturating_add(1))
+/// [`lookup_number`] as a row's number (rows hold timeline values, which are `i64`).
+fn row_number(position: usize) -> i64 {
+    i64::try_from(lookup_number(position)).unwrap_or(i64::MAX)
 }
 
 /// The calls whose refusal the evidence records as an entry of its own.
@@ -45,7 +39,7 @@ impl Numbering {
         let mut audited = HashMap::new();
         let mut refused = HashMap::new();
         for (position, lookup) in record.lookups.iter().enumerate() {
-            let number = lookup_number(position);
+            let number = row_number(position);
             let query = &lookup.query;
             if is_insert_call(&query.kind) {
                 refused

@@ -19,7 +19,7 @@ pub const RESIDUAL_TOLERANCE_M: f64 = 1e-3;
 /// A point on the recording's timelines.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct TimeRef {
-    /// The lookup's number ([`super::lookup_number`]).
+    /// The lookup's number ([`crate::evidence::lookup_number`]).
     pub lookup: i64,
     /// The `stamp` timeline, ns.
     pub stamp_ns: i64,
@@ -91,7 +91,7 @@ pub struct FaultyHop {
 /// A lookup with a warning or an error, and where it goes wrong.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FailingLookup {
-    /// The lookup's number ([`super::lookup_number`]).
+    /// The lookup's number ([`crate::evidence::lookup_number`]).
     pub lookup: i64,
     /// Its query time, ns.
     pub query_ns: i64,

@@ -55,11 +55,10 @@ mod outcome;
 mod own_chain;
 mod rebuild;
 mod recorder_options;
-mod tolerances;
 mod tree_lookup;
 
 use crate::evidence::EvidenceRecord;
-use crate::inspect::lookup_number;
+use crate::evidence::lookup_number;
 use crate::record::Recorder;
 use crate::record::replayed;
 #[cfg(doc)]
@@ -70,7 +69,6 @@ use tree_lookup::replay_one;
 pub use error::ReplayError;
 pub use outcome::{Replayed, Skipped};
 pub use recorder_options::recorder_options;
-pub use tolerances::{read_tolerances, tolerances_from_str};
 
 /// The calls a tree answers, by the name recordings give them.
 fn tree_kind(kind: &str) -> Option<&'static str> {

@@ -8,9 +8,9 @@ use crate::evidence::{Comparison, EvidenceRecord};
 pub struct Skipped {
     /// Its index in the original record's lookups.
     pub index: usize,
-    /// Its number, as every output names it ([`crate::inspect::lookup_number`] of
+    /// Its number, as every output names it ([`crate::evidence::lookup_number`] of
     /// `index`: #1 is the record's first lookup).
-    pub number: i64,
+    pub number: usize,
     /// Its seq in the original recording.
     pub seq: i64,
     /// Its call (`chain`, `check`, ...).
@@ -27,10 +27,10 @@ pub struct Replayed {
     pub record: EvidenceRecord,
     /// The recorded lookups it did not replay.
     pub skipped: Vec<Skipped>,
-    /// The number in the original record ([`crate::inspect::lookup_number`]) of each
+    /// The number in the original record ([`crate::evidence::lookup_number`]) of each
     /// replayed lookup: `record.lookups[i]`, and the `i`-th lookup the comparison pairs,
     /// is the original's lookup `numbers[i]`.
-    pub numbers: Vec<i64>,
+    pub numbers: Vec<usize>,
     /// The original (without the skipped lookups) compared with the replay: equal when the
     /// case reproduced bit for bit with the same tolerances. Its differences number the
     /// replayed lookups from 1; [`Replayed::number_of`] gives the original's number to show.
@@ -41,7 +41,7 @@ impl Replayed {
     /// The number in the original record of the comparison's lookup `compared` (the
     /// comparison numbers the replayed lookups from 1, as its differences' `lookup` does);
     /// `None` for 0 or past the end.
-    pub fn number_of(&self, compared: usize) -> Option<i64> {
+    pub fn number_of(&self, compared: usize) -> Option<usize> {
         self.numbers.get(compared.checked_sub(1)?).copied()
     }
 }

@@ -12,7 +12,7 @@ use serde::Deserialize;
 
 use super::parse_time;
 use crate::answer::{self, ChainHop};
-use crate::input::{InputArgs, Loaded};
+use crate::input::{InputArgs, Loaded, ToleranceArgs};
 use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
@@ -42,6 +42,8 @@ pub struct Args {
     /// Answer every lookup of this JSON-lines file, one answer per line, in order.
     #[arg(long, value_name = "FILE.jsonl", conflicts_with_all = ["target", "source"])]
     queries: Option<PathBuf>,
+    #[command(flatten)]
+    judged: ToleranceArgs,
 }
 
 /// One line of a queries file.
@@ -139,7 +141,12 @@ impl Request<'_> {
 
     /// The findings on the answer's chain, judged as the recording judges the same lookup.
     /// Time travel mixes two times on purpose: its stamps are not checked for age.
-    fn findings(&self, answered: &Answered, loaded: &Loaded) -> Vec<answer::FindingRow> {
+    fn findings(
+        &self,
+        answered: &Answered,
+        loaded: &Loaded,
+        tolerances: &Tolerances,
+    ) -> Vec<answer::FindingRow> {
         let query = self.fixed.is_none().then(|| {
             answer::check_time(
                 self.target_at,
@@ -148,11 +155,7 @@ impl Request<'_> {
             )
         });
         let mut findings = answer::file_findings(&loaded.findings, &answered.hops);
-        findings.extend(answer::chain_findings(
-            &answered.chain,
-            query,
-            &Tolerances::default(),
-        ));
+        findings.extend(answer::chain_findings(&answered.chain, query, tolerances));
         findings
     }
 }
@@ -193,10 +196,11 @@ fn query_answer(tree: &FrameTree, line: &str) -> (String, bool) {
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
         let loaded = self.input.load()?;
-        let recorder = recording::open(out, &loaded)?;
+        let tolerances = self.judged.tolerances()?;
+        let recorder = recording::open_judged(out, &loaded, &tolerances)?;
         let status = match &self.queries {
             Some(path) => answer_queries(&loaded.tree, path, out, &recorder)?,
-            None => self.answer_one(&loaded, out, &recorder)?,
+            None => self.answer_one(&loaded, &tolerances, out, &recorder)?,
         };
         recording::finish(&recorder, out)?;
         Ok(status)
@@ -205,6 +209,7 @@ impl Args {
     fn answer_one(
         &self,
         loaded: &Loaded,
+        tolerances: &Tolerances,
         out: &Output,
         recorder: &recording::Recorder,
     ) -> anyhow::Result<Status> {
@@ -225,7 +230,7 @@ impl Args {
         }
         match request.answer(tree) {
             Ok(answered) => {
-                let findings = request.findings(&answered, loaded);
+                let findings = request.findings(&answered, loaded, tolerances);
                 if out.json {
                     println!(
                         "{}",

@@ -58,7 +58,7 @@ struct Answer<'a> {
 #[derive(Serialize)]
 struct SkippedAnswer<'a> {
     /// Its number in the record (#1 is the first lookup).
-    lookup: i64,
+    lookup: usize,
     seq: i64,
     kind: &'a str,
     reason: &'a str,
@@ -69,7 +69,7 @@ impl Args {
         let file = evidence_file::read(&self.record)?;
         let record = file.record;
         let tolerances = match &self.tolerances {
-            Some(path) => Some(replay::read_tolerances(
+            Some(path) => Some(frame_audit::check::read_tolerances(
                 path,
                 &record.configuration.tolerances,
             )?),
@@ -175,8 +175,28 @@ fn index_of(difference: &Difference) -> Option<usize> {
 /// replay's own number, is left out: the original's number names the lookup.
 fn numbered(difference: &Difference, replayed: &Replayed) -> serde_json::Value {
     let mut value = serde_json::to_value(difference).unwrap_or(serde_json::Value::Null);
-    let number = index_of(difference).and_then(|i| replayed.number_of(i));
-    if let (Some(number), Some(object)) = (number, value.as_object_mut()) {
+    let Some(object) = value.as_object_mut() else {
+        return value;
+    };
+    if let Difference::Unpaired {
+        left_only,
+        right_only,
+    } = difference
+    {
+        // The replay's k-th lookup replays the original's `number_of(k)` too.
+        let original = |v: &[usize]| -> Vec<Option<usize>> {
+            v.iter().map(|&k| replayed.number_of(k)).collect()
+        };
+        object.insert(
+            "left_only".to_owned(),
+            serde_json::json!(original(left_only)),
+        );
+        object.insert(
+            "right_only".to_owned(),
+            serde_json::json!(original(right_only)),
+        );
+    }
+    if let Some(number) = index_of(difference).and_then(|i| replayed.number_of(i)) {
         object.insert("lookup".to_owned(), number.into());
         object.remove("right_lookup");
     }

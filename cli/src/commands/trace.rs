@@ -1,13 +1,13 @@
 //! `frame-audit trace`: a point pushed through a lookup hop by hop, and where it lands
 //! against where it should.
 
-use frame_audit::check::{self, Tolerances};
+use frame_audit::check;
 use frame_audit::tree::LookupTime;
 use serde_json::json;
 
 use super::{parse_point, parse_time};
 use crate::answer;
-use crate::input::InputArgs;
+use crate::input::{InputArgs, ToleranceArgs};
 use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
@@ -30,12 +30,15 @@ pub struct Args {
     /// When: `latest`, seconds or nanoseconds (`1500000000ns`).
     #[arg(long, default_value = "latest", value_parser = parse_time)]
     at: LookupTime,
+    #[command(flatten)]
+    judged: ToleranceArgs,
 }
 
 impl Args {
     pub fn run(self, out: &Output) -> Outcome {
         let loaded = self.input.load()?;
-        let recorder = recording::open(out, &loaded)?;
+        let tolerances = self.judged.tolerances()?;
+        let recorder = recording::open_judged(out, &loaded, &tolerances)?;
         let trace =
             match loaded
                 .tree
@@ -48,7 +51,6 @@ impl Args {
                 }
             };
         let chain = trace.chain();
-        let tolerances = Tolerances::default();
         let query = answer::check_time(self.at, trace.stamp, loaded.newest_dynamic_stamp());
         let mut findings = answer::file_findings(&loaded.findings, &answer::chain_of(&trace));
         findings.extend(answer::chain_findings(&chain, Some(query), &tolerances));
