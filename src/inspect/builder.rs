@@ -52,7 +52,7 @@ pub(crate) struct Builder {
     /// Chunks under the diagnosis's scene were seen.
     diagnosis_seen: bool,
     diagnosis: DiagnosisRow,
-    logged_findings: Vec<LoggedFinding>,
+    bag_findings: Vec<LoggedFinding>,
     edges: Edges,
     lookups: Vec<LookupRow>,
     hops: Vec<HopRow>,
@@ -131,7 +131,7 @@ impl Builder {
         } else if is_under(entity, layout::FRAMES) {
             self.edges.add_frames(table);
         } else if entity == layout::FINDINGS {
-            logged::add_bag_lines(table, &mut self.logged_findings);
+            logged::add_bag_lines(table, &mut self.bag_findings);
         }
     }
 
@@ -183,7 +183,7 @@ impl Builder {
             findings,
             calls: self.calls,
             evidence: self.evidence,
-            logged_findings: self.logged_findings,
+            bag_findings: self.bag_findings,
             diagnosis,
             record,
         }

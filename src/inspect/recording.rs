@@ -51,7 +51,7 @@ pub struct Recording {
     pub evidence: Vec<EvidenceRow>,
     /// A bag audit's findings, from its findings log (a bag recording has no findings
     /// table); empty for other recordings.
-    pub logged_findings: Vec<LoggedFinding>,
+    pub bag_findings: Vec<LoggedFinding>,
     /// The diagnosis of a diagnosis recording.
     pub diagnosis: Option<DiagnosisRow>,
     /// The evidence record assembled from `evidence` while reading (the numbering needs

@@ -333,7 +333,7 @@ impl Recording {
                 }
             })
             .collect();
-        let mut bag_findings = self.logged_findings.clone();
+        let mut bag_findings = self.bag_findings.clone();
         bag_findings.sort_by_key(|f| std::cmp::Reverse(severity_rank(&f.severity)));
         Report {
             kind: self.kind,

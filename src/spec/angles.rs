@@ -5,8 +5,9 @@
 //! one), and a roll-pitch-yaw whose every value is a whole number, one of them at least 2
 //! (`[0, 5, 0]`, `[0, 0, 3]`: round numbers of degrees). Correct radians are fractions
 //! (`1.5708`, `3.14159`, `0.35`); `0` and `1` alone prove nothing, so `[0, 0, 0]` and
-//! `[0, 0, 1]` are not flagged. Neither sign fires on the 69 URDFs of Pinocchio's
-//! example-robot-data (UR, Panda, ANYmal, Talos, TIAGo, PR2 and the rest).
+//! `[0, 0, 1]` are not flagged. Neither sign fires on the 67 URDFs of Pinocchio's
+//! example-robot-data that read (UR, Panda, ANYmal, Talos, TIAGo, PR2 and the rest; two
+//! of its 69 are refused as malformed).
 //!
 //! A URDF joint's value is judged where it is given (`--joint`, `--joints`), not here.
 
@@ -18,20 +19,29 @@ const FULL_TURN_RAD: f64 = std::f64::consts::TAU;
 /// A full turn written rounded (`6.2832`) is still a full turn.
 const ROUNDING_RAD: f64 = 0.01;
 
-/// Why the angles of one pose look like degrees, if they do.
-fn degrees_sign(angles_rad: &[f64]) -> Option<String> {
+/// The smallest whole number that, with every other value whole, reads as degrees.
+const ROUND_DEGREES: f64 = 2.0;
+
+/// Why the angles of one pose look like degrees, if they do, and the threshold that sign
+/// crossed (the finding's `threshold`, so that `measured` is past it).
+fn degrees_sign(angles_rad: &[f64]) -> Option<(String, f64)> {
     if let Some(big) = angles_rad
         .iter()
         .find(|a| a.abs() > FULL_TURN_RAD + ROUNDING_RAD)
     {
-        return Some(format!(
-            "{big} rad is more than a full turn ({FULL_TURN_RAD:.6} rad)"
+        return Some((
+            format!("{big} rad is more than a full turn ({FULL_TURN_RAD:.6} rad)"),
+            FULL_TURN_RAD,
         ));
     }
     let whole = angles_rad.iter().all(|a| a.fract() == 0.0);
-    let round = angles_rad.iter().any(|a| a.abs() >= 2.0);
-    (angles_rad.len() == 3 && whole && round)
-        .then(|| "every value is a whole number, as degrees are written".to_owned())
+    let round = angles_rad.iter().any(|a| a.abs() >= ROUND_DEGREES);
+    (angles_rad.len() == 3 && whole && round).then(|| {
+        (
+            "every value is a whole number, as degrees are written".to_owned(),
+            ROUND_DEGREES,
+        )
+    })
 }
 
 fn list(values: &[f64]) -> String {
@@ -51,7 +61,7 @@ fn radian_angles(pose: &PoseEntry) -> Option<(Vec<f64>, &'static str, &'static s
 
 fn finding(file: &str, edge: &EdgeEntry, pose: &PoseEntry, what: &str) -> Option<FileFinding> {
     let (angles, field, instead) = radian_angles(pose)?;
-    let why = degrees_sign(&angles)?;
+    let (why, threshold) = degrees_sign(&angles)?;
     let as_radians: Vec<f64> = angles.iter().map(|a| a.to_radians()).collect();
     let items: Vec<String> = as_radians.iter().map(|v| format!("{v:.6}")).collect();
     let worst = angles.iter().fold(0.0_f64, |m, a| m.max(a.abs()));
@@ -66,7 +76,7 @@ fn finding(file: &str, edge: &EdgeEntry, pose: &PoseEntry, what: &str) -> Option
         parent: Some(edge.parent.clone()),
         child: Some(edge.child.clone()),
         measured: worst,
-        threshold: FULL_TURN_RAD,
+        threshold,
         message: format!(
             "{file}: edge {} -> {}: {what}{field} {} reads as degrees ({why}); in radians \
              those degrees are [{}]. If they are degrees, {fix}",
