@@ -155,7 +155,12 @@ impl Builder {
         );
         let record = record.ok();
         if let Some(record) = &record {
-            Numbering::of(record).apply(&mut lookups, &mut hops, &mut findings);
+            if !Numbering::of(record).apply(&mut lookups, &mut hops, &mut findings) {
+                log::warn!(
+                    "the evidence record does not hold every lookup the recording shows; \
+                     lookups are numbered by the recording's lookup timeline"
+                );
+            }
             lookups.sort_by_key(|l| l.lookup);
             hops.sort_by_key(|h| (h.lookup, h.hop));
         }

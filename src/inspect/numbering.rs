@@ -54,41 +54,60 @@ impl Numbering {
         Numbering { audited, refused }
     }
 
-    /// `lookups`, `hops` and `findings` with their `lookup` set to the number. A row the
-    /// record does not hold (a damaged or cut record) keeps its timeline value.
+    /// `lookups`, `hops` and `findings` with their `lookup` set to the number, when the
+    /// record numbers every one of them; otherwise (a damaged or cut record) all keep
+    /// their timeline values, so one report never mixes the two counts (which could give
+    /// two lookups one number and merge their hops). Returns whether it renumbered.
     pub(super) fn apply(
         &self,
         lookups: &mut [LookupRow],
         hops: &mut [HopRow],
         findings: &mut [FindingRow],
-    ) {
+    ) -> bool {
         let mut by_seq: HashMap<i64, i64> = HashMap::new();
+        for lookup in lookups.iter() {
+            match self.audited.get(&(lookup.lookup, lookup.kind.clone())) {
+                Some(&number) => by_seq.insert(lookup.lookup, number),
+                None => return false,
+            };
+        }
+        let Some(hop_numbers) = hops
+            .iter()
+            .map(|hop| by_seq.get(&hop.lookup).copied())
+            .collect::<Option<Vec<i64>>>()
+        else {
+            return false;
+        };
+        let Some(finding_numbers) = findings
+            .iter()
+            .map(|finding| {
+                if finding.is_refusal() {
+                    self.refused
+                        .get(&(
+                            finding.lookup,
+                            finding.parent.clone(),
+                            finding.child.clone(),
+                        ))
+                        .copied()
+                } else {
+                    by_seq.get(&finding.lookup).copied()
+                }
+            })
+            .collect::<Option<Vec<i64>>>()
+        else {
+            return false;
+        };
         for lookup in lookups.iter_mut() {
-            if let Some(&number) = self.audited.get(&(lookup.lookup, lookup.kind.clone())) {
-                by_seq.insert(lookup.lookup, number);
+            if let Some(&number) = by_seq.get(&lookup.lookup) {
                 lookup.lookup = number;
             }
         }
-        for hop in hops.iter_mut() {
-            if let Some(&number) = by_seq.get(&hop.lookup) {
-                hop.lookup = number;
-            }
+        for (hop, number) in hops.iter_mut().zip(hop_numbers) {
+            hop.lookup = number;
         }
-        for finding in findings.iter_mut() {
-            let number = if finding.is_refusal() {
-                self.refused
-                    .get(&(
-                        finding.lookup,
-                        finding.parent.clone(),
-                        finding.child.clone(),
-                    ))
-                    .copied()
-            } else {
-                by_seq.get(&finding.lookup).copied()
-            };
-            if let Some(number) = number {
-                finding.lookup = number;
-            }
+        for (finding, number) in findings.iter_mut().zip(finding_numbers) {
+            finding.lookup = number;
         }
+        true
     }
 }
