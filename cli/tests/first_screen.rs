@@ -1,0 +1,521 @@
+//! What the first screen of each command's recording holds, read from the recording itself
+//! without the viewer: the blueprint it carries names the views and the entities each one
+//! shows, and every view on the first screen (a tab behind another is not) must have
+//! something to draw at the start and at the end of the time panel's timeline. The 3D view
+//! of a recording of a tree file must also carry an eye (the viewer's own choice can miss a
+//! robot whose mistake stretched the scene over hundreds of metres).
+
+mod common;
+
+use std::collections::HashMap;
+
+use common::{data, run};
+use rerun::external::re_log_encoding::DecoderApp;
+use rerun::external::re_log_types::{LogMsg, StoreId};
+use rerun::log::Chunk;
+
+/// One view of the active blueprint.
+#[derive(Debug)]
+struct View {
+    id: String,
+    class: String,
+    name: String,
+    origin: String,
+    /// `+ /a/**`, `- /b`: the view's query, or `+ origin/**` without one.
+    queries: Vec<String>,
+    has_eye: bool,
+}
+
+/// A recording read back: its data chunks, the active blueprint's views on the first screen
+/// and the time panel's timeline.
+struct Screen {
+    chunks: Vec<Chunk>,
+    views: Vec<View>,
+    timeline: Option<String>,
+}
+
+fn strings(chunk: &Chunk, component: &str) -> Vec<String> {
+    let Some(descriptor) = chunk
+        .component_descriptors()
+        .find(|d| d.component.as_str() == component)
+    else {
+        return Vec::new();
+    };
+    chunk
+        .iter_slices::<String>(descriptor.component)
+        .flat_map(|batch| batch.into_iter().map(|s| s.to_string()))
+        .collect()
+}
+
+fn u8s(chunk: &Chunk, component: &str) -> Vec<u8> {
+    let Some(descriptor) = chunk
+        .component_descriptors()
+        .find(|d| d.component.as_str() == component)
+    else {
+        return Vec::new();
+    };
+    chunk
+        .iter_slices::<u8>(descriptor.component)
+        .flat_map(|batch| batch.to_vec())
+        .collect()
+}
+
+fn read(path: &std::path::Path) -> Screen {
+    let bytes = std::fs::read(path).expect("the recording exists");
+    let mut data = Vec::new();
+    let mut blueprints: HashMap<StoreId, Vec<Chunk>> = HashMap::new();
+    let mut active = None;
+    for message in DecoderApp::decode_lazy(bytes.as_slice()) {
+        match message.expect("the recording decodes") {
+            LogMsg::ArrowMsg(store, arrow) => {
+                let chunk = Chunk::from_arrow_msg(&arrow).expect("a chunk");
+                if store.is_blueprint() {
+                    blueprints.entry(store).or_default().push(chunk);
+                } else {
+                    data.push(chunk);
+                }
+            }
+            LogMsg::BlueprintActivationCommand(command) if command.make_active => {
+                active = Some(command.blueprint_id);
+            }
+            _ => {}
+        }
+    }
+    let active = active.expect("the recording activates a blueprint");
+    let chunks = blueprints.remove(&active).unwrap_or_default();
+    // Views that are a tab behind the first of their container are not on the first screen.
+    let mut hidden: Vec<String> = Vec::new();
+    let mut timeline = None;
+    let mut views: HashMap<String, View> = HashMap::new();
+    let mut queries: HashMap<String, Vec<String>> = HashMap::new();
+    let mut eyes: Vec<String> = Vec::new();
+    for chunk in &chunks {
+        let path = chunk.entity_path().to_string();
+        if path.starts_with("/container/") && u8s(chunk, "ContainerBlueprint:container_kind") == [1]
+        {
+            // ContainerKind 1 is Tabs.
+            let contents = strings(chunk, "ContainerBlueprint:contents");
+            hidden.extend(contents.into_iter().skip(1));
+        }
+        if path == "/time_panel"
+            && let Some(name) = strings(chunk, "TimePanelBlueprint:timeline").pop()
+        {
+            timeline = Some(name);
+        }
+        if let Some(rest) = path.strip_prefix("/view/") {
+            let mut parts = rest.splitn(2, '/');
+            let id = parts.next().unwrap_or_default().to_owned();
+            match parts.next() {
+                None => {
+                    let class = strings(chunk, "ViewBlueprint:class_identifier");
+                    if let Some(class) = class.first() {
+                        views.insert(
+                            id.clone(),
+                            View {
+                                id: id.clone(),
+                                class: class.clone(),
+                                name: strings(chunk, "ViewBlueprint:display_name")
+                                    .pop()
+                                    .unwrap_or_default(),
+                                origin: strings(chunk, "ViewBlueprint:space_origin")
+                                    .pop()
+                                    .unwrap_or_else(|| "/".to_owned()),
+                                queries: Vec::new(),
+                                has_eye: false,
+                            },
+                        );
+                    }
+                }
+                Some("ViewContents") => {
+                    queries
+                        .entry(id)
+                        .or_default()
+                        .extend(strings(chunk, "ViewContents:query"));
+                }
+                Some("EyeControls3D") => eyes.push(id),
+                Some(_) => {}
+            }
+        }
+    }
+    let views = views
+        .into_values()
+        .filter(|v| !hidden.contains(&format!("/view/{}", v.id)))
+        .map(|mut v| {
+            v.queries = queries
+                .remove(&v.id)
+                .filter(|q| !q.is_empty())
+                .unwrap_or_else(|| vec![format!("+ {}/**", v.origin.trim_end_matches('/'))]);
+            v.has_eye = eyes.contains(&v.id);
+            v
+        })
+        .collect();
+    Screen {
+        chunks: data,
+        views,
+        timeline,
+    }
+}
+
+/// Whether `entity` is picked by the query expression `rule` (`/a/**` or `/a`).
+fn matches(rule: &str, entity: &str) -> bool {
+    match rule.strip_suffix("/**") {
+        Some(root) => root.is_empty() || entity == root || entity.starts_with(&format!("{root}/")),
+        None => entity == rule,
+    }
+}
+
+fn shows(view: &View, entity: &str) -> bool {
+    let mut shown = false;
+    for query in &view.queries {
+        let query = query.replace("$origin", view.origin.trim_end_matches('/'));
+        let query = query.trim();
+        if let Some(rule) = query.strip_prefix("+ ") {
+            shown |= matches(rule.trim(), entity);
+        } else if let Some(rule) = query.strip_prefix("- ") {
+            shown &= !matches(rule.trim(), entity);
+        } else {
+            // A rule without a sign includes.
+            shown |= matches(query, entity);
+        }
+    }
+    shown
+}
+
+/// The components a view of `class` draws; metadata such as `parent` or
+/// `CoordinateFrame:frame` alone draws nothing.
+fn draws(class: &str, component: &str) -> bool {
+    let prefixes: &[&str] = match class {
+        "3D" => &[
+            "Points3D:positions",
+            "LineStrips3D:strips",
+            "TransformAxes3D:",
+            "Arrows3D:vectors",
+            "Boxes3D:",
+        ],
+        "TimeSeries" => &["Scalars:scalars"],
+        "TextLog" => &["TextLog:text"],
+        "TextDocument" => &["TextDocument:text"],
+        _ => &[""],
+    };
+    prefixes.iter().any(|p| component.starts_with(p))
+}
+
+fn time_column<'a>(chunk: &'a Chunk, timeline: &str) -> Option<&'a rerun::TimeColumn> {
+    chunk
+        .timelines()
+        .iter()
+        .find(|(name, _)| name.as_str() == timeline)
+        .map(|(_, column)| column)
+}
+
+/// Whether the view has something to draw at `time` on `timeline`: a 3D view or a text
+/// document shows the latest row at or before the time (or a static one); a plot, a log
+/// or a table shows every row on the timeline.
+fn has_data_at(screen: &Screen, view: &View, timeline: &str, time: i64) -> bool {
+    let latest_at = matches!(view.class.as_str(), "3D" | "TextDocument");
+    screen.chunks.iter().any(|chunk| {
+        if !shows(view, &chunk.entity_path().to_string()) {
+            return false;
+        }
+        if !chunk
+            .component_descriptors()
+            .any(|d| draws(&view.class, d.component.as_str()))
+        {
+            return false;
+        }
+        if chunk.is_static() {
+            return true;
+        }
+        let Some(column) = time_column(chunk, timeline) else {
+            return false;
+        };
+        !latest_at || column.times_raw().iter().any(|t| *t <= time)
+    })
+}
+
+/// The views on the first screen that have nothing to draw at the timeline's start or
+/// end, in words; empty when every view is filled.
+fn empty_views(screen: &Screen) -> Vec<String> {
+    let Some(timeline) = screen.timeline.as_deref() else {
+        return vec!["the blueprint names no timeline for the time panel".to_owned()];
+    };
+    let times: Vec<i64> = screen
+        .chunks
+        .iter()
+        .filter_map(|c| time_column(c, timeline))
+        .flat_map(|c| c.times_raw().iter().copied())
+        .collect();
+    let (Some(start), Some(end)) = (times.iter().min(), times.iter().max()) else {
+        return vec![format!("no row is on the timeline {timeline}")];
+    };
+    let mut empty = Vec::new();
+    if std::env::var_os("FIRST_SCREEN_DEBUG").is_some() {
+        for c in &screen.chunks {
+            let comps: Vec<String> = c.component_descriptors().map(|d| d.component.as_str().to_owned()).collect();
+            eprintln!("{} static={} {:?} {:?}", c.entity_path(), c.is_static(), comps, c.timelines().keys().collect::<Vec<_>>());
+        }
+    }
+    for view in &screen.views {
+        for (when, time) in [("start", *start), ("end", *end)] {
+            if !has_data_at(screen, view, timeline, time) {
+                empty.push(format!(
+                    "{} view \"{}\" ({}) is empty at the {when} of {timeline}",
+                    view.class,
+                    view.name,
+                    view.queries.join(", ")
+                ));
+            }
+        }
+    }
+    empty.sort();
+    empty
+}
+
+fn record(name: &str, args: &[&str]) -> (Screen, std::path::PathBuf, tempfile::TempDir) {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let rrd = dir.path().join(format!("{name}.rrd"));
+    let rrd_arg = rrd.display().to_string();
+    let mut all: Vec<&str> = args.to_vec();
+    all.extend(["--rrd", &rrd_arg]);
+    let ran = run(&all);
+    assert!(
+        ran.status == 0 || ran.status == 1,
+        "{name}: exit {}: {}",
+        ran.status,
+        ran.stderr
+    );
+    (read(&rrd), rrd, dir)
+}
+
+fn assert_filled(name: &str, screen: &Screen) {
+    assert!(!screen.views.is_empty(), "{name}: the blueprint shows no view");
+    let empty = empty_views(screen);
+    assert!(empty.is_empty(), "{name}: {}", empty.join("\n"));
+}
+
+fn assert_eye_on_3d(name: &str, screen: &Screen) {
+    let views_3d: Vec<&View> = screen.views.iter().filter(|v| v.class == "3D").collect();
+    assert!(!views_3d.is_empty(), "{name}: no 3D view");
+    for view in views_3d {
+        assert!(view.has_eye, "{name}: the 3D view \"{}\" has no eye", view.name);
+    }
+}
+
+/// The text of every row of `entity`'s text log.
+fn log_lines(screen: &Screen, entity: &str) -> Vec<String> {
+    screen
+        .chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == entity)
+        .flat_map(|c| strings(c, "TextLog:text"))
+        .collect()
+}
+
+#[test]
+fn lookup_on_a_tree_file_opens_on_the_robot_with_every_view_filled() {
+    let file = data("mistakes.yaml");
+    let (screen, _, _dir) = record(
+        "lookup",
+        &[
+            "lookup",
+            &file,
+            "--target",
+            "map",
+            "--source",
+            "camera_optical_frame",
+        ],
+    );
+    assert_filled("lookup", &screen);
+    assert_eye_on_3d("lookup", &screen);
+}
+
+#[test]
+fn trace_opens_with_every_view_filled() {
+    let file = data("mistakes.yaml");
+    let (screen, _, _dir) = record(
+        "trace",
+        &[
+            "trace",
+            &file,
+            "--target",
+            "map",
+            "--source",
+            "camera_link",
+            "--point",
+            "1,0,0",
+            "--expect",
+            "1.5,0,0.3",
+        ],
+    );
+    assert_filled("trace", &screen);
+    assert_eye_on_3d("trace", &screen);
+}
+
+#[test]
+fn check_on_a_tree_file_opens_with_every_view_filled() {
+    let file = data("mistakes.yaml");
+    let (screen, _, _dir) = record("check", &["check", &file]);
+    assert_filled("check", &screen);
+    assert_eye_on_3d("check", &screen);
+}
+
+#[test]
+fn check_of_a_urdf_puts_the_file_findings_in_the_findings_panel() {
+    // A joint outside its limits is a finding of the file (the joint), not of an edge's
+    // numbers: it used to reach the report and not the recording.
+    let file = data("urdf/arm.urdf");
+    let urdf = std::fs::read_to_string(&file).expect("the arm");
+    let (joint, upper) = first_joint_with_upper_limit(&urdf);
+    let value = format!("{joint}={}", upper + 1.0);
+    let (screen, _, _dir) = record("check_urdf", &["check", &file, "--joint", &value]);
+    assert_filled("check of a URDF", &screen);
+    let lines = log_lines(&screen, "/findings/program");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("joint_limit") && l.contains(&joint)),
+        "no joint_limit line for {joint} in {lines:?}"
+    );
+}
+
+/// The first revolute or prismatic joint with a `<limit upper=..>`, and that limit.
+fn first_joint_with_upper_limit(urdf: &str) -> (String, f64) {
+    let mut name = None;
+    for line in urdf.lines() {
+        let line = line.trim();
+        if line.starts_with("<joint ") && (line.contains("revolute") || line.contains("prismatic"))
+        {
+            name = attribute(line, "name");
+        }
+        if line.starts_with("<limit")
+            && let (Some(joint), Some(upper)) = (&name, attribute(line, "upper"))
+            && let Ok(upper) = upper.parse::<f64>()
+        {
+            return (joint.clone(), upper);
+        }
+    }
+    panic!("the URDF has no limited joint");
+}
+
+fn attribute(line: &str, key: &str) -> Option<String> {
+    let start = line.find(&format!("{key}=\""))? + key.len() + 2;
+    let end = line.get(start..)?.find('"')? + start;
+    line.get(start..end).map(str::to_owned)
+}
+
+#[test]
+fn diagnose_opens_on_the_chain_the_points_and_the_named_edge() {
+    let file = data("diagnose/inverted_mount.yaml");
+    let (screen, _, _dir) = record(
+        "diagnose",
+        &[
+            "diagnose",
+            &file,
+            "--target",
+            "odom",
+            "--source",
+            "camera_link",
+            "--at",
+            "2",
+            "--point",
+            "1.5,0.2,-0.1",
+            "--expect",
+            "2.899,1.130,-0.229",
+        ],
+    );
+    assert_filled("diagnose", &screen);
+    let lines = log_lines(&screen, "/findings");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.contains("base_link -> camera_link") && l.contains("inverted_edge")),
+        "the findings do not name the edge: {lines:?}"
+    );
+}
+
+#[test]
+fn bag_opens_with_every_view_filled_on_a_clean_bag_too() {
+    for bag in ["bags/clean.mcap", "bags/fault_clock_domain.mcap"] {
+        let file = data(bag);
+        let (screen, _, _dir) = record("bag", &["bag", &file]);
+        assert_filled(bag, &screen);
+    }
+}
+
+#[test]
+fn bag_plots_an_edge_on_another_clock_apart() {
+    let file = data("bags/fault_clock_domain.mcap");
+    let (screen, _, _dir) = record("bag_clock", &["bag", &file]);
+    // The delay plot of the edges on the bag's clock holds no value near 1e9 s.
+    let delay_view = screen
+        .views
+        .iter()
+        .find(|v| v.class == "TimeSeries" && v.name.contains("delay") && !v.name.contains("clock"))
+        .expect("a delay plot");
+    let worst_s = screen
+        .chunks
+        .iter()
+        .filter(|c| shows(delay_view, &c.entity_path().to_string()))
+        .flat_map(|c| {
+            let descriptor = c
+                .component_descriptors()
+                .find(|d| d.component.as_str() == "Scalars:scalars")
+                .map(|d| d.component);
+            descriptor
+                .map(|d| c.iter_slices::<f64>(d).flat_map(|s| s.to_vec()).collect())
+                .unwrap_or_else(Vec::new)
+        })
+        .fold(0.0_f64, |a, b| a.max(b.abs()));
+    assert!(worst_s > 0.0, "the delay plot has no value");
+    assert!(
+        worst_s < 1e6,
+        "the delay plot runs to {worst_s} s: an edge on another clock squashes the others"
+    );
+    // And the other clock's edge has its own plot, filled.
+    assert!(
+        screen
+            .views
+            .iter()
+            .any(|v| v.class == "TimeSeries" && v.name.contains("clock")),
+        "no plot for the edge on another clock: {:?}",
+        screen.views.iter().map(|v| &v.name).collect::<Vec<_>>()
+    );
+}
+
+#[test]
+fn demo_opens_with_every_view_filled() {
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let rrd = dir.path().join("demo.rrd");
+    let out = rrd.display().to_string();
+    let ran = run(&["demo", "--out", &out]);
+    assert!(ran.status == 0 || ran.status == 1, "demo: {}", ran.stderr);
+    let screen = read(&rrd);
+    assert_filled("demo", &screen);
+    assert_eye_on_3d("demo", &screen);
+}
+
+#[test]
+fn an_empty_view_is_caught() {
+    // The reader must be able to fail: a blueprint whose 3D view shows an entity nothing
+    // was logged on is reported empty.
+    let dir = tempfile::tempdir().expect("a temporary directory");
+    let rrd = dir.path().join("empty_view.rrd");
+    let file = data("mistakes.yaml");
+    let out = rrd.display().to_string();
+    let ran = run(&[
+        "lookup",
+        &file,
+        "--target",
+        "map",
+        "--source",
+        "camera_optical_frame",
+        "--rrd",
+        &out,
+    ]);
+    assert!(ran.status == 0 || ran.status == 1, "{}", ran.stderr);
+    let mut screen = read(&rrd);
+    for view in &mut screen.views {
+        view.queries = vec!["+ /nothing/here/**".to_owned()];
+    }
+    assert!(!empty_views(&screen).is_empty());
+}
