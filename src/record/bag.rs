@@ -12,7 +12,7 @@ use std::path::Path;
 
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel,
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel,
     TimeSeriesView, Vertical,
 };
 use rerun::{EntityPath, RecordingStream, TimeColumn};
@@ -21,7 +21,7 @@ use thiserror::Error;
 use super::layout::bag::{DELAY, RATE, STATIC_EDGE};
 use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 use crate::bag::{
-    BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
+    BagCheck, BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
     audit_bag_observed,
 };
 use crate::check::Severity;
@@ -243,24 +243,57 @@ impl SampleObserver for BagRecorder {
 
 /// The blueprint: the findings log large at the top left, the tree in 3D below it, rate
 /// and delay per edge on the right; the time panel on the bag's log time with the most
-/// severe finding's time range selected.
-fn blueprint(worst: Option<&BagFinding>) -> Blueprint {
+/// severe finding's time range selected. The delay of an edge whose stamps are on another
+/// clock (`other_clock`, its `delay_s/<edge>` entities) is days or decades: it gets a plot
+/// of its own, so the other edges' delays are not squashed to a flat zero beside it.
+fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath]) -> Blueprint {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
     let tree = Spatial3DView::new("the tree over time")
         .with_origin(format!("/{SCENE}"))
         .with_contents([format!("+ /{TREE}/**"), format!("+ /{FRAMES}/**")]);
     let rate = TimeSeriesView::new("rate per edge [Hz]").with_origin(format!("/{RATE}"));
-    let delay =
-        TimeSeriesView::new("stamp-to-log delay per edge [s]").with_origin(format!("/{DELAY}"));
+    let delay = TimeSeriesView::new("stamp-to-log delay per edge [s]")
+        .with_origin(format!("/{DELAY}"))
+        .with_contents(
+            std::iter::once(format!("+ /{DELAY}/**"))
+                .chain(other_clock.iter().map(|e| format!("- {e}"))),
+        );
     let left = Vertical::new([findings.into(), tree.into()]).with_row_shares(vec![1.0_f32, 1.2]);
-    let right = Vertical::new([rate.into(), delay.into()]);
+    let mut plots: Vec<ContainerLike> = vec![rate.into(), delay.into()];
+    if !other_clock.is_empty() {
+        plots.push(
+            TimeSeriesView::new("stamp-to-log delay, edges stamped on another clock [s]")
+                .with_origin(format!("/{DELAY}"))
+                .with_contents(other_clock.iter().map(|e| format!("+ {e}")))
+                .into(),
+        );
+    }
+    let right = Vertical::new(plots);
     Blueprint::new(
         Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.4_f32, 1.0]),
     )
     .with_time_panel(time_panel(worst))
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+/// The `delay_s/<edge>` entities of the edges the audit found stamped on another clock.
+fn other_clock_delays(report: &BagReport) -> Vec<EntityPath> {
+    let mut entities: Vec<EntityPath> = report
+        .findings
+        .iter()
+        .filter(|f| f.check == BagCheck::ClockDomain)
+        .map(|f| {
+            EntityPath::from(vec![
+                part(DELAY),
+                part(&format!("{} -> {}", f.parent, f.child)),
+            ])
+        })
+        .collect();
+    entities.sort();
+    entities.dedup();
+    entities
 }
 
 fn time_panel(worst: Option<&BagFinding>) -> TimePanel {
@@ -287,6 +320,25 @@ fn level(severity: Severity) -> &'static str {
 }
 
 fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String> {
+    if report.findings.is_empty() {
+        // A clean bag says so where the findings would be, at the start of the bag: an
+        // empty panel reads as "nothing was audited" as much as "nothing was wrong".
+        rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, report.bag.first_log_time_ns);
+        let dynamic = report.edges.iter().filter(|e| !e.is_static).count();
+        rec.log(
+            FINDINGS,
+            &rerun::TextLog::new(format!(
+                "no findings: {} transforms on {} edges ({dynamic} dynamic, {} static) over \
+                 {:.1} s passed every check",
+                report.bag.transforms,
+                report.edges.len(),
+                report.edges.len() - dynamic,
+                report.bag.duration_s
+            ))
+            .with_level(rerun::TextLogLevel::INFO),
+        )
+        .map_err(|e| e.to_string())?;
+    }
     for finding in &report.findings {
         rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, finding.first_log_time_ns);
         let edge = if finding.parent.is_empty() {
@@ -357,7 +409,7 @@ pub fn record_bag(
         .map_err(|e| rerun_error(e.to_string()))?;
     // Sent first too, so a viewer opening a large file shows the layout while it loads;
     // the one sent last adds the worst finding's time range.
-    blueprint(None)
+    blueprint(None, &[])
         .send(
             &rec,
             rerun::blueprint::BlueprintActivation {
@@ -401,7 +453,7 @@ pub fn record_bag(
     }
     log_findings(&rec, &report).map_err(rerun_error)?;
     // Sent last: the time selection needs the findings.
-    blueprint(report.findings.first())
+    blueprint(report.findings.first(), &other_clock_delays(&report))
         .send(
             &rec,
             rerun::blueprint::BlueprintActivation {

@@ -128,6 +128,25 @@ impl Writer {
         }
     }
 
+    /// The summary at lookup 0, before the first lookup: the time panel's start would
+    /// otherwise show an empty hop panel, and a recording without lookups (a `check`
+    /// of single edges) would never fill it. Each lookup's own summary replaces it.
+    fn send_summary_before_lookups(&self) {
+        self.rec.set_time_sequence(layout::TIMELINE_LOOKUP, 0);
+        self.rec.set_time_sequence(layout::TIMELINE_STEP, 0);
+        let text = "**Before the first lookup** (lookup #0): the tree as it was inserted. \
+                    Each lookup (#1, #2, ...) shows its hops here, from the source frame to \
+                    the target, with the edge and the findings of each.";
+        let result = self.rec.log(
+            layout::SUMMARY,
+            &rerun::TextDocument::new(text).with_media_type(rerun::MediaType::markdown()),
+        );
+        self.rec.reset_time();
+        if let Err(e) = result {
+            log::warn!("frame-audit: the recording has no summary before its lookups ({e})");
+        }
+    }
+
     /// Runs until every sender is gone, then sends what is left and flushes.
     pub(crate) fn run(mut self, messages: Receiver<Message>) {
         // Sent from here, not by the caller: a sink that stalls must not stall the code
@@ -141,6 +160,7 @@ impl Writer {
             log::warn!("frame-audit: the recording has no layout ({reason}); the data is complete");
         }
         self.evidence.send_header(&self.rec);
+        self.send_summary_before_lookups();
         let mut next_send = Instant::now() + self.options.flush_interval;
         let mut next_health = Instant::now() + self.options.health_interval;
         let mut closing = None;
