@@ -18,7 +18,7 @@ use rerun::blueprint::{
 use rerun::{EntityPath, RecordingStream, TimeColumn};
 use thiserror::Error;
 
-use super::layout::bag::{DELAY, RATE, STATIC_EDGE};
+use super::layout::bag::{DELAY, RATE, SEGMENTS, STATIC_EDGE};
 use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 use crate::bag::{
     BagCheck, BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
@@ -65,6 +65,10 @@ struct EdgeRows {
     series_time_ns: Vec<i64>,
     series_rate_hz: Vec<f64>,
     series_delay_s: Vec<f64>,
+    /// The segment from the parent's origin to the child's, once per bucket: the tree
+    /// drawn as lines, not only as axes that a person must connect in their head.
+    segment_time_ns: Vec<i64>,
+    segment_end_m: Vec<[f32; 3]>,
 }
 
 struct BagRecorder {
@@ -136,6 +140,29 @@ impl BagRecorder {
                     .map_err(|e| e.to_string())
             }));
         }
+        if !edge.segment_time_ns.is_empty() {
+            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let times = [TimeColumn::new_timestamp_nanos_since_epoch(
+                TIMELINE_BAG_LOG_TIME,
+                std::mem::take(&mut edge.segment_time_ns),
+            )];
+            let ends = std::mem::take(&mut edge.segment_end_m);
+            let n = ends.len();
+            let strips = ends
+                .into_iter()
+                .map(|end| rerun::LineStrip3D::from_iter([[0.0_f32; 3], end]));
+            // One strip per row.
+            let result = rerun::LineStrips3D::update_fields()
+                .with_strips(strips)
+                .columns(std::iter::repeat_n(1, n))
+                .map_err(|e| e.to_string())
+                .and_then(|c| {
+                    self.rec
+                        .send_columns(segment, times, c)
+                        .map_err(|e| e.to_string())
+                });
+            results.push(result);
+        }
         if !edge.series_time_ns.is_empty() {
             let time = std::mem::take(&mut edge.series_time_ns);
             for (root, values) in [
@@ -204,7 +231,24 @@ impl SampleObserver for BagRecorder {
             edge.child = sample.child.to_owned();
             edge.label = format!("{} -> {}", sample.parent, sample.child);
             edge.is_static = is_static;
+            // The segment is drawn in the parent's frame: from its origin to the child's.
+            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let result = self.rec.log_static(
+                segment,
+                &[
+                    &rerun::CoordinateFrame::new(sample.parent) as &dyn rerun::AsComponents,
+                    &rerun::LineStrips3D::update_fields()
+                        .with_colors([rerun::Color::from_rgb(150, 150, 150)])
+                        .with_radii([rerun::Radius::new_ui_points(1.5)])
+                        .with_labels([edge.label.clone()])
+                        .with_show_labels(false),
+                ],
+            );
+            self.keep(result);
         }
+        let Some(edge) = self.edges.get_mut(index) else {
+            return;
+        };
         let [x, y, z, w] = sample.rotation_xyzw;
         let norm = (x * x + y * y + z * z + w * w).sqrt();
         let quaternion = rerun::Quaternion::from_xyzw(
@@ -219,7 +263,14 @@ impl SampleObserver for BagRecorder {
                 .with_quaternion(quaternion)
                 .with_parent_frame(sample.parent)
                 .with_child_frame(sample.child);
+            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let strip = rerun::LineStrips3D::update_fields().with_strips([[
+                [0.0_f32; 3],
+                sample.translation_m.map(|v| v as f32),
+            ]]);
             let result = self.rec.log_static(entity, &row);
+            self.keep(result);
+            let result = self.rec.log_static(segment, &strip);
             self.keep(result);
             return;
         }
@@ -232,6 +283,9 @@ impl SampleObserver for BagRecorder {
         if edge.bucket_start_ns != Some(bucket) {
             BagRecorder::close_bucket(edge);
             edge.bucket_start_ns = Some(bucket);
+            edge.segment_time_ns.push(log_ns);
+            edge.segment_end_m
+                .push(sample.translation_m.map(|v| v as f32));
         }
         edge.bucket_count += 1;
         edge.bucket_delay_sum_s += log_ns.saturating_sub(sample.stamp_ns) as f64 * 1e-9;
@@ -251,7 +305,11 @@ fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath]) -> Blueprin
         .with_origin(format!("/{FINDINGS}"));
     let tree = Spatial3DView::new("the tree over time")
         .with_origin(format!("/{SCENE}"))
-        .with_contents([format!("+ /{TREE}/**"), format!("+ /{FRAMES}/**")]);
+        .with_contents([
+            format!("+ /{TREE}/**"),
+            format!("+ /{FRAMES}/**"),
+            format!("+ /{SEGMENTS}/**"),
+        ]);
     let rate = TimeSeriesView::new("rate per edge [Hz]").with_origin(format!("/{RATE}"));
     let delay = TimeSeriesView::new("stamp-to-log delay per edge [s]")
         .with_origin(format!("/{DELAY}"))

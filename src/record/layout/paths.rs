@@ -89,6 +89,9 @@ pub mod bag {
     /// Mean stamp-to-log delay of each dynamic edge, per second of log time:
     /// `delay_s/<parent> -> <child>`.
     pub const DELAY: &str = "delay_s";
+    /// Each edge as a line from its parent's origin to its child's, in the parent's frame,
+    /// once per second of log time: `segments/<parent> -> <child>`.
+    pub const SEGMENTS: &str = "segments";
 }
 
 /// A diagnosis recording's own entities: all static (a diagnosis is one picture, not a
