@@ -36,11 +36,37 @@ fn viewer_on_path() -> bool {
 /// The recorder the flags ask for: a file, a spawned viewer, or none.
 #[cfg(feature = "rerun")]
 pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+    open_with(out, loaded, frame_audit::record::RecordingLayout::Lookups)
+}
+
+/// [`open`] for `diagnose`: the recording opens on the diagnosis.
+#[cfg(feature = "rerun")]
+pub fn open_diagnosis(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+    open_with(out, loaded, frame_audit::record::RecordingLayout::Diagnosis)
+}
+
+#[cfg(feature = "rerun")]
+fn open_with(
+    out: &Output,
+    loaded: &Loaded,
+    layout: frame_audit::record::RecordingLayout,
+) -> anyhow::Result<Recorder> {
     use frame_audit::record::RecorderOptions;
+    let tolerances = frame_audit::check::Tolerances::default();
+    // The 3D view renders in the root of the file's first tree and looks at the robot.
+    let world = world_frame(&loaded.file);
+    let view_eye = world.and_then(|world| {
+        let frames = frame_positions_m(loaded, world);
+        frame_audit::record::ViewEye::around_robot(&frames, tolerances.robot_extent_m)
+    });
     // No nominal tree: the file is the only source of values, so a residual against it
     // would be zero at every hop.
     let options = RecorderOptions {
         evidence_json: out.evidence.clone(),
+        world_frame: world,
+        view_eye,
+        layout,
+        tolerances,
         ..RecorderOptions::default()
     };
     let recorder = match (&out.rrd, out.spawn) {
@@ -73,8 +99,124 @@ pub fn open(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
                 }
             }
         }
+        // What reading the file found (a joint outside its limits) is about the file, not
+        // an edge's numbers: without these lines the findings panel would be empty for it.
+        file_findings(&recorder, &loaded.findings);
     }
     Ok(recorder)
+}
+
+/// The root of the tree the file's first edge belongs to.
+#[cfg(feature = "rerun")]
+fn world_frame(file: &frame_audit::spec::TreeFile) -> Option<frame_audit::FrameId> {
+    let first = file.edges.first()?;
+    let mut frame = first.parent.as_str();
+    // A validated file has no cycle; the bound only guards a file that was not.
+    for _ in 0..=file.edges.len() {
+        match file.edges.iter().find(|e| e.child == frame) {
+            Some(up) => frame = up.parent.as_str(),
+            None => break,
+        }
+    }
+    frame_audit::FrameId::new(frame).ok()
+}
+
+/// Where every frame of the file is in `world` at the latest common time, metres (frames
+/// the tree cannot place are left out).
+#[cfg(feature = "rerun")]
+fn frame_positions_m(loaded: &Loaded, world: frame_audit::FrameId) -> Vec<[f64; 3]> {
+    let mut names: Vec<&str> = loaded
+        .file
+        .edges
+        .iter()
+        .flat_map(|e| [e.parent.as_str(), e.child.as_str()])
+        .collect();
+    names.sort_unstable();
+    names.dedup();
+    names
+        .into_iter()
+        .filter_map(|frame| {
+            let found = loaded
+                .tree
+                .lookup(world.as_str(), frame, frame_audit::tree::LookupTime::Latest)
+                .ok()?;
+            Some(found.apply_point([0.0; 3]))
+        })
+        .collect()
+}
+
+/// Records findings about the file (not about one transform's numbers) as lines in the
+/// findings panel, one per finding, at the current lookup.
+#[cfg(feature = "rerun")]
+pub fn file_findings(recorder: &Recorder, findings: &[frame_audit::spec::FileFinding]) {
+    use frame_audit::check::Severity;
+    use frame_audit::observe::EventLevel;
+    if !recorder.is_enabled() {
+        return;
+    }
+    for finding in findings {
+        let level = match finding.severity {
+            Severity::Info => EventLevel::Info,
+            Severity::Warn => EventLevel::Warn,
+            Severity::Error => EventLevel::Error,
+        };
+        let subject = match (&finding.parent, &finding.child) {
+            (Some(parent), Some(child)) => format!("{parent} -> {child}"),
+            (None, Some(frame)) => format!("frame {frame}"),
+            _ => "the file".to_owned(),
+        };
+        recorder.log_event(
+            level,
+            format!(
+                "[{}] {} on {subject}: {}",
+                finding.severity, finding.check, finding.message
+            ),
+            frame_audit::Stamp::ZERO,
+        );
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn file_findings(_recorder: &Recorder, _findings: &[frame_audit::spec::FileFinding]) {}
+
+/// Records a diagnosis: the diagnosed lookup hop by hop (the hop panel), then the
+/// diagnosis's own scene, findings line and report.
+#[cfg(feature = "rerun")]
+pub fn diagnosis(
+    recorder: &Recorder,
+    tree: &frame_audit::tree::FrameTree,
+    diagnosis: &frame_audit::diagnose::Diagnosis,
+    top: usize,
+) -> anyhow::Result<()> {
+    if !recorder.is_enabled() {
+        return Ok(());
+    }
+    // A failed lookup is recorded with its error; the diagnosis stands either way.
+    let _ = recorder.lookup(
+        tree,
+        diagnosis.target.as_str(),
+        diagnosis.source.as_str(),
+        frame_audit::tree::LookupTime::At(diagnosis.query),
+    );
+    if let Some(rec) = recorder.recording_stream() {
+        frame_audit::record::log_diagnosis(rec, diagnosis, top)?;
+    }
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn diagnosis(
+    _recorder: &Recorder,
+    _tree: &frame_audit::tree::FrameTree,
+    _diagnosis: &frame_audit::diagnose::Diagnosis,
+    _top: usize,
+) -> anyhow::Result<()> {
+    Ok(())
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn open_diagnosis(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+    open(out, loaded)
 }
 
 #[cfg(not(feature = "rerun"))]

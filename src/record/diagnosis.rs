@@ -6,16 +6,17 @@
 //! `diagnosis/`, with a blueprint that shows the 3D scene next to the report.
 
 use rerun::RecordingStream;
-use rerun::blueprint::components::PanelState;
+use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView,
-    TextDocumentView, TextLogView, TimePanel, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, DataframeView, Horizontal, SelectionPanel,
+    Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel, Vertical,
 };
 
-use super::layout::FINDINGS;
+use super::layout::{FINDINGS, HOPS, SUMMARY, TIMELINE_LOOKUP};
 use super::layout::colours::diagnosis::{BLUE, GREEN, GREY, RANKS, RED};
 use super::layout::diagnosis::{
-    CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, OBSERVED, REPORT, SCENE, STORED_CHAIN,
+    CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, NAMED_EDGE, OBSERVED, PATH, REPORT, SCENE,
+    STORED_CHAIN,
 };
 use crate::diagnose::{Diagnosis, StoredChain};
 
@@ -27,25 +28,44 @@ fn rgb(c: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(c[0], c[1], c[2])
 }
 
-/// The blueprint: the 3D scene on top; the findings line and the report below it, full
-/// width (the viewer's notices open over the top right corner, where no text is).
+/// The blueprint: the 3D scene on top; the findings line, the report and the diagnosed
+/// lookup's hops below it, full width (the viewer's notices open over the top right
+/// corner, where no text is). The hops are the recorder's (`lookup/summary`,
+/// `lookup/hops`) when the diagnosis was recorded through a [`crate::record::Recorder`]
+/// with [`crate::record::RecordingLayout::Diagnosis`].
 pub fn diagnosis_blueprint() -> Blueprint {
     let scene = Spatial3DView::new(
-        "red: observed, green: true point, grey: frames as stored, blue: as corrected by #1",
+        "the chain (red: the named edge), red: observed, green: true point, grey: frames as \
+         stored, blue: as corrected by #1",
     )
     .with_origin(format!("/{SCENE}"));
     let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
     let report = TextDocumentView::new("diagnosis").with_origin(format!("/{REPORT}"));
+    let summary = TextDocumentView::new("the diagnosed lookup, hop by hop")
+        .with_origin(format!("/{SUMMARY}"));
+    let hops = DataframeView::new("hops: parent, child, unit, stamp, order")
+        .with_origin(format!("/{HOPS}"))
+        .with_contents([format!("+ /{HOPS}")]);
     Blueprint::new(
         Vertical::new([
             scene.into(),
-            Horizontal::new([findings.into(), report.into()])
-                .with_column_shares(vec![1.0_f32, 1.0])
-                .into(),
+            Horizontal::new([
+                findings.into(),
+                report.into(),
+                Tabs::new([summary.into(), hops.into()]).into(),
+            ])
+            .with_column_shares(vec![1.0_f32, 1.0, 1.0])
+            .into(),
         ])
         .with_row_shares(vec![1.6_f32, 1.0]),
     )
-    .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
+    // On the lookup timeline, at its end: the diagnosed lookup's hops.
+    .with_time_panel(
+        TimePanel::new()
+            .with_state(PanelState::Collapsed)
+            .with_timeline(TIMELINE_LOOKUP)
+            .with_play_state(PlayState::Following),
+    )
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
@@ -189,6 +209,19 @@ pub fn log_diagnosis(
             .collect(),
         None => (0..diagnosis.path.len()).collect(),
     };
+    // The whole path names every frame; the frames the correction moves are drawn again
+    // as stored (grey) and as corrected (blue), unlabelled.
+    let all: Vec<usize> = (0..diagnosis.path.len()).collect();
+    log_chain(
+        rec,
+        PATH,
+        diagnosis,
+        &diagnosis.stored_origins_m,
+        &all,
+        GREY,
+        true,
+    )?;
+    log_named_edge(rec, diagnosis)?;
     log_chain(
         rec,
         STORED_CHAIN,
@@ -196,7 +229,7 @@ pub fn log_diagnosis(
         &diagnosis.stored_origins_m,
         &moved,
         GREY,
-        true,
+        false,
     )?;
     if let Some(best) = best {
         log_chain(
@@ -246,6 +279,50 @@ pub fn log_diagnosis(
         REPORT,
         &rerun::TextDocument::new(report_markdown(diagnosis))
             .with_media_type(rerun::MediaType::markdown()),
+    )?;
+    Ok(())
+}
+
+/// The hop of the path that the best hypothesis names, as a red segment from frame origin
+/// to frame origin (as stored) with its label: where the chain goes wrong.
+fn log_named_edge(
+    rec: &RecordingStream,
+    diagnosis: &Diagnosis,
+) -> Result<(), rerun::RecordingStreamError> {
+    let Some(best) = diagnosis.hypotheses.first() else {
+        return Ok(());
+    };
+    let hop = diagnosis.path.windows(2).position(|pair| {
+        (pair[0] == best.parent && pair[1] == best.child)
+            || (pair[0] == best.child && pair[1] == best.parent)
+    });
+    let Some(hop) = hop else {
+        return Ok(());
+    };
+    let (Some(from), Some(into)) = (
+        diagnosis.stored_origins_m.get(hop),
+        diagnosis.stored_origins_m.get(hop + 1),
+    ) else {
+        return Ok(());
+    };
+    let verdict = if diagnosis.explained {
+        "explains the miss"
+    } else {
+        "best candidate, does not explain it all"
+    };
+    rec.log_static(
+        NAMED_EDGE,
+        &rerun::LineStrips3D::new([[f32s(*from), f32s(*into)]])
+            .with_colors([rgb(RED)])
+            .with_radii([rerun::Radius::new_ui_points(4.0)])
+            .with_labels([format!(
+                "hop {}: {} -> {}: {} ({verdict})",
+                hop + 1,
+                best.parent,
+                best.child,
+                best.mistake
+            )])
+            .with_show_labels(true),
     )?;
     Ok(())
 }

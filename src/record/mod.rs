@@ -68,7 +68,8 @@ pub use diagnosis::{diagnosis_blueprint, log_diagnosis};
 pub use error::RecordError;
 pub use global::{FlushGuard, flush_on_exit, global};
 pub use layout::{
-    TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint,
+    RecordingLayout, TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP,
+    ViewEye, blueprint,
 };
 pub use options::RecorderOptions;
 pub use recorder::Recorder;

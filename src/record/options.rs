@@ -6,7 +6,7 @@ use std::time::Duration;
 
 #[cfg(doc)]
 use super::Recorder;
-use super::{Trigger, ViewEye};
+use super::{RecordingLayout, Trigger, ViewEye};
 use crate::check::Tolerances;
 use crate::frame::FrameId;
 use crate::tree::FrameTree;
@@ -44,6 +44,8 @@ pub struct RecorderOptions {
     /// Where the 3D view looks from and at, in the world frame (default: the viewer's
     /// choice, which can miss a scene that a mistake stretched far).
     pub view_eye: Option<ViewEye>,
+    /// The layout the recording opens on (default: lookups).
+    pub layout: RecordingLayout,
     /// The Rerun application id.
     pub application_id: String,
     /// Also write the evidence record as one standalone JSON file here, at each flush and
@@ -69,6 +71,7 @@ impl Default for RecorderOptions {
             max_file_bytes: None,
             world_frame: None,
             view_eye: None,
+            layout: RecordingLayout::Lookups,
             application_id: "frame_audit".to_owned(),
             evidence_json: None,
             seed: None,

@@ -295,6 +295,7 @@ impl Recorder {
                 world_frame: options.world_frame,
                 application_id: options.application_id.clone(),
                 view_eye: options.view_eye,
+                layout: options.layout,
                 has_reference: options.nominal.is_some(),
                 evidence: super::evidence_rows::EvidenceOptions::of(&options),
             },

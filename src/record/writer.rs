@@ -41,6 +41,7 @@ pub(crate) struct WriterOptions {
     pub(crate) world_frame: Option<FrameId>,
     pub(crate) application_id: String,
     pub(crate) view_eye: Option<layout::ViewEye>,
+    pub(crate) layout: layout::RecordingLayout,
     /// Whether lookups have a reference (a nominal tree): without one the residual plot
     /// would stay empty and the layout shows the edge checks in its place.
     pub(crate) has_reference: bool,
@@ -156,6 +157,7 @@ impl Writer {
             &self.options.application_id,
             self.options.view_eye,
             self.options.has_reference,
+            self.options.layout,
         ) {
             log::warn!("frame-audit: the recording has no layout ({reason}); the data is complete");
         }

@@ -210,6 +210,10 @@ impl Args {
         for finding in &loaded.findings {
             report.file_finding(finding);
         }
+        recording::file_findings(
+            &recorder,
+            &spec::declared_convention_findings(&loaded.file, &tolerances),
+        );
         for finding in spec::declared_convention_findings(&loaded.file, &tolerances) {
             report.file_finding(&finding);
         }

@@ -98,7 +98,7 @@ impl Args {
     pub fn run(self, out: &Output) -> Outcome {
         let points = self.known_points()?;
         let loaded = self.input.load()?;
-        let recorder = recording::open(out, &loaded)?;
+        let recorder = recording::open_diagnosis(out, &loaded)?;
         let query = Query::new(self.target.as_str(), self.source.as_str(), self.at)?;
         let options = Options {
             tolerance_m: self.tolerance,
@@ -118,10 +118,7 @@ impl Args {
         } else {
             print!("{diagnosis}");
         }
-        #[cfg(feature = "rerun")]
-        if let Some(rec) = recorder.recording_stream() {
-            frame_audit::record::log_diagnosis(rec, &diagnosis, RECORDED_HYPOTHESES)?;
-        }
+        recording::diagnosis(&recorder, &loaded.tree, &diagnosis, RECORDED_HYPOTHESES)?;
         recording::finish(&recorder, out)?;
         Ok(if diagnosis.chain_is_correct() {
             Status::Clean

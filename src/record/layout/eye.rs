@@ -17,6 +17,73 @@ pub struct ViewEye {
     pub look_at_m: [f64; 3],
 }
 
+/// The eye's direction from what it looks at: behind, to the right and above, as in the
+/// demo (x forward, z up), so the robot's forward axis runs into the screen.
+const EYE_DIRECTION: [f64; 3] = [-0.55, -0.75, 0.4];
+
+impl ViewEye {
+    /// An eye on the robot: it looks at the middle of the frames that lie within
+    /// `robot_extent_m` of their median position (a frame a mistake threw hundreds of
+    /// metres away is left out: its hop then runs off the screen, as it should, instead of
+    /// shrinking the robot to a dot), from far enough back to see them all. `None` without
+    /// a finite position or a positive extent.
+    ///
+    /// ```
+    /// use frame_audit::record::ViewEye;
+    ///
+    /// // A robot within a metre, and a camera a millimetre mistake put 310 m up.
+    /// let frames = [[0.0, 0.0, 0.0], [0.5, 0.0, 0.1], [0.6, 0.1, 0.3], [120.0, 0.0, 310.0]];
+    /// let eye = ViewEye::around_robot(&frames, 2.0).expect("an eye");
+    /// assert!(eye.look_at_m[2] < 1.0);
+    /// let distance_m: f64 =
+    ///     (0..3).map(|i| (eye.position_m[i] - eye.look_at_m[i]).powi(2)).sum::<f64>().sqrt();
+    /// assert!(distance_m < 10.0);
+    /// ```
+    pub fn around_robot(frames_m: &[[f64; 3]], robot_extent_m: f64) -> Option<ViewEye> {
+        if !(robot_extent_m > 0.0) {
+            return None;
+        }
+        let finite: Vec<[f64; 3]> = frames_m
+            .iter()
+            .copied()
+            .filter(|p| p.iter().all(|v| v.is_finite()))
+            .collect();
+        if finite.is_empty() {
+            return None;
+        }
+        let median: [f64; 3] = std::array::from_fn(|axis| {
+            let mut values: Vec<f64> = finite.iter().map(|p| p[axis]).collect();
+            values.sort_by(f64::total_cmp);
+            values[values.len() / 2]
+        });
+        let distance = |a: [f64; 3], b: [f64; 3]| {
+            (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
+        };
+        let robot: Vec<[f64; 3]> = finite
+            .iter()
+            .copied()
+            .filter(|p| distance(*p, median) <= robot_extent_m)
+            .collect();
+        let lowest: [f64; 3] =
+            std::array::from_fn(|i| robot.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min));
+        let highest: [f64; 3] = std::array::from_fn(|i| {
+            robot.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max)
+        });
+        let look_at_m: [f64; 3] = std::array::from_fn(|i| (lowest[i] + highest[i]) / 2.0);
+        // Back far enough for the robot's half-diagonal to fill about a third of the view;
+        // never closer than 2 m, so a single frame still shows its neighbourhood.
+        let radius_m = distance(lowest, highest) / 2.0;
+        let back_m = (3.0 * radius_m).max(2.0);
+        let norm = distance(EYE_DIRECTION, [0.0; 3]);
+        let position_m: [f64; 3] =
+            std::array::from_fn(|i| look_at_m[i] + EYE_DIRECTION[i] / norm * back_m);
+        Some(ViewEye {
+            position_m,
+            look_at_m,
+        })
+    }
+}
+
 /// Sends the blueprint, with the 3D view's eye when one is given. Rerun's Rust builder has
 /// no setter for the eye, and the viewer's own choice can miss a scene that a mistake has
 /// stretched over hundreds of metres, so the eye is logged into the blueprint store as
@@ -26,13 +93,18 @@ pub(crate) fn send_blueprint(
     application_id: &str,
     eye: Option<ViewEye>,
     has_reference: bool,
+    layout: super::RecordingLayout,
 ) -> Result<(), String> {
     // Rerun's blueprint sender panics when RERUN=off disables its inner stream.
     if !rec.is_enabled() || !rerun::decide_logging_enabled(true) {
         return Ok(());
     }
     let app = rerun::ApplicationId::new_or_unknown(application_id.to_owned());
-    let (blueprint, spatial_path) = blueprint_and_3d_view(has_reference);
+    let (blueprint, spatial_path) = match layout {
+        super::RecordingLayout::Lookups => blueprint_and_3d_view(has_reference),
+        // The diagnosis's scene is drawn around its points: the viewer's own eye fits it.
+        super::RecordingLayout::Diagnosis => (crate::record::diagnosis_blueprint(), None),
+    };
     let (scratch, storage) = rerun::RecordingStreamBuilder::new(app.clone())
         .memory()
         .map_err(|e| e.to_string())?;

@@ -8,11 +8,13 @@
 pub(crate) mod blueprint;
 pub(crate) mod colours;
 pub(crate) mod eye;
+pub(crate) mod kind;
 pub(crate) mod paths;
 pub(crate) mod timelines;
 
 pub use blueprint::blueprint;
 pub use eye::ViewEye;
+pub use kind::RecordingLayout;
 pub(crate) use eye::send_blueprint;
 pub(crate) use paths::*;
 pub use timelines::{TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};

@@ -106,9 +106,14 @@ pub mod diagnosis {
     pub const OBSERVED: &str = "diagnosis/points/observed";
     /// A line from each observed point to its true position.
     pub const MISS: &str = "diagnosis/points/miss";
-    /// The path's frame origins as the stored chain places them: `<this>/path` (a line)
-    /// and `<this>/frames` (labelled points).
+    /// The path's frame origins as the stored chain places them, only the frames the best
+    /// hypothesis moves: `<this>/path` (a line) and `<this>/frames` (points).
     pub const STORED_CHAIN: &str = "diagnosis/chain/stored";
+    /// Every frame of the path as the stored chain places it, from the source to the
+    /// target: `<this>/path` (a line) and `<this>/frames` (labelled points).
+    pub const PATH: &str = "diagnosis/chain/all";
+    /// The hop the best hypothesis names, red and labelled with the edge and the mistake.
+    pub const NAMED_EDGE: &str = "diagnosis/chain/named_edge";
     /// The path's frame origins as the best hypothesis's chain places them.
     pub const CORRECTED_CHAIN: &str = "diagnosis/chain/corrected";
     /// `diagnosis/hypotheses/<rank>`: where each top hypothesis puts the points.
@@ -179,6 +184,8 @@ mod tests {
             OBSERVED,
             MISS,
             STORED_CHAIN,
+            PATH,
+            NAMED_EDGE,
             CORRECTED_CHAIN,
             HYPOTHESES,
         ] {
