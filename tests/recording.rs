@@ -316,7 +316,12 @@ fn the_residual_jumps_at_the_faulty_hop_and_not_before() {
         ["base_link_from_camera_link"; 3]
     );
     // The latest lookup's hops, named, in a table.
-    let summary = decoded.strings("/lookup/summary", "TextDocument:text");
+    // Written once per change, after the one at lookup 0 that stands before any lookup.
+    let (before, summary): (Vec<String>, Vec<String>) = decoded
+        .strings("/lookup/summary", "TextDocument:text")
+        .into_iter()
+        .partition(|s| s.starts_with("**Before the first lookup**"));
+    assert_eq!(before.len(), 1, "{before:?}");
     assert_eq!(summary.len(), 1, "written once: {summary:?}");
     assert!(
         summary[0].contains("2. **`base_link_from_camera_link` residual ")

@@ -103,17 +103,25 @@ impl Batch {
     /// Sends every buffered row as columns: a few `send_columns` calls per entity, however
     /// many rows there are.
     pub(crate) fn send(self, rec: &RecordingStream, kind: StampKind) -> Result<(), String> {
-        for (child, rows) in self.edges {
-            send_edge(rec, kind, child, rows)?;
-        }
-        for (entity, rows) in self.points {
-            send_points(rec, kind, entity, rows)?;
-        }
+        // The text first: a viewer shows a file's chunks as it reads them, and a large
+        // recording's findings and hop summary, sent last, stayed blank for seconds while
+        // thousands of edge and line rows loaded ahead of them.
+        send_findings(rec, kind, self.findings)?;
+        send_text_log(rec, kind, layout::FINDINGS, self.finding_lines)?;
+        send_summary(rec, kind, self.summary)?;
+        send_text_log(rec, kind, layout::PROGRAM_EVENTS, self.events)?;
+        // Then the chains and probes the 3D view draws, ahead of the tree's own rows.
         for (entity, rows) in self.lines {
             send_lines(rec, kind, entity, rows)?;
         }
         for (entity, rows) in self.probes {
             send_probe(rec, kind, entity, rows)?;
+        }
+        for (entity, rows) in self.points {
+            send_points(rec, kind, entity, rows)?;
+        }
+        for (child, rows) in self.edges {
+            send_edge(rec, kind, child, rows)?;
         }
         let scalars = self
             .scalars
@@ -135,10 +143,6 @@ impl Batch {
                 .map_err(failed)?;
         }
         send_hops(rec, kind, self.hops)?;
-        send_findings(rec, kind, self.findings)?;
-        send_text_log(rec, kind, layout::FINDINGS, self.finding_lines)?;
-        send_summary(rec, kind, self.summary)?;
-        send_text_log(rec, kind, layout::PROGRAM_EVENTS, self.events)?;
         send_calls(rec, kind, self.calls)?;
         send_lookups(rec, kind, self.lookups)
     }
