@@ -70,10 +70,11 @@ impl ViewEye {
             robot.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max)
         });
         let look_at_m: [f64; 3] = std::array::from_fn(|i| (lowest[i] + highest[i]) / 2.0);
-        // Back far enough for the robot's half-diagonal to fill about a third of the view;
-        // never closer than 2 m, so a single frame still shows its neighbourhood.
+        // Back far enough for the robot's half-diagonal to fill about a quarter of the
+        // view; never closer than 3.5 m (the demo's distance), so a small robot still
+        // leaves room for the faulty hop's label, 2 m to the left on its leader.
         let radius_m = distance(lowest, highest) / 2.0;
-        let back_m = (3.0 * radius_m).max(2.0);
+        let back_m = (4.0 * radius_m).max(3.5);
         let norm = distance(EYE_DIRECTION, [0.0; 3]);
         let position_m: [f64; 3] =
             std::array::from_fn(|i| look_at_m[i] + EYE_DIRECTION[i] / norm * back_m);

@@ -371,6 +371,7 @@ impl Writer {
         let key: ChainKey = (chain.kind, chain.target, chain.source);
         let chain_name = format!("{}_from_{}", chain.target, chain.source);
         let last_time = (stamp_ns, chain.lookup_seq, chain.first_step + n as i64 - 1);
+        let mut labelled_before = 0_usize;
         for (k, hop) in chain.hops.iter().enumerate() {
             let time = (stamp_ns, chain.lookup_seq, chain.first_step + k as i64);
             let order = order(hop);
@@ -388,14 +389,24 @@ impl Writer {
                 colors: vec![color],
                 labels: vec![String::new()],
             };
-            if faulty == Some(k) {
-                let mut checks: Vec<&'static str> = chain
-                    .findings
-                    .iter()
-                    .filter(|f| names_hop(f, hop, k, n))
-                    .map(|f| f.check.name())
-                    .collect();
-                checks.dedup();
+            let mut checks: Vec<&'static str> = chain
+                .findings
+                .iter()
+                .filter(|f| names_hop(f, hop, k, n))
+                .map(|f| f.check.name())
+                .collect();
+            checks.dedup();
+            // The faulty hop, and the next hop a finding names: the faulty hop's own end can
+            // lie where an earlier mistake threw it, hundreds of metres out of view, while
+            // the next named hop (the millimetre mount under an optical frame read as a
+            // body frame) starts on the robot. One more label at most: more would print
+            // over each other where their hops start together.
+            let labelled = faulty == Some(k)
+                || (labelled_before == 1 && faulty.is_some_and(|f| k > f) && !checks.is_empty());
+            if labelled {
+                // The second label higher and less far out than the first.
+                let fan = labelled_before as f64;
+                labelled_before += 1;
                 // The edge on the first line, what is wrong with it on the second: half
                 // the width of one line, so it crowds fewer other labels.
                 let mut label = format!("hop {}: {}_from_{}", k + 1, hop.parent, hop.child);
@@ -413,6 +424,12 @@ impl Writer {
                 // metres out of view.
                 let toward =
                     leader_in_target(chain, self.options.view_eye, self.options.world_frame);
+                let out_scale = (1.0 - 0.35 * fan).max(0.0);
+                let toward = [
+                    toward[0] * out_scale,
+                    toward[1] * out_scale,
+                    toward[2] + 0.4 * fan,
+                ];
                 let length_m = toward.iter().map(|v| v * v).sum::<f64>().sqrt();
                 let leader = target_direction_in_into(chain, k, toward).map(|v| v * length_m);
                 let length = far_end.iter().map(|v| v * v).sum::<f32>().sqrt();
