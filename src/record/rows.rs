@@ -110,18 +110,19 @@ impl Batch {
         send_text_log(rec, kind, layout::FINDINGS, self.finding_lines)?;
         send_summary(rec, kind, self.summary)?;
         send_text_log(rec, kind, layout::PROGRAM_EVENTS, self.events)?;
-        // Then the chains and probes the 3D view draws, ahead of the tree's own rows.
+        // Then the tree, before what is drawn in its frames: a chain segment whose frame
+        // the viewer has not placed yet shows as an error on the 3D view while it loads.
+        for (child, rows) in self.edges {
+            send_edge(rec, kind, child, rows)?;
+        }
+        for (entity, rows) in self.points {
+            send_points(rec, kind, entity, rows)?;
+        }
         for (entity, rows) in self.lines {
             send_lines(rec, kind, entity, rows)?;
         }
         for (entity, rows) in self.probes {
             send_probe(rec, kind, entity, rows)?;
-        }
-        for (entity, rows) in self.points {
-            send_points(rec, kind, entity, rows)?;
-        }
-        for (child, rows) in self.edges {
-            send_edge(rec, kind, child, rows)?;
         }
         let scalars = self
             .scalars

@@ -92,6 +92,14 @@ impl FindingGroups {
                 continue;
             }
             present.push(key);
+            // The same finding on the same edge already logged for another chain: `check`
+            // audits every root-to-leaf chain, and a PR2's torso edge is on fifty of them;
+            // one line says it, the end's line counts the chains.
+            let elsewhere = self.groups.iter().any(|(k, g)| {
+                k.0 != scope
+                    && (k.1, k.2, k.3) == (key.1, key.2, key.3)
+                    && g.logged_severity == seen.severity
+            });
             match self.groups.get_mut(&key) {
                 None => {
                     let when = if scope.is_some() {
@@ -99,10 +107,12 @@ impl FindingGroups {
                     } else {
                         "first time".to_owned()
                     };
-                    lines.push(Line {
-                        severity: seen.severity,
-                        text: format!("{} ({when})", seen.text),
-                    });
+                    if !elsewhere {
+                        lines.push(Line {
+                            severity: seen.severity,
+                            text: format!("{} ({when})", seen.text),
+                        });
+                    }
                     self.groups.insert(
                         key,
                         Group {
@@ -164,13 +174,46 @@ impl FindingGroups {
         lines
     }
 
-    /// For the end of a recording: every finding still present, with its count.
+    /// For the end of a recording: every finding still present, with its count; one line
+    /// for a finding on one edge that several chains have.
     pub(crate) fn still_present(&self) -> Vec<Line> {
         let mut groups: Vec<(&Key, &Group)> = self.groups.iter().collect();
         groups.sort_by_key(|(_, g)| (g.first_lookup, std::cmp::Reverse(g.logged_severity)));
-        groups
-            .into_iter()
-            .map(|(key, group)| {
+        let mut lines = Vec::new();
+        let mut done: Vec<(&'static str, FrameId, FrameId, Severity)> = Vec::new();
+        for (key, group) in &groups {
+            let edge = (key.1, key.2, key.3, group.logged_severity);
+            if done.contains(&edge) {
+                continue;
+            }
+            let same: Vec<&(&Key, &Group)> = groups
+                .iter()
+                .filter(|(k, g)| (k.1, k.2, k.3, g.logged_severity) == edge)
+                .collect();
+            if same.len() < 2 {
+                continue;
+            }
+            done.push(edge);
+            let lookups: u64 = same.iter().map(|(_, g)| g.count).sum();
+            let first = same.iter().map(|(_, g)| g.first_lookup).min().unwrap_or(0);
+            let last = same.iter().map(|(_, g)| g.last_lookup).max().unwrap_or(0);
+            lines.push(Line {
+                severity: group.logged_severity,
+                text: format!(
+                    "{} (still present at the end: in {lookups} lookups of {} chains, lookups \
+                     {first} to {last})",
+                    group.text,
+                    same.len()
+                ),
+            });
+        }
+        lines.extend(
+            groups
+                .into_iter()
+                .filter(|(key, group)| {
+                    !done.contains(&(key.1, key.2, key.3, group.logged_severity))
+                })
+                .map(|(key, group)| {
                 let count = match key.0 {
                     Some((target, source)) => format!(
                         "in {} of {} lookups of {target} <- {source}, lookups {} to {}",
@@ -185,8 +228,9 @@ impl FindingGroups {
                     severity: group.logged_severity,
                     text: format!("{} (still present at the end: {count})", group.text),
                 }
-            })
-            .collect()
+                }),
+        );
+        lines
     }
 }
 
@@ -250,6 +294,23 @@ mod tests {
         );
         assert_eq!(cleared[0].severity, Severity::Info);
         assert!(groups.still_present().is_empty());
+    }
+
+    #[test]
+    fn one_edge_finding_on_many_chains_is_one_line() {
+        let mut groups = FindingGroups::default();
+        let mut lines = Vec::new();
+        for (lookup, leaf) in ["l_gripper", "r_gripper", "head"].into_iter().enumerate() {
+            let scope: Scope = Some((frame("base_footprint"), frame(leaf)));
+            lines.extend(groups.observe(scope, lookup as i64 + 1, &[seen(5.7, Severity::Warn)], true));
+        }
+        assert_eq!(lines.len(), 1, "one line for one edge on three chains");
+        let end = groups.still_present();
+        assert_eq!(end.len(), 1);
+        assert!(end[0].text.contains("in 3 lookups of 3 chains"), "{}", end[0].text);
+        // Another severity is another finding, and says so.
+        let other: Scope = Some((frame("base_footprint"), frame("laser")));
+        assert_eq!(groups.observe(other, 4, &[seen(5.7, Severity::Error)], true).len(), 1);
     }
 
     #[test]
