@@ -199,7 +199,7 @@ pub fn diagnosis(
         frame_audit::tree::LookupTime::At(diagnosis.query),
     );
     if let Some(rec) = recorder.recording_stream() {
-        frame_audit::record::log_diagnosis(rec, diagnosis, top)?;
+        frame_audit::record::log_diagnosis_rows(rec, diagnosis, top)?;
     }
     Ok(())
 }

@@ -251,8 +251,17 @@ fn empty_views(screen: &Screen) -> Vec<String> {
     let mut empty = Vec::new();
     if std::env::var_os("FIRST_SCREEN_DEBUG").is_some() {
         for c in &screen.chunks {
-            let comps: Vec<String> = c.component_descriptors().map(|d| d.component.as_str().to_owned()).collect();
-            eprintln!("{} static={} {:?} {:?}", c.entity_path(), c.is_static(), comps, c.timelines().keys().collect::<Vec<_>>());
+            let comps: Vec<String> = c
+                .component_descriptors()
+                .map(|d| d.component.as_str().to_owned())
+                .collect();
+            eprintln!(
+                "{} static={} {:?} {:?}",
+                c.entity_path(),
+                c.is_static(),
+                comps,
+                c.timelines().keys().collect::<Vec<_>>()
+            );
         }
     }
     for view in &screen.views {
@@ -288,7 +297,10 @@ fn record(name: &str, args: &[&str]) -> (Screen, std::path::PathBuf, tempfile::T
 }
 
 fn assert_filled(name: &str, screen: &Screen) {
-    assert!(!screen.views.is_empty(), "{name}: the blueprint shows no view");
+    assert!(
+        !screen.views.is_empty(),
+        "{name}: the blueprint shows no view"
+    );
     let empty = empty_views(screen);
     assert!(empty.is_empty(), "{name}: {}", empty.join("\n"));
 }
@@ -297,7 +309,11 @@ fn assert_eye_on_3d(name: &str, screen: &Screen) {
     let views_3d: Vec<&View> = screen.views.iter().filter(|v| v.class == "3D").collect();
     assert!(!views_3d.is_empty(), "{name}: no 3D view");
     for view in views_3d {
-        assert!(view.has_eye, "{name}: the 3D view \"{}\" has no eye", view.name);
+        assert!(
+            view.has_eye,
+            "{name}: the 3D view \"{}\" has no eye",
+            view.name
+        );
     }
 }
 

@@ -12,8 +12,8 @@ use std::path::Path;
 
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel,
-    TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
+    TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{EntityPath, RecordingStream, TimeColumn};
 use thiserror::Error;
@@ -264,10 +264,8 @@ impl SampleObserver for BagRecorder {
                 .with_parent_frame(sample.parent)
                 .with_child_frame(sample.child);
             let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
-            let strip = rerun::LineStrips3D::update_fields().with_strips([[
-                [0.0_f32; 3],
-                sample.translation_m.map(|v| v as f32),
-            ]]);
+            let strip = rerun::LineStrips3D::update_fields()
+                .with_strips([[[0.0_f32; 3], sample.translation_m.map(|v| v as f32)]]);
             let result = self.rec.log_static(entity, &row);
             self.keep(result);
             let result = self.rec.log_static(segment, &strip);

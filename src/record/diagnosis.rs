@@ -8,16 +8,16 @@
 use rerun::RecordingStream;
 use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, BlueprintPanel, DataframeView, Horizontal, SelectionPanel,
-    Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, DataframeView, Horizontal,
+    SelectionPanel, Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel, Vertical,
 };
 
-use super::layout::{FINDINGS, HOPS, SUMMARY, TIMELINE_LOOKUP};
 use super::layout::colours::diagnosis::{BLUE, GREEN, GREY, RANKS, RED};
 use super::layout::diagnosis::{
     CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, NAMED_EDGE, OBSERVED, PATH, REPORT, SCENE,
     STORED_CHAIN,
 };
+use super::layout::{FINDINGS, HOPS, SUMMARY, TIMELINE_LOOKUP};
 use crate::diagnose::{Diagnosis, StoredChain};
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
@@ -28,12 +28,22 @@ fn rgb(c: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(c[0], c[1], c[2])
 }
 
-/// The blueprint: the 3D scene on top; the findings line, the report and the diagnosed
-/// lookup's hops below it, full width (the viewer's notices open over the top right
-/// corner, where no text is). The hops are the recorder's (`lookup/summary`,
-/// `lookup/hops`) when the diagnosis was recorded through a [`crate::record::Recorder`]
-/// with [`crate::record::RecordingLayout::Diagnosis`].
+/// The blueprint of a diagnosis logged on its own ([`log_diagnosis`]): the 3D scene on
+/// top; the findings line and the report below it, full width (the viewer's notices open
+/// over the top right corner, where no text is).
 pub fn diagnosis_blueprint() -> Blueprint {
+    layout(false)
+}
+
+/// The blueprint of a diagnosis recorded through a [`crate::record::Recorder`] with
+/// [`crate::record::RecordingLayout::Diagnosis`]: [`diagnosis_blueprint`] with the
+/// diagnosed lookup's hops (the recorder's `lookup/summary` and `lookup/hops`) beside the
+/// report, on the lookup timeline.
+pub(crate) fn diagnosis_blueprint_with_hops() -> Blueprint {
+    layout(true)
+}
+
+fn layout(with_hops: bool) -> Blueprint {
     let scene = Spatial3DView::new(
         "the chain (red: the named edge), red: observed, green: true point, grey: frames as \
          stored, blue: as corrected by #1",
@@ -41,31 +51,29 @@ pub fn diagnosis_blueprint() -> Blueprint {
     .with_origin(format!("/{SCENE}"));
     let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
     let report = TextDocumentView::new("diagnosis").with_origin(format!("/{REPORT}"));
-    let summary = TextDocumentView::new("the diagnosed lookup, hop by hop")
-        .with_origin(format!("/{SUMMARY}"));
-    let hops = DataframeView::new("hops: parent, child, unit, stamp, order")
-        .with_origin(format!("/{HOPS}"))
-        .with_contents([format!("+ /{HOPS}")]);
+    let mut bottom: Vec<ContainerLike> = vec![findings.into(), report.into()];
+    let mut time_panel = TimePanel::new().with_state(PanelState::Collapsed);
+    if with_hops {
+        let summary = TextDocumentView::new("the diagnosed lookup, hop by hop")
+            .with_origin(format!("/{SUMMARY}"));
+        let hops = DataframeView::new("hops: parent, child, unit, stamp, order")
+            .with_origin(format!("/{HOPS}"))
+            .with_contents([format!("+ /{HOPS}")]);
+        bottom.push(Tabs::new([summary.into(), hops.into()]).into());
+        // On the lookup timeline, at its end: the diagnosed lookup's hops.
+        time_panel = time_panel
+            .with_timeline(TIMELINE_LOOKUP)
+            .with_play_state(PlayState::Following);
+    }
+    let shares = vec![1.0_f32; bottom.len()];
     Blueprint::new(
         Vertical::new([
             scene.into(),
-            Horizontal::new([
-                findings.into(),
-                report.into(),
-                Tabs::new([summary.into(), hops.into()]).into(),
-            ])
-            .with_column_shares(vec![1.0_f32, 1.0, 1.0])
-            .into(),
+            Horizontal::new(bottom).with_column_shares(shares).into(),
         ])
         .with_row_shares(vec![1.6_f32, 1.0]),
     )
-    // On the lookup timeline, at its end: the diagnosed lookup's hops.
-    .with_time_panel(
-        TimePanel::new()
-            .with_state(PanelState::Collapsed)
-            .with_timeline(TIMELINE_LOOKUP)
-            .with_play_state(PlayState::Following),
-    )
+    .with_time_panel(time_panel)
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
@@ -145,6 +153,21 @@ pub fn log_diagnosis(
             },
         )?;
     }
+    log_diagnosis_rows(rec, diagnosis, top)
+}
+
+/// [`log_diagnosis`] without the blueprint: for a recorder's stream, whose own blueprint
+/// ([`crate::record::RecordingLayout::Diagnosis`]) lays the diagnosis out with the
+/// diagnosed lookup's hops. Two blueprints would race for the first screen.
+///
+/// # Errors
+///
+/// Rerun's error when a row cannot be logged.
+pub fn log_diagnosis_rows(
+    rec: &RecordingStream,
+    diagnosis: &Diagnosis,
+    top: usize,
+) -> Result<(), rerun::RecordingStreamError> {
     rec.log_static(SCENE, &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
     let points = &diagnosis.points;
     let expected: Vec<[f32; 3]> = points.iter().map(|p| f32s(p.expected_m)).collect();

@@ -64,7 +64,7 @@ use recorder::Inner;
 
 #[cfg(feature = "bag")]
 pub use bag::{BagRecordingError, record_bag};
-pub use diagnosis::{diagnosis_blueprint, log_diagnosis};
+pub use diagnosis::{diagnosis_blueprint, log_diagnosis, log_diagnosis_rows};
 pub use error::RecordError;
 pub use global::{FlushGuard, flush_on_exit, global};
 pub use layout::{

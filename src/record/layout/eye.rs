@@ -56,9 +56,8 @@ impl ViewEye {
             values.sort_by(f64::total_cmp);
             values[values.len() / 2]
         });
-        let distance = |a: [f64; 3], b: [f64; 3]| {
-            (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt()
-        };
+        let distance =
+            |a: [f64; 3], b: [f64; 3]| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
         let robot: Vec<[f64; 3]> = finite
             .iter()
             .copied()
@@ -66,9 +65,8 @@ impl ViewEye {
             .collect();
         let lowest: [f64; 3] =
             std::array::from_fn(|i| robot.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min));
-        let highest: [f64; 3] = std::array::from_fn(|i| {
-            robot.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max)
-        });
+        let highest: [f64; 3] =
+            std::array::from_fn(|i| robot.iter().map(|p| p[i]).fold(f64::NEG_INFINITY, f64::max));
         let look_at_m: [f64; 3] = std::array::from_fn(|i| (lowest[i] + highest[i]) / 2.0);
         // Back far enough for the robot's half-diagonal to fill about a quarter of the
         // view; never closer than 3.5 m (the demo's distance), so a small robot still
@@ -104,7 +102,10 @@ pub(crate) fn send_blueprint(
     let (blueprint, spatial_path) = match layout {
         super::RecordingLayout::Lookups => blueprint_and_3d_view(has_reference),
         // The diagnosis's scene is drawn around its points: the viewer's own eye fits it.
-        super::RecordingLayout::Diagnosis => (crate::record::diagnosis_blueprint(), None),
+        super::RecordingLayout::Diagnosis => (
+            super::super::diagnosis::diagnosis_blueprint_with_hops(),
+            None,
+        ),
     };
     let (scratch, storage) = rerun::RecordingStreamBuilder::new(app.clone())
         .memory()

@@ -8,9 +8,9 @@ pub enum RecordingLayout {
     /// the latest lookup's hops (every recording but a diagnosis's).
     #[default]
     Lookups,
-    /// A diagnosis ([`crate::record::log_diagnosis`]): its scene (the known points, the
-    /// chain with the named edge), the findings, the report and the diagnosed lookup's
-    /// hops. The recorder then sends the same layout `log_diagnosis` sends, so whichever
-    /// the viewer applies, the first screen is the diagnosis.
+    /// A diagnosis: its scene (the known points, the chain with the named edge), the
+    /// findings, the report and the diagnosed lookup's hops. Log the diagnosis itself
+    /// with [`crate::record::log_diagnosis_rows`], which sends no blueprint of its own:
+    /// two blueprints would race for the first screen.
     Diagnosis,
 }

@@ -14,7 +14,7 @@ pub(crate) mod timelines;
 
 pub use blueprint::blueprint;
 pub use eye::ViewEye;
-pub use kind::RecordingLayout;
 pub(crate) use eye::send_blueprint;
+pub use kind::RecordingLayout;
 pub(crate) use paths::*;
 pub use timelines::{TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP};

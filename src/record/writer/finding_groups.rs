@@ -214,20 +214,20 @@ impl FindingGroups {
                     !done.contains(&(key.1, key.2, key.3, group.logged_severity))
                 })
                 .map(|(key, group)| {
-                let count = match key.0 {
-                    Some((target, source)) => format!(
-                        "in {} of {} lookups of {target} <- {source}, lookups {} to {}",
-                        group.count,
-                        self.lookups.get(&key.0).copied().unwrap_or(group.count),
-                        group.first_lookup,
-                        group.last_lookup
-                    ),
-                    None => format!("{} times", group.count),
-                };
-                Line {
-                    severity: group.logged_severity,
-                    text: format!("{} (still present at the end: {count})", group.text),
-                }
+                    let count = match key.0 {
+                        Some((target, source)) => format!(
+                            "in {} of {} lookups of {target} <- {source}, lookups {} to {}",
+                            group.count,
+                            self.lookups.get(&key.0).copied().unwrap_or(group.count),
+                            group.first_lookup,
+                            group.last_lookup
+                        ),
+                        None => format!("{} times", group.count),
+                    };
+                    Line {
+                        severity: group.logged_severity,
+                        text: format!("{} (still present at the end: {count})", group.text),
+                    }
                 }),
         );
         lines
@@ -302,15 +302,29 @@ mod tests {
         let mut lines = Vec::new();
         for (lookup, leaf) in ["l_gripper", "r_gripper", "head"].into_iter().enumerate() {
             let scope: Scope = Some((frame("base_footprint"), frame(leaf)));
-            lines.extend(groups.observe(scope, lookup as i64 + 1, &[seen(5.7, Severity::Warn)], true));
+            lines.extend(groups.observe(
+                scope,
+                lookup as i64 + 1,
+                &[seen(5.7, Severity::Warn)],
+                true,
+            ));
         }
         assert_eq!(lines.len(), 1, "one line for one edge on three chains");
         let end = groups.still_present();
         assert_eq!(end.len(), 1);
-        assert!(end[0].text.contains("in 3 lookups of 3 chains"), "{}", end[0].text);
+        assert!(
+            end[0].text.contains("in 3 lookups of 3 chains"),
+            "{}",
+            end[0].text
+        );
         // Another severity is another finding, and says so.
         let other: Scope = Some((frame("base_footprint"), frame("laser")));
-        assert_eq!(groups.observe(other, 4, &[seen(5.7, Severity::Error)], true).len(), 1);
+        assert_eq!(
+            groups
+                .observe(other, 4, &[seen(5.7, Severity::Error)], true)
+                .len(),
+            1
+        );
     }
 
     #[test]
