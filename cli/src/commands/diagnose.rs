@@ -17,7 +17,6 @@ use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
 /// How many hypotheses the recording shows.
-#[cfg(feature = "rerun")]
 const RECORDED_HYPOTHESES: usize = 3;
 
 #[derive(Debug, clap::Args)]

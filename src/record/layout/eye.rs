@@ -40,7 +40,7 @@ impl ViewEye {
     /// assert!(distance_m < 10.0);
     /// ```
     pub fn around_robot(frames_m: &[[f64; 3]], robot_extent_m: f64) -> Option<ViewEye> {
-        if !(robot_extent_m > 0.0) {
+        if robot_extent_m.is_nan() || robot_extent_m <= 0.0 {
             return None;
         }
         let finite: Vec<[f64; 3]> = frames_m
