@@ -303,6 +303,63 @@ fn assert_filled(name: &str, screen: &Screen) {
     );
     let empty = empty_views(screen);
     assert!(empty.is_empty(), "{name}: {}", empty.join("\n"));
+    let lost = unplaceable(screen);
+    assert!(lost.is_empty(), "{name}: {}", lost.join("\n"));
+}
+
+/// The entities a 3D view shows in a frame with no path to the frame it renders in (its
+/// origin's `CoordinateFrame`): the viewer draws nothing of the view then, and puts a red
+/// error badge on it.
+fn unplaceable(screen: &Screen) -> Vec<String> {
+    let mut edges: Vec<(String, String)> = Vec::new();
+    for chunk in &screen.chunks {
+        let parents = strings(chunk, "Transform3D:parent_frame");
+        let children = strings(chunk, "Transform3D:child_frame");
+        edges.extend(parents.into_iter().zip(children));
+    }
+    let mut lost = Vec::new();
+    for view in screen.views.iter().filter(|v| v.class == "3D") {
+        let Some(root) = screen
+            .chunks
+            .iter()
+            .filter(|c| c.entity_path().to_string() == view.origin)
+            .flat_map(|c| strings(c, "CoordinateFrame:frame"))
+            .next()
+        else {
+            continue;
+        };
+        let mut reached = vec![root.clone()];
+        loop {
+            let before = reached.len();
+            for (parent, child) in &edges {
+                if reached.contains(parent) && !reached.contains(child) {
+                    reached.push(child.clone());
+                } else if reached.contains(child) && !reached.contains(parent) {
+                    reached.push(parent.clone());
+                }
+            }
+            if reached.len() == before {
+                break;
+            }
+        }
+        for chunk in &screen.chunks {
+            let entity = chunk.entity_path().to_string();
+            if !shows(view, &entity) {
+                continue;
+            }
+            for frame in strings(chunk, "CoordinateFrame:frame") {
+                if !reached.contains(&frame) {
+                    lost.push(format!(
+                        "3D view \"{}\" shows {entity} in {frame}, which has no path to {root}",
+                        view.name
+                    ));
+                }
+            }
+        }
+    }
+    lost.sort();
+    lost.dedup();
+    lost
 }
 
 fn assert_eye_on_3d(name: &str, screen: &Screen) {
@@ -451,7 +508,12 @@ fn diagnose_opens_on_the_chain_the_points_and_the_named_edge() {
 
 #[test]
 fn bag_opens_with_every_view_filled_on_a_clean_bag_too() {
-    for bag in ["bags/clean.mcap", "bags/fault_clock_domain.mcap"] {
+    // A bag of two trees (`disconnected`) too: the view shows the tree it can place.
+    for bag in [
+        "bags/clean.mcap",
+        "bags/fault_clock_domain.mcap",
+        "bags/fault_disconnected.mcap",
+    ] {
         let file = data(bag);
         let (screen, _, _dir) = record("bag", &["bag", &file]);
         assert_filled(bag, &screen);

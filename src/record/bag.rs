@@ -298,16 +298,31 @@ impl SampleObserver for BagRecorder {
 /// severe finding's time range selected. The delay of an edge whose stamps are on another
 /// clock (`other_clock`, its `delay_s/<edge>` entities) is days or decades: it gets a plot
 /// of its own, so the other edges' delays are not squashed to a flat zero beside it.
-fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath]) -> Blueprint {
+///
+/// The 3D view renders in one root's frame: the frames of another tree (a `disconnected`
+/// bag) have no path to it, and the viewer would show an empty view with an error badge
+/// instead of the tree it can place; `apart` are their entities, left out.
+fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apart) -> Blueprint {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
-    let tree = Spatial3DView::new("the tree over time")
+    let title = match apart.frames {
+        0 => "the tree over time".to_owned(),
+        n => format!(
+            "the tree of {} over time ({n} frames of another tree left out: see the findings)",
+            apart.root
+        ),
+    };
+    let tree = Spatial3DView::new(title)
         .with_origin(format!("/{SCENE}"))
-        .with_contents([
-            format!("+ /{TREE}/**"),
-            format!("+ /{FRAMES}/**"),
-            format!("+ /{SEGMENTS}/**"),
-        ]);
+        .with_contents(
+            [
+                format!("+ /{TREE}/**"),
+                format!("+ /{FRAMES}/**"),
+                format!("+ /{SEGMENTS}/**"),
+            ]
+            .into_iter()
+            .chain(apart.entities.iter().map(|e| format!("- {e}"))),
+        );
     let rate = TimeSeriesView::new("rate per edge [Hz]").with_origin(format!("/{RATE}"));
     let delay = TimeSeriesView::new("stamp-to-log delay per edge [s]")
         .with_origin(format!("/{DELAY}"))
@@ -332,6 +347,63 @@ fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath]) -> Blueprin
     .with_time_panel(time_panel(worst))
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+/// What the 3D view leaves out: the entities of frames with no path to its root.
+#[derive(Default)]
+struct Apart {
+    root: String,
+    frames: usize,
+    /// `frames/<f>`, `tree/<f>/**` and `segments/<edge>` of each such frame `f`.
+    entities: Vec<String>,
+}
+
+/// The frames of `report` not connected to `root` (edges taken either way) and their
+/// entities.
+fn apart_from(report: &BagReport, root: &str) -> Apart {
+    let mut connected: HashSet<&str> = HashSet::from([root]);
+    // Grows by at least one frame per pass until it stops: at most one pass per edge.
+    for _ in 0..=report.edges.len() {
+        let before = connected.len();
+        for e in &report.edges {
+            if connected.contains(e.parent.as_str()) || connected.contains(e.child.as_str()) {
+                connected.insert(e.parent.as_str());
+                connected.insert(e.child.as_str());
+            }
+        }
+        if connected.len() == before {
+            break;
+        }
+    }
+    let mut frames: Vec<&str> = report
+        .edges
+        .iter()
+        .flat_map(|e| [e.parent.as_str(), e.child.as_str()])
+        .filter(|f| !connected.contains(f))
+        .collect();
+    frames.sort_unstable();
+    frames.dedup();
+    let mut entities = Vec::new();
+    for frame in &frames {
+        entities.push(EntityPath::from(vec![part(FRAMES), part(frame)]).to_string());
+        entities.push(format!(
+            "{}/**",
+            EntityPath::from(vec![part(TREE), part(frame)])
+        ));
+    }
+    for e in report
+        .edges
+        .iter()
+        .filter(|e| !connected.contains(e.child.as_str()))
+    {
+        let label = format!("{} -> {}", e.parent, e.child);
+        entities.push(EntityPath::from(vec![part(SEGMENTS), part(&label)]).to_string());
+    }
+    Apart {
+        root: root.to_owned(),
+        frames: frames.len(),
+        entities,
+    }
 }
 
 /// The `delay_s/<edge>` entities of the edges the audit found stamped on another clock.
@@ -465,7 +537,7 @@ pub fn record_bag(
         .map_err(|e| rerun_error(e.to_string()))?;
     // Sent first too, so a viewer opening a large file shows the layout while it loads;
     // the one sent last adds the worst finding's time range.
-    blueprint(None, &[])
+    blueprint(None, &[], &Apart::default())
         .send(
             &rec,
             rerun::blueprint::BlueprintActivation {
@@ -497,6 +569,7 @@ pub fn record_bag(
         .iter()
         .map(|e| e.parent.as_str())
         .find(|p| !has_parent.contains(p));
+    let apart = root.map_or_else(Apart::default, |root| apart_from(&report, root));
     if let Some(root) = root {
         rec.log_static(
             SCENE,
@@ -509,15 +582,19 @@ pub fn record_bag(
     }
     log_findings(&rec, &report).map_err(rerun_error)?;
     // Sent last: the time selection needs the findings.
-    blueprint(report.findings.first(), &other_clock_delays(&report))
-        .send(
-            &rec,
-            rerun::blueprint::BlueprintActivation {
-                make_active: true,
-                make_default: true,
-            },
-        )
-        .map_err(|e| rerun_error(e.to_string()))?;
+    blueprint(
+        report.findings.first(),
+        &other_clock_delays(&report),
+        &apart,
+    )
+    .send(
+        &rec,
+        rerun::blueprint::BlueprintActivation {
+            make_active: true,
+            make_default: true,
+        },
+    )
+    .map_err(|e| rerun_error(e.to_string()))?;
     rec.flush_blocking()
         .map_err(|e| rerun_error(e.to_string()))?;
     Ok(report)
