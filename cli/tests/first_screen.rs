@@ -597,3 +597,34 @@ fn an_empty_view_is_caught() {
     }
     assert!(!empty_views(&screen).is_empty());
 }
+
+#[test]
+fn every_bag_of_the_suite_opens_with_every_view_filled_and_placeable() {
+    // Every fault the bag audit knows (re-parenting, a frame in no tree, stalls, ...):
+    // none may leave a view empty or a frame the 3D view cannot place.
+    let dir = std::path::PathBuf::from(data("bags"));
+    let mut bags: Vec<std::path::PathBuf> = std::fs::read_dir(&dir)
+        .expect("the bags")
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "mcap" || x == "db3"))
+        .collect();
+    bags.sort();
+    let mut audited = 0;
+    for bag in &bags {
+        let out = tempfile::tempdir().expect("a temporary directory");
+        let rrd = out.path().join("bag.rrd");
+        let ran = run(&[
+            "bag",
+            &bag.display().to_string(),
+            "--rrd",
+            &rrd.display().to_string(),
+        ]);
+        if ran.status == 2 {
+            continue; // not a bag it can read: no recording
+        }
+        audited += 1;
+        let name = bag.display().to_string();
+        assert_filled(&name, &read(&rrd));
+    }
+    assert!(audited >= 20, "only {audited} bags were read");
+}

@@ -305,6 +305,13 @@ impl SampleObserver for BagRecorder {
 fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apart) -> Blueprint {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
+    if apart.no_edges {
+        // A bag without a transform: the tree and the plots would stay empty.
+        return Blueprint::new(findings)
+            .with_time_panel(time_panel(worst))
+            .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+            .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));
+    }
     let title = match apart.frames {
         0 => "the tree over time".to_owned(),
         n => format!(
@@ -352,6 +359,8 @@ fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apa
 /// What the 3D view leaves out: the entities of frames with no path to its root.
 #[derive(Default)]
 struct Apart {
+    /// The bag has no transform at all: nothing to draw but the findings.
+    no_edges: bool,
     root: String,
     frames: usize,
     /// `frames/<f>`, `tree/<f>/**` and `segments/<edge>` of each such frame `f`.
@@ -400,6 +409,7 @@ fn apart_from(report: &BagReport, root: &str) -> Apart {
         entities.push(EntityPath::from(vec![part(SEGMENTS), part(&label)]).to_string());
     }
     Apart {
+        no_edges: false,
         root: root.to_owned(),
         frames: frames.len(),
         entities,
@@ -569,7 +579,13 @@ pub fn record_bag(
         .iter()
         .map(|e| e.parent.as_str())
         .find(|p| !has_parent.contains(p));
-    let apart = root.map_or_else(Apart::default, |root| apart_from(&report, root));
+    let apart = root.map_or_else(
+        || Apart {
+            no_edges: report.edges.is_empty(),
+            ..Apart::default()
+        },
+        |root| apart_from(&report, root),
+    );
     if let Some(root) = root {
         rec.log_static(
             SCENE,
