@@ -628,3 +628,26 @@ fn every_bag_of_the_suite_opens_with_every_view_filled_and_placeable() {
     }
     assert!(audited >= 20, "only {audited} bags were read");
 }
+
+#[test]
+fn check_of_a_correct_arm_says_so_in_the_findings_panel() {
+    let file = data("urdf/arm.urdf");
+    let (screen, _, _dir) = record("check_arm", &["check", &file]);
+    assert_filled("check of a correct arm", &screen);
+    assert_eye_on_3d("check of a correct arm", &screen);
+    let lines = log_lines(&screen, "/findings");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("no findings: every check passed")),
+        "{lines:?}"
+    );
+    // And a wrong one does not.
+    let mistakes = data("mistakes.yaml");
+    let (screen, _, _dir) = record("check_mistakes", &["check", &mistakes]);
+    let lines = log_lines(&screen, "/findings");
+    assert!(
+        !lines.iter().any(|l| l.starts_with("no findings")),
+        "{lines:?}"
+    );
+}

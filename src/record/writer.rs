@@ -99,6 +99,9 @@ pub(crate) struct Writer {
     program_observed: Option<ProgramPoint>,
     sends_since_views: u32,
     evidence: super::evidence_rows::EvidenceRows,
+    /// Whether the program logged a warning or an error line of its own (a file's
+    /// finding): then the recording is not clean, whatever the lookups found.
+    problem_events: bool,
 }
 
 impl Writer {
@@ -126,6 +129,7 @@ impl Writer {
             program_target: None,
             program_observed: None,
             sends_since_views: 0,
+            problem_events: false,
         }
     }
 

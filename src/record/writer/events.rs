@@ -25,6 +25,8 @@ impl Writer {
             );
             self.batch.rows += 1;
         }
+        self.problem_events |=
+            event.level == rerun::TextLogLevel::WARN || event.level == rerun::TextLogLevel::ERROR;
         self.batch.events.times.push(time);
         self.batch.events.text.push(event.text);
         self.batch.events.level.push(event.level);

@@ -61,6 +61,8 @@ pub(crate) struct FindingGroups {
     groups: HashMap<Key, Group>,
     /// Lookups per chain, for "n of m".
     lookups: HashMap<Scope, u64>,
+    /// Whether any lookup ever had a finding (a cleared one included).
+    ever: bool,
 }
 
 fn materially_changed(before: f64, now: f64) -> bool {
@@ -85,6 +87,7 @@ impl FindingGroups {
         let mut lines = Vec::new();
         let lookups = self.lookups.entry(scope).or_default();
         *lookups += 1;
+        self.ever |= !findings.is_empty();
         let mut present: Vec<Key> = Vec::with_capacity(findings.len());
         for seen in findings {
             let key = (scope, seen.check, seen.into, seen.from);
@@ -172,6 +175,18 @@ impl FindingGroups {
             }
         }
         lines
+    }
+
+    /// The lookups of chains seen, when none of them ever had a finding: the end's "no
+    /// findings" line says how many passed. `None` once any had one, or before any lookup.
+    pub(crate) fn all_clean(&self) -> Option<u64> {
+        let lookups: u64 = self
+            .lookups
+            .iter()
+            .filter(|(scope, _)| scope.is_some())
+            .map(|(_, n)| n)
+            .sum();
+        (!self.ever && lookups > 0).then_some(lookups)
     }
 
     /// For the end of a recording: every finding still present, with its count; one line
@@ -325,6 +340,20 @@ mod tests {
                 .len(),
             1
         );
+    }
+
+    #[test]
+    fn clean_only_while_no_lookup_had_a_finding() {
+        let scope: Scope = Some((frame("odom"), frame("camera_link")));
+        let mut groups = FindingGroups::default();
+        assert_eq!(groups.all_clean(), None, "no lookup yet");
+        groups.observe(scope, 1, &[], true);
+        groups.observe(scope, 2, &[], true);
+        assert_eq!(groups.all_clean(), Some(2));
+        groups.observe(scope, 3, &[seen(2.0, Severity::Warn)], true);
+        groups.observe(scope, 4, &[], true);
+        // Cleared since, but it was there.
+        assert_eq!(groups.all_clean(), None);
     }
 
     #[test]

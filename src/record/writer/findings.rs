@@ -10,6 +10,21 @@ impl Writer {
         for line in self.groups.still_present() {
             self.push_finding_line(self.last_time, line);
         }
+        // A clean recording says so: an empty findings panel reads as "nothing was
+        // checked" as much as "nothing was wrong".
+        if let Some(lookups) = self.groups.all_clean()
+            && !self.problem_events
+        {
+            self.push_finding_line(
+                self.last_time,
+                finding_groups::Line {
+                    severity: crate::check::Severity::Info,
+                    text: format!(
+                        "no findings: every check passed on each of the {lookups} lookups"
+                    ),
+                },
+            );
+        }
     }
 
     pub(super) fn push_finding_line(&mut self, time: TimePoint, line: finding_groups::Line) {
