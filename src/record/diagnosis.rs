@@ -163,6 +163,31 @@ pub fn log_diagnosis(
 /// # Errors
 ///
 /// Rerun's error when a row cannot be logged.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::diagnose::{self, KnownPoint, Options, Provenance, Query};
+/// use frame_audit::record::{Recorder, RecorderOptions, RecordingLayout, log_diagnosis_rows};
+/// use frame_audit::tree::FrameTree;
+/// use frame_audit::{Stamp, Transform};
+///
+/// let tree = FrameTree::new();
+/// tree.set_static_transform(
+///     &Transform::builder("base_link", "lidar").translation_m([250.0, 0.0, 400.0]).build()?,
+/// )?;
+/// let query = Query::new("base_link", "lidar", Stamp::ZERO)?;
+/// let point = KnownPoint::new([2.0, 1.0, 0.0], [2.25, 1.0, 0.4]);
+/// let found = diagnose::diagnose(&tree, &query, &[point], &Provenance::new(), &Options::default())?;
+/// let options = RecorderOptions { layout: RecordingLayout::Diagnosis, ..RecorderOptions::default() };
+/// let (recorder, storage) = Recorder::in_memory(options)?;
+/// if let Some(rec) = recorder.recording_stream() {
+///     log_diagnosis_rows(rec, &found, 3)?;
+/// }
+/// recorder.flush()?;
+/// assert!(!storage.take().is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn log_diagnosis_rows(
     rec: &RecordingStream,
     diagnosis: &Diagnosis,
