@@ -12,16 +12,16 @@ use std::path::Path;
 
 use rerun::blueprint::components::PanelState;
 use rerun::blueprint::{
-    Blueprint, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView, TextLogView, TimePanel,
-    TimeSeriesView, Vertical,
+    Blueprint, BlueprintPanel, ContainerLike, Horizontal, SelectionPanel, Spatial3DView,
+    TextLogView, TimePanel, TimeSeriesView, Vertical,
 };
 use rerun::{EntityPath, RecordingStream, TimeColumn};
 use thiserror::Error;
 
-use super::layout::bag::{DELAY, RATE, STATIC_EDGE};
+use super::layout::bag::{DELAY, RATE, SEGMENTS, STATIC_EDGE};
 use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 use crate::bag::{
-    BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
+    BagCheck, BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
     audit_bag_observed,
 };
 use crate::check::Severity;
@@ -65,6 +65,10 @@ struct EdgeRows {
     series_time_ns: Vec<i64>,
     series_rate_hz: Vec<f64>,
     series_delay_s: Vec<f64>,
+    /// The segment from the parent's origin to the child's, once per bucket: the tree
+    /// drawn as lines, not only as axes that a person must connect in their head.
+    segment_time_ns: Vec<i64>,
+    segment_end_m: Vec<[f32; 3]>,
 }
 
 struct BagRecorder {
@@ -136,6 +140,29 @@ impl BagRecorder {
                     .map_err(|e| e.to_string())
             }));
         }
+        if !edge.segment_time_ns.is_empty() {
+            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let times = [TimeColumn::new_timestamp_nanos_since_epoch(
+                TIMELINE_BAG_LOG_TIME,
+                std::mem::take(&mut edge.segment_time_ns),
+            )];
+            let ends = std::mem::take(&mut edge.segment_end_m);
+            let n = ends.len();
+            let strips = ends
+                .into_iter()
+                .map(|end| rerun::LineStrip3D::from_iter([[0.0_f32; 3], end]));
+            // One strip per row.
+            let result = rerun::LineStrips3D::update_fields()
+                .with_strips(strips)
+                .columns(std::iter::repeat_n(1, n))
+                .map_err(|e| e.to_string())
+                .and_then(|c| {
+                    self.rec
+                        .send_columns(segment, times, c)
+                        .map_err(|e| e.to_string())
+                });
+            results.push(result);
+        }
         if !edge.series_time_ns.is_empty() {
             let time = std::mem::take(&mut edge.series_time_ns);
             for (root, values) in [
@@ -204,7 +231,24 @@ impl SampleObserver for BagRecorder {
             edge.child = sample.child.to_owned();
             edge.label = format!("{} -> {}", sample.parent, sample.child);
             edge.is_static = is_static;
+            // The segment is drawn in the parent's frame: from its origin to the child's.
+            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let result = self.rec.log_static(
+                segment,
+                &[
+                    &rerun::CoordinateFrame::new(sample.parent) as &dyn rerun::AsComponents,
+                    &rerun::LineStrips3D::update_fields()
+                        .with_colors([rerun::Color::from_rgb(150, 150, 150)])
+                        .with_radii([rerun::Radius::new_ui_points(1.5)])
+                        .with_labels([edge.label.clone()])
+                        .with_show_labels(false),
+                ],
+            );
+            self.keep(result);
         }
+        let Some(edge) = self.edges.get_mut(index) else {
+            return;
+        };
         let [x, y, z, w] = sample.rotation_xyzw;
         let norm = (x * x + y * y + z * z + w * w).sqrt();
         let quaternion = rerun::Quaternion::from_xyzw(
@@ -219,7 +263,12 @@ impl SampleObserver for BagRecorder {
                 .with_quaternion(quaternion)
                 .with_parent_frame(sample.parent)
                 .with_child_frame(sample.child);
+            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let strip = rerun::LineStrips3D::update_fields()
+                .with_strips([[[0.0_f32; 3], sample.translation_m.map(|v| v as f32)]]);
             let result = self.rec.log_static(entity, &row);
+            self.keep(result);
+            let result = self.rec.log_static(segment, &strip);
             self.keep(result);
             return;
         }
@@ -232,6 +281,9 @@ impl SampleObserver for BagRecorder {
         if edge.bucket_start_ns != Some(bucket) {
             BagRecorder::close_bucket(edge);
             edge.bucket_start_ns = Some(bucket);
+            edge.segment_time_ns.push(log_ns);
+            edge.segment_end_m
+                .push(sample.translation_m.map(|v| v as f32));
         }
         edge.bucket_count += 1;
         edge.bucket_delay_sum_s += log_ns.saturating_sub(sample.stamp_ns) as f64 * 1e-9;
@@ -243,24 +295,143 @@ impl SampleObserver for BagRecorder {
 
 /// The blueprint: the findings log large at the top left, the tree in 3D below it, rate
 /// and delay per edge on the right; the time panel on the bag's log time with the most
-/// severe finding's time range selected.
-fn blueprint(worst: Option<&BagFinding>) -> Blueprint {
+/// severe finding's time range selected. The delay of an edge whose stamps are on another
+/// clock (`other_clock`, its `delay_s/<edge>` entities) is days or decades: it gets a plot
+/// of its own, so the other edges' delays are not squashed to a flat zero beside it.
+///
+/// The 3D view renders in one root's frame: the frames of another tree (a `disconnected`
+/// bag) have no path to it, and the viewer would show an empty view with an error badge
+/// instead of the tree it can place; `apart` are their entities, left out.
+fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apart) -> Blueprint {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
-    let tree = Spatial3DView::new("the tree over time")
+    if apart.no_edges {
+        // A bag without a transform: the tree and the plots would stay empty.
+        return Blueprint::new(findings)
+            .with_time_panel(time_panel(worst))
+            .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
+            .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));
+    }
+    let title = match apart.frames {
+        0 => "the tree over time".to_owned(),
+        n => format!(
+            "the tree of {} over time ({n} frames of another tree left out: see the findings)",
+            apart.root
+        ),
+    };
+    let tree = Spatial3DView::new(title)
         .with_origin(format!("/{SCENE}"))
-        .with_contents([format!("+ /{TREE}/**"), format!("+ /{FRAMES}/**")]);
+        .with_contents(
+            [
+                format!("+ /{TREE}/**"),
+                format!("+ /{FRAMES}/**"),
+                format!("+ /{SEGMENTS}/**"),
+            ]
+            .into_iter()
+            .chain(apart.entities.iter().map(|e| format!("- {e}"))),
+        );
     let rate = TimeSeriesView::new("rate per edge [Hz]").with_origin(format!("/{RATE}"));
-    let delay =
-        TimeSeriesView::new("stamp-to-log delay per edge [s]").with_origin(format!("/{DELAY}"));
+    let delay = TimeSeriesView::new("stamp-to-log delay per edge [s]")
+        .with_origin(format!("/{DELAY}"))
+        .with_contents(
+            std::iter::once(format!("+ /{DELAY}/**"))
+                .chain(other_clock.iter().map(|e| format!("- {e}"))),
+        );
     let left = Vertical::new([findings.into(), tree.into()]).with_row_shares(vec![1.0_f32, 1.2]);
-    let right = Vertical::new([rate.into(), delay.into()]);
+    let mut plots: Vec<ContainerLike> = vec![rate.into(), delay.into()];
+    if !other_clock.is_empty() {
+        plots.push(
+            TimeSeriesView::new("stamp-to-log delay, edges stamped on another clock [s]")
+                .with_origin(format!("/{DELAY}"))
+                .with_contents(other_clock.iter().map(|e| format!("+ {e}")))
+                .into(),
+        );
+    }
+    let right = Vertical::new(plots);
     Blueprint::new(
         Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.4_f32, 1.0]),
     )
     .with_time_panel(time_panel(worst))
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+}
+
+/// What the 3D view leaves out: the entities of frames with no path to its root.
+#[derive(Default)]
+struct Apart {
+    /// The bag has no transform at all: nothing to draw but the findings.
+    no_edges: bool,
+    root: String,
+    frames: usize,
+    /// `frames/<f>`, `tree/<f>/**` and `segments/<edge>` of each such frame `f`.
+    entities: Vec<String>,
+}
+
+/// The frames of `report` not connected to `root` (edges taken either way) and their
+/// entities.
+fn apart_from(report: &BagReport, root: &str) -> Apart {
+    let mut connected: HashSet<&str> = HashSet::from([root]);
+    // Grows by at least one frame per pass until it stops: at most one pass per edge.
+    for _ in 0..=report.edges.len() {
+        let before = connected.len();
+        for e in &report.edges {
+            if connected.contains(e.parent.as_str()) || connected.contains(e.child.as_str()) {
+                connected.insert(e.parent.as_str());
+                connected.insert(e.child.as_str());
+            }
+        }
+        if connected.len() == before {
+            break;
+        }
+    }
+    let mut frames: Vec<&str> = report
+        .edges
+        .iter()
+        .flat_map(|e| [e.parent.as_str(), e.child.as_str()])
+        .filter(|f| !connected.contains(f))
+        .collect();
+    frames.sort_unstable();
+    frames.dedup();
+    let mut entities = Vec::new();
+    for frame in &frames {
+        entities.push(EntityPath::from(vec![part(FRAMES), part(frame)]).to_string());
+        entities.push(format!(
+            "{}/**",
+            EntityPath::from(vec![part(TREE), part(frame)])
+        ));
+    }
+    for e in report
+        .edges
+        .iter()
+        .filter(|e| !connected.contains(e.child.as_str()))
+    {
+        let label = format!("{} -> {}", e.parent, e.child);
+        entities.push(EntityPath::from(vec![part(SEGMENTS), part(&label)]).to_string());
+    }
+    Apart {
+        no_edges: false,
+        root: root.to_owned(),
+        frames: frames.len(),
+        entities,
+    }
+}
+
+/// The `delay_s/<edge>` entities of the edges the audit found stamped on another clock.
+fn other_clock_delays(report: &BagReport) -> Vec<EntityPath> {
+    let mut entities: Vec<EntityPath> = report
+        .findings
+        .iter()
+        .filter(|f| f.check == BagCheck::ClockDomain)
+        .map(|f| {
+            EntityPath::from(vec![
+                part(DELAY),
+                part(&format!("{} -> {}", f.parent, f.child)),
+            ])
+        })
+        .collect();
+    entities.sort();
+    entities.dedup();
+    entities
 }
 
 fn time_panel(worst: Option<&BagFinding>) -> TimePanel {
@@ -287,6 +458,25 @@ fn level(severity: Severity) -> &'static str {
 }
 
 fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String> {
+    if report.findings.is_empty() {
+        // A clean bag says so where the findings would be, at the start of the bag: an
+        // empty panel reads as "nothing was audited" as much as "nothing was wrong".
+        rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, report.bag.first_log_time_ns);
+        let dynamic = report.edges.iter().filter(|e| !e.is_static).count();
+        rec.log(
+            FINDINGS,
+            &rerun::TextLog::new(format!(
+                "no findings: {} transforms on {} edges ({dynamic} dynamic, {} static) over \
+                 {:.1} s passed every check",
+                report.bag.transforms,
+                report.edges.len(),
+                report.edges.len() - dynamic,
+                report.bag.duration_s
+            ))
+            .with_level(rerun::TextLogLevel::INFO),
+        )
+        .map_err(|e| e.to_string())?;
+    }
     for finding in &report.findings {
         rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, finding.first_log_time_ns);
         let edge = if finding.parent.is_empty() {
@@ -357,7 +547,7 @@ pub fn record_bag(
         .map_err(|e| rerun_error(e.to_string()))?;
     // Sent first too, so a viewer opening a large file shows the layout while it loads;
     // the one sent last adds the worst finding's time range.
-    blueprint(None)
+    blueprint(None, &[], &Apart::default())
         .send(
             &rec,
             rerun::blueprint::BlueprintActivation {
@@ -389,6 +579,13 @@ pub fn record_bag(
         .iter()
         .map(|e| e.parent.as_str())
         .find(|p| !has_parent.contains(p));
+    let apart = root.map_or_else(
+        || Apart {
+            no_edges: report.edges.is_empty(),
+            ..Apart::default()
+        },
+        |root| apart_from(&report, root),
+    );
     if let Some(root) = root {
         rec.log_static(
             SCENE,
@@ -401,15 +598,19 @@ pub fn record_bag(
     }
     log_findings(&rec, &report).map_err(rerun_error)?;
     // Sent last: the time selection needs the findings.
-    blueprint(report.findings.first())
-        .send(
-            &rec,
-            rerun::blueprint::BlueprintActivation {
-                make_active: true,
-                make_default: true,
-            },
-        )
-        .map_err(|e| rerun_error(e.to_string()))?;
+    blueprint(
+        report.findings.first(),
+        &other_clock_delays(&report),
+        &apart,
+    )
+    .send(
+        &rec,
+        rerun::blueprint::BlueprintActivation {
+            make_active: true,
+            make_default: true,
+        },
+    )
+    .map_err(|e| rerun_error(e.to_string()))?;
     rec.flush_blocking()
         .map_err(|e| rerun_error(e.to_string()))?;
     Ok(report)

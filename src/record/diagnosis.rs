@@ -6,17 +6,18 @@
 //! `diagnosis/`, with a blueprint that shows the 3D scene next to the report.
 
 use rerun::RecordingStream;
-use rerun::blueprint::components::PanelState;
+use rerun::blueprint::components::{PanelState, PlayState};
 use rerun::blueprint::{
-    Blueprint, BlueprintActivation, BlueprintPanel, Horizontal, SelectionPanel, Spatial3DView,
-    TextDocumentView, TextLogView, TimePanel, Vertical,
+    Blueprint, BlueprintActivation, BlueprintPanel, ContainerLike, DataframeView, Horizontal,
+    SelectionPanel, Spatial3DView, Tabs, TextDocumentView, TextLogView, TimePanel, Vertical,
 };
 
-use super::layout::FINDINGS;
 use super::layout::colours::diagnosis::{BLUE, GREEN, GREY, RANKS, RED};
 use super::layout::diagnosis::{
-    CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, OBSERVED, REPORT, SCENE, STORED_CHAIN,
+    CORRECTED_CHAIN, EXPECTED, HYPOTHESES, MISS, NAMED_EDGE, OBSERVED, PATH, REPORT, SCENE,
+    STORED_CHAIN,
 };
+use super::layout::{FINDINGS, HOPS, SUMMARY, TIMELINE_LOOKUP};
 use crate::diagnose::{Diagnosis, StoredChain};
 
 fn f32s(v: [f64; 3]) -> [f32; 3] {
@@ -27,25 +28,52 @@ fn rgb(c: [u8; 3]) -> rerun::Color {
     rerun::Color::from_rgb(c[0], c[1], c[2])
 }
 
-/// The blueprint: the 3D scene on top; the findings line and the report below it, full
-/// width (the viewer's notices open over the top right corner, where no text is).
+/// The blueprint of a diagnosis logged on its own ([`log_diagnosis`]): the 3D scene on
+/// top; the findings line and the report below it, full width (the viewer's notices open
+/// over the top right corner, where no text is).
 pub fn diagnosis_blueprint() -> Blueprint {
+    layout(false)
+}
+
+/// The blueprint of a diagnosis recorded through a [`crate::record::Recorder`] with
+/// [`crate::record::RecordingLayout::Diagnosis`]: [`diagnosis_blueprint`] with the
+/// diagnosed lookup's hops (the recorder's `lookup/summary` and `lookup/hops`) beside the
+/// report, on the lookup timeline.
+pub(crate) fn diagnosis_blueprint_with_hops() -> Blueprint {
+    layout(true)
+}
+
+fn layout(with_hops: bool) -> Blueprint {
     let scene = Spatial3DView::new(
-        "red: observed, green: true point, grey: frames as stored, blue: as corrected by #1",
+        "the chain (red: the named edge), red: observed, green: true point, grey: frames as \
+         stored, blue: as corrected by #1",
     )
     .with_origin(format!("/{SCENE}"));
     let findings = TextLogView::new("findings").with_origin(format!("/{FINDINGS}"));
     let report = TextDocumentView::new("diagnosis").with_origin(format!("/{REPORT}"));
+    let mut bottom: Vec<ContainerLike> = vec![findings.into(), report.into()];
+    let mut time_panel = TimePanel::new().with_state(PanelState::Collapsed);
+    if with_hops {
+        let summary = TextDocumentView::new("the diagnosed lookup, hop by hop")
+            .with_origin(format!("/{SUMMARY}"));
+        let hops = DataframeView::new("hops: parent, child, unit, stamp, order")
+            .with_origin(format!("/{HOPS}"))
+            .with_contents([format!("+ /{HOPS}")]);
+        bottom.push(Tabs::new([summary.into(), hops.into()]).into());
+        // On the lookup timeline, at its end: the diagnosed lookup's hops.
+        time_panel = time_panel
+            .with_timeline(TIMELINE_LOOKUP)
+            .with_play_state(PlayState::Following);
+    }
+    let shares = vec![1.0_f32; bottom.len()];
     Blueprint::new(
         Vertical::new([
             scene.into(),
-            Horizontal::new([findings.into(), report.into()])
-                .with_column_shares(vec![1.0_f32, 1.0])
-                .into(),
+            Horizontal::new(bottom).with_column_shares(shares).into(),
         ])
         .with_row_shares(vec![1.6_f32, 1.0]),
     )
-    .with_time_panel(TimePanel::new().with_state(PanelState::Collapsed))
+    .with_time_panel(time_panel)
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
@@ -125,6 +153,46 @@ pub fn log_diagnosis(
             },
         )?;
     }
+    log_diagnosis_rows(rec, diagnosis, top)
+}
+
+/// [`log_diagnosis`] without the blueprint: for a recorder's stream, whose own blueprint
+/// ([`crate::record::RecordingLayout::Diagnosis`]) lays the diagnosis out with the
+/// diagnosed lookup's hops. Two blueprints would race for the first screen.
+///
+/// # Errors
+///
+/// Rerun's error when a row cannot be logged.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::diagnose::{self, KnownPoint, Options, Provenance, Query};
+/// use frame_audit::record::{Recorder, RecorderOptions, RecordingLayout, log_diagnosis_rows};
+/// use frame_audit::tree::FrameTree;
+/// use frame_audit::{Stamp, Transform};
+///
+/// let tree = FrameTree::new();
+/// tree.set_static_transform(
+///     &Transform::builder("base_link", "lidar").translation_m([250.0, 0.0, 400.0]).build()?,
+/// )?;
+/// let query = Query::new("base_link", "lidar", Stamp::ZERO)?;
+/// let point = KnownPoint::new([2.0, 1.0, 0.0], [2.25, 1.0, 0.4]);
+/// let found = diagnose::diagnose(&tree, &query, &[point], &Provenance::new(), &Options::default())?;
+/// let options = RecorderOptions { layout: RecordingLayout::Diagnosis, ..RecorderOptions::default() };
+/// let (recorder, storage) = Recorder::in_memory(options)?;
+/// if let Some(rec) = recorder.recording_stream() {
+///     log_diagnosis_rows(rec, &found, 3)?;
+/// }
+/// recorder.flush()?;
+/// assert!(!storage.take().is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn log_diagnosis_rows(
+    rec: &RecordingStream,
+    diagnosis: &Diagnosis,
+    top: usize,
+) -> Result<(), rerun::RecordingStreamError> {
     rec.log_static(SCENE, &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
     let points = &diagnosis.points;
     let expected: Vec<[f32; 3]> = points.iter().map(|p| f32s(p.expected_m)).collect();
@@ -189,6 +257,19 @@ pub fn log_diagnosis(
             .collect(),
         None => (0..diagnosis.path.len()).collect(),
     };
+    // The whole path names every frame; the frames the correction moves are drawn again
+    // as stored (grey) and as corrected (blue), unlabelled.
+    let all: Vec<usize> = (0..diagnosis.path.len()).collect();
+    log_chain(
+        rec,
+        PATH,
+        diagnosis,
+        &diagnosis.stored_origins_m,
+        &all,
+        GREY,
+        true,
+    )?;
+    log_named_edge(rec, diagnosis)?;
     log_chain(
         rec,
         STORED_CHAIN,
@@ -196,7 +277,7 @@ pub fn log_diagnosis(
         &diagnosis.stored_origins_m,
         &moved,
         GREY,
-        true,
+        false,
     )?;
     if let Some(best) = best {
         log_chain(
@@ -246,6 +327,50 @@ pub fn log_diagnosis(
         REPORT,
         &rerun::TextDocument::new(report_markdown(diagnosis))
             .with_media_type(rerun::MediaType::markdown()),
+    )?;
+    Ok(())
+}
+
+/// The hop of the path that the best hypothesis names, as a red segment from frame origin
+/// to frame origin (as stored) with its label: where the chain goes wrong.
+fn log_named_edge(
+    rec: &RecordingStream,
+    diagnosis: &Diagnosis,
+) -> Result<(), rerun::RecordingStreamError> {
+    let Some(best) = diagnosis.hypotheses.first() else {
+        return Ok(());
+    };
+    let hop = diagnosis.path.windows(2).position(|pair| {
+        (pair[0] == best.parent && pair[1] == best.child)
+            || (pair[0] == best.child && pair[1] == best.parent)
+    });
+    let Some(hop) = hop else {
+        return Ok(());
+    };
+    let (Some(from), Some(into)) = (
+        diagnosis.stored_origins_m.get(hop),
+        diagnosis.stored_origins_m.get(hop + 1),
+    ) else {
+        return Ok(());
+    };
+    let verdict = if diagnosis.explained {
+        "explains the miss"
+    } else {
+        "best candidate, does not explain it all"
+    };
+    rec.log_static(
+        NAMED_EDGE,
+        &rerun::LineStrips3D::new([[f32s(*from), f32s(*into)]])
+            .with_colors([rgb(RED)])
+            .with_radii([rerun::Radius::new_ui_points(4.0)])
+            .with_labels([format!(
+                "hop {}: {} -> {}: {} ({verdict})",
+                hop + 1,
+                best.parent,
+                best.child,
+                best.mistake
+            )])
+            .with_show_labels(true),
     )?;
     Ok(())
 }

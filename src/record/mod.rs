@@ -64,11 +64,12 @@ use recorder::Inner;
 
 #[cfg(feature = "bag")]
 pub use bag::{BagRecordingError, record_bag};
-pub use diagnosis::{diagnosis_blueprint, log_diagnosis};
+pub use diagnosis::{diagnosis_blueprint, log_diagnosis, log_diagnosis_rows};
 pub use error::RecordError;
 pub use global::{FlushGuard, flush_on_exit, global};
 pub use layout::{
-    TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP, ViewEye, blueprint,
+    RecordingLayout, TIMELINE_BAG_LOG_TIME, TIMELINE_LOOKUP, TIMELINE_STAMP, TIMELINE_STEP,
+    ViewEye, blueprint,
 };
 pub use options::RecorderOptions;
 pub use recorder::Recorder;

@@ -103,6 +103,15 @@ impl Batch {
     /// Sends every buffered row as columns: a few `send_columns` calls per entity, however
     /// many rows there are.
     pub(crate) fn send(self, rec: &RecordingStream, kind: StampKind) -> Result<(), String> {
+        // The text first: a viewer shows a file's chunks as it reads them, and a large
+        // recording's findings and hop summary, sent last, stayed blank for seconds while
+        // thousands of edge and line rows loaded ahead of them.
+        send_findings(rec, kind, self.findings)?;
+        send_text_log(rec, kind, layout::FINDINGS, self.finding_lines)?;
+        send_summary(rec, kind, self.summary)?;
+        send_text_log(rec, kind, layout::PROGRAM_EVENTS, self.events)?;
+        // Then the tree, before what is drawn in its frames: a chain segment whose frame
+        // the viewer has not placed yet shows as an error on the 3D view while it loads.
         for (child, rows) in self.edges {
             send_edge(rec, kind, child, rows)?;
         }
@@ -135,10 +144,6 @@ impl Batch {
                 .map_err(failed)?;
         }
         send_hops(rec, kind, self.hops)?;
-        send_findings(rec, kind, self.findings)?;
-        send_text_log(rec, kind, layout::FINDINGS, self.finding_lines)?;
-        send_summary(rec, kind, self.summary)?;
-        send_text_log(rec, kind, layout::PROGRAM_EVENTS, self.events)?;
         send_calls(rec, kind, self.calls)?;
         send_lookups(rec, kind, self.lookups)
     }

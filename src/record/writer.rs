@@ -41,6 +41,7 @@ pub(crate) struct WriterOptions {
     pub(crate) world_frame: Option<FrameId>,
     pub(crate) application_id: String,
     pub(crate) view_eye: Option<layout::ViewEye>,
+    pub(crate) layout: layout::RecordingLayout,
     /// Whether lookups have a reference (a nominal tree): without one the residual plot
     /// would stay empty and the layout shows the edge checks in its place.
     pub(crate) has_reference: bool,
@@ -98,6 +99,9 @@ pub(crate) struct Writer {
     program_observed: Option<ProgramPoint>,
     sends_since_views: u32,
     evidence: super::evidence_rows::EvidenceRows,
+    /// Whether the program logged a warning or an error line of its own (a file's
+    /// finding): then the recording is not clean, whatever the lookups found.
+    problem_events: bool,
 }
 
 impl Writer {
@@ -125,6 +129,26 @@ impl Writer {
             program_target: None,
             program_observed: None,
             sends_since_views: 0,
+            problem_events: false,
+        }
+    }
+
+    /// The summary at lookup 0, before the first lookup: the time panel's start would
+    /// otherwise show an empty hop panel, and a recording without lookups (a `check`
+    /// of single edges) would never fill it. Each lookup's own summary replaces it.
+    fn send_summary_before_lookups(&self) {
+        self.rec.set_time_sequence(layout::TIMELINE_LOOKUP, 0);
+        self.rec.set_time_sequence(layout::TIMELINE_STEP, 0);
+        let text = "**Before the first lookup** (lookup #0): the tree as it was inserted. \
+                    Each lookup (#1, #2, ...) shows its hops here, from the source frame to \
+                    the target, with the edge and the findings of each.";
+        let result = self.rec.log(
+            layout::SUMMARY,
+            &rerun::TextDocument::new(text).with_media_type(rerun::MediaType::markdown()),
+        );
+        self.rec.reset_time();
+        if let Err(e) = result {
+            log::warn!("frame-audit: the recording has no summary before its lookups ({e})");
         }
     }
 
@@ -137,10 +161,12 @@ impl Writer {
             &self.options.application_id,
             self.options.view_eye,
             self.options.has_reference,
+            self.options.layout,
         ) {
             log::warn!("frame-audit: the recording has no layout ({reason}); the data is complete");
         }
         self.evidence.send_header(&self.rec);
+        self.send_summary_before_lookups();
         let mut next_send = Instant::now() + self.options.flush_interval;
         let mut next_health = Instant::now() + self.options.health_interval;
         let mut closing = None;
