@@ -252,8 +252,10 @@ fn inspect_reads_every_commands_recording_and_exits_as_the_command_did() {
             case.name
         );
         let lookups = doc["lookups"].as_u64().unwrap();
-        let expect_lookups =
-            matches!(case.name, "lookup" | "trace") || case.name.starts_with("check");
+        // `diagnose` records the lookup it diagnoses, so its hops are on the first screen.
+        let expect_lookups = matches!(case.name, "lookup" | "trace")
+            || case.name.starts_with("check")
+            || case.name.starts_with("diagnose");
         assert_eq!(
             lookups > 0,
             expect_lookups,

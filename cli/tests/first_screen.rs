@@ -439,7 +439,8 @@ fn check_of_a_urdf_puts_the_file_findings_in_the_findings_panel() {
     let file = data("urdf/arm.urdf");
     let urdf = std::fs::read_to_string(&file).expect("the arm");
     let (joint, upper) = first_joint_with_upper_limit(&urdf);
-    let value = format!("{joint}={}", upper + 1.0);
+    // Just past the limit: far past a full turn it would read as degrees instead.
+    let value = format!("{joint}={}", upper + 0.001);
     let (screen, _, _dir) = record("check_urdf", &["check", &file, "--joint", &value]);
     assert_filled("check of a URDF", &screen);
     let lines = log_lines(&screen, "/findings/program");

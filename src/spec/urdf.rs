@@ -9,7 +9,7 @@
 //! - A joint nobody gives a value is at zero, or at the limit nearest zero when zero is
 //!   outside its limits (a `joint_default` note, not a warning).
 //! - A value the user gave outside a joint's limits is used as given, with a `joint_limit`
-//!   warning; one that reads as degrees (beyond a full turn, or a whole number outside the
+//!   warning; a revolute one that reads as degrees (past its limits and a full turn, or a whole number outside the
 //!   limits where the same number in degrees fits) gets a `degrees_as_radians` warning
 //!   instead.
 //! - `floating` and `planar` joints stay at their origin, with a finding.
@@ -435,16 +435,18 @@ fn value_finding(joint: &Joint, value: f64, source: &ValueSource) -> Option<File
             );
         }
     };
-    // Degrees read as radians: beyond a full turn (`elbow=90`), or a whole number outside
-    // the limits where the same number in degrees is within them (`elbow=5` on a +-1.7 rad
-    // joint). A fraction just past a limit (3.3 on +-3.14) is a value past its limit: any
-    // small number read as degrees fits, so that alone says nothing.
-    // A mimic's value is its master's, which is judged on the master itself.
-    let revolves = (joint.kind == "revolute" || joint.kind == "continuous")
-        && matches!(source, ValueSource::Given(_));
+    // Degrees read as radians: past its limits and beyond a full turn (`elbow=90`), or a
+    // whole number outside the limits where the same number in degrees is within them
+    // (`elbow=5` on a +-1.7 rad joint). A fraction just past a limit (3.3 on +-3.14, 6.284
+    // on +-6.283) is a value past its limit: any small number read as degrees fits, so
+    // that alone says nothing. A continuous joint (a wheel) turns any number of times, so
+    // a large angle on it is no sign. A mimic's value is its master's, which is judged on
+    // the master itself.
+    let revolves = joint.kind == "revolute" && matches!(source, ValueSource::Given(_));
     let full_turn = std::f64::consts::TAU;
     let as_radians = value.to_radians();
-    let beyond_turn = value.abs() > full_turn + 1e-9;
+    // A full turn written rounded (`6.2832`) is still a full turn.
+    let beyond_turn = value.abs() > full_turn + 0.01 && !within(value);
     let round_degrees = value.fract() == 0.0 && value.abs() >= 2.0;
     let degrees_fit = round_degrees && !within(value) && within(as_radians);
     if revolves && (beyond_turn || degrees_fit) {
