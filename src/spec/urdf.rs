@@ -9,9 +9,9 @@
 //! - A joint nobody gives a value is at zero, or at the limit nearest zero when zero is
 //!   outside its limits (a `joint_default` note, not a warning).
 //! - A value the user gave outside a joint's limits is used as given, with a `joint_limit`
-//!   warning; a revolute one that reads as degrees (past its limits and a full turn, or a whole number outside the
-//!   limits where the same number in degrees fits) gets a `degrees_as_radians` warning
-//!   instead.
+//!   warning; a revolute one that reads as degrees (past its limits and a full turn, or
+//!   a whole number outside the limits where the same number in degrees fits) gets a
+//!   `degrees_as_radians` warning instead.
 //! - `floating` and `planar` joints stay at their origin, with a finding.
 //!
 //! Why not the `urdf-rs` crate: it parses through RustyXML 0.3 (no release since 2017) and
