@@ -543,3 +543,37 @@ fn recordings_without_evidence_are_refused_with_what_they_are() {
         }
     }
 }
+
+#[test]
+fn a_file_finding_in_a_recording_makes_inspect_exit_as_check_did() {
+    // A joint the user set past its limit is a finding of the file, logged as the
+    // program's own line: `check` exits 1 on it, and so must `inspect` of its recording.
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("arm_joint.rrd");
+    let args = s(&[
+        "check",
+        &data("urdf/arm.urdf"),
+        "--joint",
+        "shoulder_pan_joint=6.29",
+    ]);
+    let made = record(&args, &rrd);
+    assert_eq!(made.status, 1, "{}", made.stderr);
+    let rrd = rrd.display().to_string();
+    let out = run(&["inspect", "--json", &rrd]);
+    assert_eq!(out.status, 1, "{}", out.stdout);
+    let doc = json(&out);
+    let lines = doc["program_lines"].as_array().expect("program_lines");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l["severity"] == "warn" && l["text"].as_str().unwrap().contains("joint_limit")),
+        "{doc}"
+    );
+    // The same file without the joint is clean on both sides.
+    let clean = dir.path().join("arm.rrd");
+    assert_eq!(
+        record(&s(&["check", &data("urdf/arm.urdf")]), &clean).status,
+        0
+    );
+    assert_eq!(run(&["inspect", &clean.display().to_string()]).status, 0);
+}

@@ -7,7 +7,7 @@ use super::columns::Table;
 use super::diagnosis::{self, DiagnosisRow};
 use super::edges::Edges;
 use super::hops::fill_unchanged_hops;
-use super::logged::{self, LoggedFinding};
+use super::logged::{self, LoggedFinding, ProgramLine};
 use super::numbering::Numbering;
 use super::{EvidenceRow, FindingRow, HopRow, LookupRow, Recording, RecordingKind, Truncation};
 use super::{evidence, findings, hops, lookups};
@@ -53,6 +53,7 @@ pub(crate) struct Builder {
     diagnosis_seen: bool,
     diagnosis: DiagnosisRow,
     bag_findings: Vec<LoggedFinding>,
+    program_lines: Vec<ProgramLine>,
     edges: Edges,
     lookups: Vec<LookupRow>,
     hops: Vec<HopRow>,
@@ -95,6 +96,8 @@ impl Builder {
             diagnosis::add_report(&table, &mut self.diagnosis);
         } else if entity == layout::FINDINGS {
             diagnosis::add_line(&table, &mut self.diagnosis);
+        } else if entity == layout::PROGRAM_EVENTS {
+            logged::add_program_lines(&table, &mut self.program_lines);
         } else if entity == layout::LOOKUPS {
             self.lookups.extend(lookups::rows(&table));
         } else if entity == layout::HOPS {
@@ -189,6 +192,7 @@ impl Builder {
             calls: self.calls,
             evidence: self.evidence,
             bag_findings: self.bag_findings,
+            program_lines: self.program_lines,
             diagnosis,
             record,
         }

@@ -5,6 +5,7 @@
 use serde::Serialize;
 
 use super::columns::Table;
+use super::logged::severity_of_level;
 
 /// One ranked hypothesis, as its label names it.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize)]
@@ -54,15 +55,6 @@ impl HypothesisRow {
     /// `parent -> child: mistake`, as the findings line names it.
     pub fn headline(&self) -> String {
         format!("{} -> {}: {}", self.parent, self.child, self.mistake)
-    }
-}
-
-/// Rerun's text log levels, as frame-audit's severities.
-fn severity_of_level(level: &str) -> &'static str {
-    match level.to_ascii_uppercase().as_str() {
-        "ERROR" | "CRITICAL" => "error",
-        "WARN" | "WARNING" => "warn",
-        _ => "info",
     }
 }
 

@@ -1,8 +1,9 @@
-//! Findings a recording holds only as lines of its findings log (`findings`): a bag
-//! audit's, written by `record::record_bag` as
+//! Findings a recording holds only as lines of its findings log: a bag audit's
+//! (`findings`), written by `record::record_bag` as
 //! `[severity] check parent -> child xCOUNT: message` at the first occurrence's log time
 //! and, for a finding that repeats, `[severity] check parent -> child: last of COUNT
-//! occurrences` at the last one's.
+//! occurrences` at the last one's; and the program's own lines (`findings/program`),
+//! among them what a command found in its input file (a joint past its limits).
 
 use serde::Serialize;
 
@@ -182,5 +183,49 @@ mod tests {
         assert_eq!((last.parent, last.child), ("odom", "base_link"));
         assert!(parse("a line another program wrote").is_none());
         assert!(parse("[warn] stall odom -> base_link xx: no count").is_none());
+    }
+}
+
+/// A line the program logged itself (`findings/program`, `Recorder::log_event`): what a
+/// command found in its input file (a joint past its limits, an angle in degrees), or
+/// any line a program writes. A warning or an error among them is a problem of the
+/// recording, as the command that wrote it counted it.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct ProgramLine {
+    /// `info`, `warn` or `error`.
+    pub severity: String,
+    /// The line.
+    pub text: String,
+}
+
+impl ProgramLine {
+    /// Warnings and errors.
+    pub fn is_problem(&self) -> bool {
+        matches!(self.severity.as_str(), "warn" | "error")
+    }
+}
+
+/// Rerun's text log levels, as frame-audit's severities.
+pub(super) fn severity_of_level(level: &str) -> &'static str {
+    match level.to_ascii_uppercase().as_str() {
+        "ERROR" | "CRITICAL" => "error",
+        "WARN" | "WARNING" => "warn",
+        _ => "info",
+    }
+}
+
+/// The lines of one `findings/program` chunk, added to `found`.
+pub(super) fn add_program_lines(t: &Table<'_>, found: &mut Vec<ProgramLine>) {
+    for row in 0..t.rows() {
+        let Some(text) = t.text("TextLog:text", row) else {
+            continue;
+        };
+        let severity = t
+            .text("TextLog:level", row)
+            .map_or("info", |l| severity_of_level(&l));
+        found.push(ProgramLine {
+            severity: severity.to_owned(),
+            text,
+        });
     }
 }

@@ -63,7 +63,7 @@ pub use evidence::{EvidenceRow, read_evidence};
 pub use findings::FindingRow;
 pub use hops::HopRow;
 pub use kind::{BAG_APPLICATION_ID, RecordingKind};
-pub use logged::LoggedFinding;
+pub use logged::{LoggedFinding, ProgramLine};
 pub use lookups::LookupRow;
 pub use recording::{Recording, Truncation};
 pub use summary::{

@@ -3,7 +3,8 @@
 use serde::Serialize;
 
 use super::{
-    DiagnosisRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow, RecordingKind,
+    DiagnosisRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine,
+    RecordingKind,
 };
 
 /// A stream cut short: how far it could be read.
@@ -52,6 +53,8 @@ pub struct Recording {
     /// A bag audit's findings, from its findings log (a bag recording has no findings
     /// table); empty for other recordings.
     pub bag_findings: Vec<LoggedFinding>,
+    /// The program's own lines (`findings/program`), in file order.
+    pub program_lines: Vec<ProgramLine>,
     /// The diagnosis of a diagnosis recording.
     pub diagnosis: Option<DiagnosisRow>,
     /// The evidence record assembled from `evidence` while reading (the numbering needs

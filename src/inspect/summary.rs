@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::{
-    DiagnosisRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, Recording, RecordingKind,
-    Truncation,
+    DiagnosisRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine, Recording,
+    RecordingKind, Truncation,
 };
 
 /// A residual above this many metres counts as the chain diverging from its reference.
@@ -141,6 +141,9 @@ pub struct Report {
     /// A bag audit's findings, one per check and edge as the audit grouped them, most
     /// severe first (empty for other recordings).
     pub bag_findings: Vec<LoggedFinding>,
+    /// The program's own lines (`findings/program`): what a command found in its input
+    /// file, or what a program logged itself.
+    pub program_lines: Vec<ProgramLine>,
     /// A diagnosis recording's diagnosis: the findings line naming the edge and the
     /// mistake, and the ranked hypotheses.
     pub diagnosis: Option<DiagnosisRow>,
@@ -154,6 +157,7 @@ impl Report {
             .any(|g| matches!(g.severity.as_str(), "warn" | "error"))
             || !self.failing_lookups.is_empty()
             || self.bag_findings.iter().any(LoggedFinding::is_problem)
+            || self.program_lines.iter().any(ProgramLine::is_problem)
             || self
                 .diagnosis
                 .as_ref()
@@ -350,6 +354,7 @@ impl Recording {
             failing_lookups,
             evidence_rows: self.evidence.len(),
             bag_findings,
+            program_lines: self.program_lines.clone(),
             diagnosis: self.diagnosis.clone(),
         }
     }

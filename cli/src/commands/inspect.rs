@@ -175,6 +175,7 @@ fn print_text(out: &Output, file: &str, report: &Report) {
     if let Some(diagnosis) = &report.diagnosis {
         print_diagnosis(out, diagnosis);
     }
+    print_program_lines(out, &report.program_lines);
     println!(
         "findings: {} rows in {} groups (by check and edge)",
         report.finding_rows,
@@ -228,6 +229,23 @@ fn print_bag_findings(out: &Output, findings: &[LoggedFinding]) {
             f.count,
         );
         println!("           {}", f.message);
+    }
+}
+
+/// The program's own warnings and errors (a command's findings about its input file);
+/// its info lines are in the recording for the viewer.
+fn print_program_lines(out: &Output, lines: &[frame_audit::inspect::ProgramLine]) {
+    let problems: Vec<_> = lines.iter().filter(|l| l.is_problem()).collect();
+    if problems.is_empty() {
+        return;
+    }
+    println!("the program's own findings: {}", problems.len());
+    for line in problems {
+        println!(
+            "  {} {}",
+            out.severity(severity(&line.severity), &format!("{:<8}", line.severity)),
+            line.text
+        );
     }
 }
 
