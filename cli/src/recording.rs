@@ -301,6 +301,17 @@ pub fn lookup(
 ) {
 }
 
+/// Records findings the command computed itself (a sample against its nominal value).
+#[cfg(feature = "rerun")]
+pub fn findings(recorder: &Recorder, findings: &[frame_audit::check::Finding]) {
+    if recorder.is_enabled() && !findings.is_empty() {
+        recorder.log_findings(findings);
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn findings(_recorder: &Recorder, _findings: &[frame_audit::check::Finding]) {}
+
 /// Records the checks of one transform.
 #[cfg(feature = "rerun")]
 pub fn check(recorder: &Recorder, transform: &frame_audit::Transform) {

@@ -577,3 +577,22 @@ fn a_file_finding_in_a_recording_makes_inspect_exit_as_check_did() {
     );
     assert_eq!(run(&["inspect", &clean.display().to_string()]).status, 0);
 }
+
+#[test]
+fn checks_the_command_runs_itself_reach_its_recording() {
+    // `check` compares a sample with its `composed_from` product (the `nominal` check)
+    // outside the recorder; the recording must still hold what the report says.
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("mistakes.rrd");
+    let made = record(&s(&["check", &data("mistakes.yaml"), "--json"]), &rrd);
+    let printed = json(&made).to_string();
+    assert!(printed.contains("\"nominal\""), "{printed}");
+    let doc = json(&run(&["inspect", "--json", &rrd.display().to_string()]));
+    let checks: Vec<&str> = doc["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|g| g["check"].as_str())
+        .collect();
+    assert!(checks.contains(&"nominal"), "{checks:?}");
+}

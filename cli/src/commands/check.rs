@@ -282,13 +282,22 @@ impl Args {
                 if let Some(Ok(composed)) = &nominal
                     && let Ok(findings) = check::nominal(&transform, composed, &tolerances)
                 {
-                    for mut finding in findings {
-                        finding.message = format!(
-                            "{} (its composed_from product is the nominal value)",
-                            finding.message
-                        );
-                        report.finding(subject.clone(), &finding);
+                    let findings: Vec<_> = findings
+                        .into_iter()
+                        .map(|mut finding| {
+                            finding.message = format!(
+                                "{} (its composed_from product is the nominal value)",
+                                finding.message
+                            );
+                            finding
+                        })
+                        .collect();
+                    for finding in &findings {
+                        report.finding(subject.clone(), finding);
                     }
+                    // Computed here, not by the recorder: without this the findings panel
+                    // would miss what the report says.
+                    recording::findings(&recorder, &findings);
                 }
             }
         }
