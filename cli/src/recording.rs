@@ -56,12 +56,16 @@ pub fn open_judged(
 
 /// [`open`] for `diagnose`: the recording opens on the diagnosis.
 #[cfg(feature = "rerun")]
-pub fn open_diagnosis(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+pub fn open_diagnosis(
+    out: &Output,
+    loaded: &Loaded,
+    tolerances: &frame_audit::check::Tolerances,
+) -> anyhow::Result<Recorder> {
     open_with(
         out,
         loaded,
         frame_audit::record::RecordingLayout::Diagnosis,
-        &frame_audit::check::Tolerances::default(),
+        tolerances,
     )
 }
 
@@ -235,8 +239,12 @@ pub fn diagnosis(
 }
 
 #[cfg(not(feature = "rerun"))]
-pub fn open_diagnosis(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
-    open(out, loaded)
+pub fn open_diagnosis(
+    out: &Output,
+    loaded: &Loaded,
+    tolerances: &frame_audit::check::Tolerances,
+) -> anyhow::Result<Recorder> {
+    open_judged(out, loaded, tolerances)
 }
 
 #[cfg(not(feature = "rerun"))]

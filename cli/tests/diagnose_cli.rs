@@ -433,4 +433,15 @@ fn a_tie_is_named_and_broken_by_the_edges_checks() {
             .contains(&serde_json::json!(1)),
         "{doc}"
     );
+    // A robot 1 km across: a 450 m mount is no unit mistake to the checks, so they no
+    // longer break the tie and the text says nothing of them.
+    let mut big_robot = args(true);
+    big_robot.extend(["--robot-extent".to_owned(), "1000".to_owned()]);
+    let (_, stdout, _) = run(&big_robot.iter().map(String::as_str).collect::<Vec<_>>());
+    let doc = json(&stdout);
+    let hypotheses = doc["hypotheses"].as_array().unwrap();
+    assert!(
+        hypotheses.iter().all(|h| h.get("edge_findings").is_none()),
+        "{doc}"
+    );
 }

@@ -12,7 +12,7 @@ use frame_audit::spec::{EdgeEntry, PoseEntry, Rotation, TreeFile};
 use frame_audit::tree::{LookupTime, Pose};
 
 use super::{parse_point, parse_time};
-use crate::input::InputArgs;
+use crate::input::{InputArgs, ToleranceArgs};
 use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
@@ -58,6 +58,9 @@ pub struct Args {
     /// How many hypotheses to report (at least 1).
     #[arg(long, value_name = "N", default_value_t = 5)]
     top: usize,
+    /// The checks that break ties between hypotheses judge each edge with these.
+    #[command(flatten)]
+    judged: ToleranceArgs,
 }
 
 impl Args {
@@ -97,11 +100,13 @@ impl Args {
     pub fn run(self, out: &Output) -> Outcome {
         let points = self.known_points()?;
         let loaded = self.input.load()?;
-        let recorder = recording::open_diagnosis(out, &loaded)?;
+        let checks = self.judged.tolerances()?;
+        let recorder = recording::open_diagnosis(out, &loaded, &checks)?;
         let query = Query::new(self.target.as_str(), self.source.as_str(), self.at)?;
         let options = Options {
             tolerance_m: self.tolerance,
             max_hypotheses: self.top,
+            checks,
             ..Options::default()
         };
         let diagnosis = diagnose::diagnose(
