@@ -596,3 +596,21 @@ fn checks_the_command_runs_itself_reach_its_recording() {
         .collect();
     assert!(checks.contains(&"nominal"), "{checks:?}");
 }
+
+#[test]
+fn a_file_whose_only_fault_is_an_angle_in_degrees_inspects_as_check_exited() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("degrees.yaml");
+    std::fs::write(
+        &file,
+        "schema_version: 1\nedges:\n\
+         \x20 - {parent: base_link, child: camera_link, static: true, rpy: [0, 15, 0], translation: [0.1, 0, 0.3]}\n",
+    )
+    .unwrap();
+    let rrd = dir.path().join("degrees.rrd");
+    let made = record(&s(&["check", file.to_str().unwrap()]), &rrd);
+    assert_eq!(made.status, 1, "{}{}", made.stdout, made.stderr);
+    let out = run(&["inspect", "--json", &rrd.display().to_string()]);
+    assert_eq!(out.status, 1, "{}", out.stdout);
+    assert!(out.stdout.contains("degrees_as_radians"), "{}", out.stdout);
+}

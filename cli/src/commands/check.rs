@@ -121,6 +121,35 @@ impl Report {
         );
     }
 
+    /// A finding `check` computes itself, outside the recorder and with no numbers: into
+    /// the report and into the recording's findings panel, so that `inspect` of the
+    /// recording sees what the report says.
+    fn add_recorded(
+        &mut self,
+        recorder: &recording::Recorder,
+        subject: Subject,
+        check: &'static str,
+        severity: Severity,
+        message: String,
+    ) {
+        let (parent, child) = match &subject {
+            Subject::File { frame } => (None, frame.clone()),
+            Subject::Edge { parent, child } => (Some(parent.clone()), Some(child.clone())),
+            Subject::Chain { target, source } => (Some(target.clone()), Some(source.clone())),
+        };
+        let finding = FileFinding {
+            check,
+            severity,
+            parent,
+            child,
+            measured: 0.0,
+            threshold: 0.0,
+            message: message.clone(),
+        };
+        recording::file_findings(recorder, std::slice::from_ref(&finding));
+        self.add(subject, check, severity, message, 0.0, 0.0);
+    }
+
     fn file_finding(&mut self, finding: &FileFinding) {
         let subject = match (&finding.parent, &finding.child) {
             (Some(parent), Some(child)) => Subject::Edge {
@@ -209,18 +238,19 @@ impl Args {
         let loaded = self.input.load_lenient()?;
         let recorder = recording::open_judged(out, &loaded, &tolerances)?;
         let mut report = Report::default();
+        // `recording::open` recorded the findings of reading the file; these are computed
+        // here, so they go into the recording here.
         for finding in &loaded.findings {
             report.file_finding(finding);
         }
-        recording::file_findings(
-            &recorder,
-            &spec::declared_convention_findings(&loaded.file, &tolerances),
-        );
-        for finding in spec::declared_convention_findings(&loaded.file, &tolerances) {
-            report.file_finding(&finding);
-        }
-        for finding in spec::degrees_as_radians_findings(&loaded.file, &loaded.name) {
-            report.file_finding(&finding);
+        let mut file_findings = spec::declared_convention_findings(&loaded.file, &tolerances);
+        file_findings.extend(spec::degrees_as_radians_findings(
+            &loaded.file,
+            &loaded.name,
+        ));
+        recording::file_findings(&recorder, &file_findings);
+        for finding in &file_findings {
+            report.file_finding(finding);
         }
         for refused in &loaded.refused {
             let subject = match refused {
@@ -235,13 +265,12 @@ impl Args {
                     .map_or(Subject::File { frame: None }, edge_subject),
                 _ => Subject::File { frame: None },
             };
-            report.add(
+            report.add_recorded(
+                &recorder,
                 subject,
                 "tree_insert",
                 Severity::Error,
                 refused.to_string(),
-                0.0,
-                0.0,
             );
         }
         let samples: usize = loaded.file.edges.iter().map(|e| e.samples.len()).sum();
@@ -250,13 +279,12 @@ impl Args {
             let subject = edge_subject(edge);
             let nominal = composed_value(edge);
             if let Some(Err(e)) = &nominal {
-                report.add(
+                report.add_recorded(
+                    &recorder,
                     subject.clone(),
                     "composed_from",
                     Severity::Error,
                     format!("composed_from cannot be composed: {e}"),
-                    0.0,
-                    0.0,
                 );
             }
             for sample in &edge.samples {
@@ -264,13 +292,12 @@ impl Args {
                 let transform = match edge.transform(sample) {
                     Ok(t) => t,
                     Err(e) => {
-                        report.add(
+                        report.add_recorded(
+                            &recorder,
                             subject.clone(),
                             "finite",
                             Severity::Error,
                             e.to_string(),
-                            0.0,
-                            0.0,
                         );
                         continue;
                     }
@@ -362,7 +389,9 @@ impl Args {
                     report.finding(subject.clone(), finding);
                 }
             }
-            Err(e) => report.add(subject, "chain", Severity::Error, e.to_string(), 0.0, 0.0),
+            Err(e) => {
+                report.add_recorded(recorder, subject, "chain", Severity::Error, e.to_string())
+            }
         }
     }
 }

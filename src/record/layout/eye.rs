@@ -38,6 +38,13 @@ impl ViewEye {
     /// let distance_m: f64 =
     ///     (0..3).map(|i| (eye.position_m[i] - eye.look_at_m[i]).powi(2)).sum::<f64>().sqrt();
     /// assert!(distance_m < 10.0);
+    ///
+    /// // Frames 100 m apart along three axes: their median is near none, the nearest
+    /// // frame is looked at, and the eye is finite.
+    /// let apart = [[100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [0.0, 0.0, 100.0]];
+    /// let eye = ViewEye::around_robot(&apart, 2.0).expect("an eye");
+    /// assert!(eye.look_at_m.iter().chain(&eye.position_m).all(|v| v.is_finite()));
+    /// assert!(ViewEye::around_robot(&[[f64::MAX, 0.0, 0.0]], 2.0).is_none());
     /// ```
     pub fn around_robot(frames_m: &[[f64; 3]], robot_extent_m: f64) -> Option<ViewEye> {
         if robot_extent_m.is_nan() || robot_extent_m <= 0.0 {
@@ -58,11 +65,21 @@ impl ViewEye {
         });
         let distance =
             |a: [f64; 3], b: [f64; 3]| (0..3).map(|i| (a[i] - b[i]).powi(2)).sum::<f64>().sqrt();
-        let robot: Vec<[f64; 3]> = finite
+        let mut robot: Vec<[f64; 3]> = finite
             .iter()
             .copied()
             .filter(|p| distance(*p, median) <= robot_extent_m)
             .collect();
+        // The median is taken axis by axis, so it may lie near no frame (three frames
+        // 100 m apart along three axes): then the frame nearest it is the robot.
+        if robot.is_empty()
+            && let Some(nearest) = finite
+                .iter()
+                .copied()
+                .min_by(|a, b| distance(*a, median).total_cmp(&distance(*b, median)))
+        {
+            robot.push(nearest);
+        }
         let lowest: [f64; 3] =
             std::array::from_fn(|i| robot.iter().map(|p| p[i]).fold(f64::INFINITY, f64::min));
         let highest: [f64; 3] =
@@ -76,7 +93,9 @@ impl ViewEye {
         let norm = distance(EYE_DIRECTION, [0.0; 3]);
         let position_m: [f64; 3] =
             std::array::from_fn(|i| look_at_m[i] + EYE_DIRECTION[i] / norm * back_m);
-        Some(ViewEye {
+        // Positions near f64's limits overflow the distances: no eye rather than NaN.
+        let finite_eye = position_m.iter().chain(&look_at_m).all(|v| v.is_finite());
+        finite_eye.then_some(ViewEye {
             position_m,
             look_at_m,
         })

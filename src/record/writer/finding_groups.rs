@@ -53,6 +53,9 @@ struct Group {
     last_lookup: i64,
     logged_severity: Severity,
     logged_measured: f64,
+    /// Whether its appearance was logged: one left unsaid (another chain said it) is not
+    /// said to clear either.
+    announced: bool,
     text: String,
 }
 
@@ -95,13 +98,16 @@ impl FindingGroups {
                 continue;
             }
             present.push(key);
-            // The same finding on the same edge already logged for another chain: `check`
-            // audits every root-to-leaf chain, and a PR2's torso edge is on fifty of them;
-            // one line says it, the end's line counts the chains.
+            // The same finding on the same edge, with about the same number, already logged
+            // for another chain: `check` audits every root-to-leaf chain, and a PR2's torso
+            // edge is on fifty of them; one line says it, the end's line counts the chains.
+            // Another number (a chain's own stamp age) is said.
             let elsewhere = self.groups.iter().any(|(k, g)| {
                 k.0 != scope
                     && (k.1, k.2, k.3) == (key.1, key.2, key.3)
                     && g.logged_severity == seen.severity
+                    && g.announced
+                    && !materially_changed(g.logged_measured, seen.measured)
             });
             match self.groups.get_mut(&key) {
                 None => {
@@ -124,6 +130,7 @@ impl FindingGroups {
                             last_lookup: lookup,
                             logged_severity: seen.severity,
                             logged_measured: seen.measured,
+                            announced: !elsewhere,
                             text: seen.text.to_owned(),
                         },
                     );
@@ -150,6 +157,7 @@ impl FindingGroups {
                         });
                         group.logged_severity = seen.severity;
                         group.logged_measured = seen.measured;
+                        group.announced = true;
                     }
                 }
             }
@@ -163,7 +171,9 @@ impl FindingGroups {
                 .copied()
                 .collect();
             for key in cleared {
-                if let Some(group) = self.groups.remove(&key) {
+                if let Some(group) = self.groups.remove(&key)
+                    && group.announced
+                {
                     lines.push(Line {
                         severity: Severity::Info,
                         text: format!(
@@ -339,6 +349,43 @@ mod tests {
                 .observe(other, 4, &[seen(5.7, Severity::Error)], true)
                 .len(),
             1
+        );
+        // Another number on another chain is said too.
+        let far: Scope = Some((frame("base_footprint"), frame("torso")));
+        assert_eq!(
+            groups
+                .observe(far, 5, &[seen(57.0, Severity::Warn)], true)
+                .len(),
+            1
+        );
+    }
+
+    #[test]
+    fn a_finding_left_unsaid_is_not_said_to_clear() {
+        let mut groups = FindingGroups::default();
+        let left: Scope = Some((frame("base_footprint"), frame("l_gripper")));
+        let right: Scope = Some((frame("base_footprint"), frame("r_gripper")));
+        assert_eq!(
+            groups
+                .observe(left, 1, &[seen(5.7, Severity::Warn)], true)
+                .len(),
+            1
+        );
+        // Said on the left chain already: nothing on the right.
+        assert!(
+            groups
+                .observe(right, 2, &[seen(5.7, Severity::Warn)], true)
+                .is_empty()
+        );
+        // Gone from the right chain: it was never announced there, so no "[cleared]".
+        assert!(groups.observe(right, 3, &[], true).is_empty());
+        // Gone from the left chain, where it was said: its clearing is said.
+        let cleared = groups.observe(left, 4, &[], true);
+        assert_eq!(cleared.len(), 1);
+        assert!(
+            cleared[0].text.starts_with("[cleared]"),
+            "{}",
+            cleared[0].text
         );
     }
 
