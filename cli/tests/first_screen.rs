@@ -505,6 +505,26 @@ fn diagnose_opens_on_the_chain_the_points_and_the_named_edge() {
             .any(|l| l.contains("base_link -> camera_link") && l.contains("inverted_edge")),
         "the findings do not name the edge: {lines:?}"
     );
+    // The named edge is drawn, red and labelled with its hop and mistake, on the screen.
+    let labels: Vec<String> = screen
+        .chunks
+        .iter()
+        .filter(|c| c.entity_path().to_string() == "/diagnosis/chain/named_edge")
+        .flat_map(|c| strings(c, "LineStrips3D:labels"))
+        .collect();
+    assert!(
+        labels
+            .iter()
+            .any(|l| l.starts_with("hop ") && l.contains("base_link -> camera_link: inverted_edge")),
+        "no labelled named edge: {labels:?}"
+    );
+    assert!(
+        screen
+            .views
+            .iter()
+            .any(|v| shows(v, "/diagnosis/chain/named_edge")),
+        "no view shows the named edge"
+    );
 }
 
 #[test]
