@@ -210,7 +210,10 @@ fn time_column<'a>(chunk: &'a Chunk, timeline: &str) -> Option<&'a rerun::TimeCo
 
 /// Whether the view has something to draw at `time` on `timeline`: a 3D view or a text
 /// document shows the latest row at or before the time (or a static one); a plot, a log
-/// or a table shows every row on the timeline.
+/// or a table shows every row on the timeline, so for them "at the start" and "at the
+/// end" are one question: is any row of theirs on it. At the end a latest-at view is
+/// empty only after a `Clear`, which no frame-audit recording logs; the start is where a
+/// 3D view or a document can fail (a hop panel written only after the first lookup).
 fn has_data_at(screen: &Screen, view: &View, timeline: &str, time: i64) -> bool {
     let latest_at = matches!(view.class.as_str(), "3D" | "TextDocument");
     screen.chunks.iter().any(|chunk| {

@@ -141,7 +141,7 @@ impl BagRecorder {
             }));
         }
         if !edge.segment_time_ns.is_empty() {
-            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let segment = segment_path(&edge.label, false);
             let times = [TimeColumn::new_timestamp_nanos_since_epoch(
                 TIMELINE_BAG_LOG_TIME,
                 std::mem::take(&mut edge.segment_time_ns),
@@ -232,7 +232,7 @@ impl SampleObserver for BagRecorder {
             edge.label = format!("{} -> {}", sample.parent, sample.child);
             edge.is_static = is_static;
             // The segment is drawn in the parent's frame: from its origin to the child's.
-            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let segment = segment_path(&edge.label, is_static);
             let result = self.rec.log_static(
                 segment,
                 &[
@@ -263,7 +263,7 @@ impl SampleObserver for BagRecorder {
                 .with_quaternion(quaternion)
                 .with_parent_frame(sample.parent)
                 .with_child_frame(sample.child);
-            let segment = EntityPath::from(vec![part(SEGMENTS), part(&edge.label)]);
+            let segment = segment_path(&edge.label, true);
             let strip = rerun::LineStrips3D::update_fields()
                 .with_strips([[[0.0_f32; 3], sample.translation_m.map(|v| v as f32)]]);
             let result = self.rec.log_static(entity, &row);
@@ -356,6 +356,17 @@ fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apa
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
 
+/// `segments/<edge>`, or `segments/<edge>/static` for a static edge: a bag may publish the
+/// same edge both ways (`fault_static_and_dynamic`), and one entity would let the static
+/// strip hide the moving one.
+fn segment_path(label: &str, is_static: bool) -> EntityPath {
+    let mut parts = vec![part(SEGMENTS), part(label)];
+    if is_static {
+        parts.push(part(STATIC_EDGE));
+    }
+    EntityPath::from(parts)
+}
+
 /// What the 3D view leaves out: the entities of frames with no path to its root.
 #[derive(Default)]
 struct Apart {
@@ -406,7 +417,8 @@ fn apart_from(report: &BagReport, root: &str) -> Apart {
         .filter(|e| !connected.contains(e.child.as_str()))
     {
         let label = format!("{} -> {}", e.parent, e.child);
-        entities.push(EntityPath::from(vec![part(SEGMENTS), part(&label)]).to_string());
+        // Both the dynamic and the static segment of the edge (`/**` holds the path itself).
+        entities.push(format!("{}/**", segment_path(&label, false)));
     }
     Apart {
         no_edges: false,
