@@ -161,7 +161,7 @@ fn print_text(out: &Output, path: &Path, replayed: &EvidenceRecord, skipped: &[S
 }
 
 /// The lookup a difference is about: its number among the replayed lookups, from 1.
-fn index_of(difference: &Difference) -> Option<usize> {
+fn compared_lookup(difference: &Difference) -> Option<usize> {
     match difference {
         Difference::Inputs { lookup, .. }
         | Difference::Outputs { lookup, .. }
@@ -196,7 +196,7 @@ fn numbered(difference: &Difference, replayed: &Replayed) -> serde_json::Value {
             serde_json::json!(original(right_only)),
         );
     }
-    if let Some(number) = index_of(difference).and_then(|i| replayed.number_of(i)) {
+    if let Some(number) = compared_lookup(difference).and_then(|i| replayed.number_of(i)) {
         object.insert("lookup".to_owned(), number.into());
         object.remove("right_lookup");
     }
