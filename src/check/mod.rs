@@ -131,9 +131,26 @@ impl Default for Tolerances {
 }
 
 impl Tolerances {
-    /// Whether `frame` is one the robot moves in (exempt from the robot-scale check).
+    /// Whether `frame` is one the robot moves in (exempt from the robot-scale check):
+    /// one of [`Tolerances::world_frames`], whole or as the last segment of a namespaced
+    /// name. A fleet's bag names each robot's odometry `r1/odom`, `robot_2/map`; without
+    /// the namespace rule every such edge was a unit mistake.
+    ///
+    /// ```
+    /// use frame_audit::check::Tolerances;
+    ///
+    /// let tolerances = Tolerances::default();
+    /// assert!(tolerances.is_world_frame("odom"));
+    /// assert!(tolerances.is_world_frame("r1/odom"));
+    /// assert!(tolerances.is_world_frame("/robot_2/map"));
+    /// assert!(!tolerances.is_world_frame("r1/base_link"));
+    /// assert!(!tolerances.is_world_frame("odometer"));
+    /// ```
     pub fn is_world_frame(&self, frame: &str) -> bool {
-        self.world_frames.iter().any(|w| w == frame)
+        let last_segment = frame.rsplit('/').next().unwrap_or(frame);
+        self.world_frames
+            .iter()
+            .any(|w| w == frame || w == last_segment)
     }
 }
 

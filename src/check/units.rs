@@ -152,6 +152,23 @@ mod tests {
     }
 
     #[test]
+    fn a_namespaced_world_frame_is_a_world_frame() {
+        // A fleet bag: robot r3 has driven 3 m from where its odometry started.
+        let tol = Tolerances::default();
+        let odom = Transform::builder("r3/odom", "r3/base_link")
+            .translation([3.0, 0.0, 0.0], LengthUnit::Meter)
+            .build()
+            .unwrap();
+        assert!(unit_plausibility(&odom, &tol).is_empty());
+        // A 3 m mount between two of the robot's own frames is still one.
+        let mount = Transform::builder("r3/base_link", "r3/camera_link")
+            .translation([3.0, 0.0, 0.0], LengthUnit::Meter)
+            .build()
+            .unwrap();
+        assert_eq!(unit_plausibility(&mount, &tol).len(), 1);
+    }
+
+    #[test]
     fn plausible_values_and_world_edges_are_silent() {
         let tol = Tolerances::default();
         assert!(unit_plausibility(&mount(0.12075, LengthUnit::Meter), &tol).is_empty());
