@@ -474,3 +474,31 @@ fn robot_extent_world_frame_and_tolerances_change_what_bag_concludes() {
         (0, vec![])
     );
 }
+
+#[test]
+fn check_judges_an_optical_frame_under_a_body_frame_of_another_name() {
+    // A driver's naming: the colour camera's optical frame under `camera_link`, written as
+    // the identity (the optical frame read as a body frame).
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("realsense.yaml");
+    std::fs::write(
+        &path,
+        "schema_version: 1\nedges:\n\
+         \x20 - {parent: base_link, child: camera_link, static: true, rpy: [0, 0, 0], translation: [0.2, 0, 0.3]}\n\
+         \x20 - {parent: camera_link, child: camera_color_optical_frame, static: true, rpy: [0, 0, 0], translation: [0, 0.015, 0]}\n",
+    )
+    .unwrap();
+    let out = run(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "{}", out.stdout);
+    assert!(out.stdout.contains("optical_convention"), "{}", out.stdout);
+    // With the REP 103 rotation it is clean.
+    std::fs::write(
+        &path,
+        "schema_version: 1\nedges:\n\
+         \x20 - {parent: base_link, child: camera_link, static: true, rpy: [0, 0, 0], translation: [0.2, 0, 0.3]}\n\
+         \x20 - {parent: camera_link, child: camera_color_optical_frame, static: true, rpy: [-1.5707963267948966, 0, -1.5707963267948966], translation: [0, 0.015, 0]}\n",
+    )
+    .unwrap();
+    let out = run(&["check", path.to_str().unwrap()]);
+    assert_eq!(out.status, 0, "{}", out.stdout);
+}

@@ -1,4 +1,4 @@
-//! The library's own geometry checks ([`crate::check::audit_transform`]: determinant,
+//! The library's own geometry checks ([`crate::check::audit_edge`]: determinant,
 //! orthonormality, inverse round trip, distance preservation, unit plausibility, the
 //! optical convention) on the bag's samples.
 //!
@@ -13,7 +13,7 @@ use super::cdr::TransformSample;
 use super::edge::EdgeState;
 use super::finding::{BagCheck, FindingSet};
 use super::options::BagOptions;
-use crate::check::{CheckKind, audit_transform};
+use crate::check::{CheckKind, audit_edge};
 use crate::frame::Stamp;
 use crate::transform::Transform;
 
@@ -42,7 +42,7 @@ pub(crate) fn observe(
     let Ok(transform) = builder.build() else {
         return;
     };
-    for finding in audit_transform(&transform, &options.tolerances) {
+    for finding in audit_edge(&transform, &options.tolerances) {
         if matches!(finding.check, CheckKind::Finite | CheckKind::QuaternionNorm) {
             continue; // the sample checks judge these with tf2's thresholds
         }

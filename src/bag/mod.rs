@@ -14,7 +14,7 @@
 //! | structure | `two_parents`, `cycle`, `disconnected`, `leading_slash`, `frame_not_in_tree` |
 //! | time | `stall`, `stamp_backwards`, `repeated_stamp`, `stamp_ahead_of_log`, `delay`, `clock_domain` |
 //! | statics | `static_changed`, `static_late`, `static_and_dynamic` |
-//! | geometry | the library's [`crate::check::audit_transform`] checks, by their own names |
+//! | geometry | the library's [`crate::check::audit_edge`] checks, by their own names |
 //! | the file | `unknown_schema`, `undecodable`, `no_transforms`, `truncated` |
 //!
 //! ```no_run

@@ -18,7 +18,7 @@
 //! | nominal value | [`nominal`], [`nominal_chain`] | a nominal value (URDF, CAD) |
 //! | timestamps | [`timestamps`] | a query time |
 //! | known point | [`known_point`] | one point known in both end frames |
-//! | optical convention | [`optical_convention`] | frame names (`*_optical_frame`) |
+//! | optical convention | [`optical_convention`]; on an edge [`optical_edge`] | frame names (`*_optical_frame`, and for an edge any non-optical parent) |
 //! | agreement | [`agreement`] | a chain (three implementations) |
 
 mod agreement;
@@ -43,7 +43,7 @@ use crate::transform::{Transform, TransformError};
 pub use crate::finding::{CheckKind, Finding, Hint, Severity};
 
 pub use agreement::{AgreementReport, agreement};
-pub use convention::optical_convention;
+pub use convention::{optical_convention, optical_edge};
 pub use identity::{identity, nominal, nominal_chain, published_pair, two_paths};
 pub use known_point::{HopPoint, KnownPointReport, known_point};
 pub use rigidity::{
@@ -181,25 +181,53 @@ pub fn audit_transform(transform: &Transform, tolerances: &Tolerances) -> Vec<Fi
     crate::observe::check(
         "audit_transform",
         &[std::slice::from_ref(transform)],
-        || {
-            let mut findings = finite(transform);
-            if !findings.is_empty() {
-                // Nothing else means anything once a value is NaN.
-                return findings;
-            }
-            findings.extend(quaternion_norm(transform, tolerances));
-            findings.extend(determinant(transform, tolerances));
-            findings.extend(orthonormality(transform, tolerances));
-            findings.extend(inverse_round_trip(transform, tolerances));
-            findings.extend(distance_preservation(transform, tolerances));
-            findings.extend(unit_plausibility(transform, tolerances));
-            findings.extend(optical_convention(transform, tolerances));
-            findings
-        },
+        || audit(transform, tolerances, optical_convention),
     )
 }
 
-/// [`audit_transform`] on every edge of a chain (findings carry the edge's index), plus
+/// [`audit_transform`] for one edge of the tree (`parent_from_child`, or its inverse as a
+/// hop of a chain), whose optical check is [`optical_edge`]: an optical frame under any
+/// non-optical frame must be the optical rotation from it. A lookup's result is no edge:
+/// audit it with [`audit_transform`].
+///
+/// ```
+/// use frame_audit::{check, Transform};
+/// let edge = Transform::builder("camera_link", "camera_color_optical_frame").build()?;
+/// let tolerances = check::Tolerances::default();
+/// let on_the_edge = check::audit_edge(&edge, &tolerances);
+/// assert!(on_the_edge.iter().any(|f| f.check == check::CheckKind::OpticalConvention));
+/// assert!(check::audit_transform(&edge, &tolerances).is_empty());
+/// # Ok::<(), frame_audit::TransformError>(())
+/// ```
+pub fn audit_edge(parent_from_child: &Transform, tolerances: &Tolerances) -> Vec<Finding> {
+    crate::observe::check(
+        "audit_edge",
+        &[std::slice::from_ref(parent_from_child)],
+        || audit(parent_from_child, tolerances, optical_edge),
+    )
+}
+
+fn audit(
+    transform: &Transform,
+    tolerances: &Tolerances,
+    optical: fn(&Transform, &Tolerances) -> Vec<Finding>,
+) -> Vec<Finding> {
+    let mut findings = finite(transform);
+    if !findings.is_empty() {
+        // Nothing else means anything once a value is NaN.
+        return findings;
+    }
+    findings.extend(quaternion_norm(transform, tolerances));
+    findings.extend(determinant(transform, tolerances));
+    findings.extend(orthonormality(transform, tolerances));
+    findings.extend(inverse_round_trip(transform, tolerances));
+    findings.extend(distance_preservation(transform, tolerances));
+    findings.extend(unit_plausibility(transform, tolerances));
+    findings.extend(optical(transform, tolerances));
+    findings
+}
+
+/// [`audit_edge`] on every edge of a chain (findings carry the edge's index), plus
 /// the chain-level checks: mixed units, and, given a query time, the timestamps.
 /// The chain is in composition order: `chain[0] * chain[1] * ...`.
 ///
@@ -232,7 +260,7 @@ pub fn audit_chain(
         let mut findings = Vec::new();
         for (hop, edge) in chain.iter().enumerate() {
             findings.extend(
-                audit_transform(edge, tolerances)
+                audit_edge(edge, tolerances)
                     .into_iter()
                     .map(|f| f.at_hop(hop)),
             );

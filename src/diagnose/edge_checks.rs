@@ -1,4 +1,4 @@
-//! The checks of [`crate::check::audit_transform`] on each edge of the chain, as stored:
+//! The checks of [`crate::check::audit_edge`] on each edge of the chain, as stored:
 //! when two hypotheses explain the points equally well, the one on an edge whose own
 //! checks fail (a 450 m camera mount, an optical frame without its rotation) is the likelier
 //! culprit, and is ranked first.
@@ -25,7 +25,7 @@ pub(crate) fn failing_checks(chain: &Chain, tolerances: &Tolerances) -> Vec<Vec<
             let Ok(transform) = transform else {
                 return Vec::new();
             };
-            let mut names: Vec<&'static str> = check::audit_transform(&transform, tolerances)
+            let mut names: Vec<&'static str> = check::audit_edge(&transform, tolerances)
                 .iter()
                 .filter(|f| f.severity >= Severity::Warn)
                 .map(|f| f.check.name())

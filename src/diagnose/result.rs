@@ -112,7 +112,7 @@ pub struct Hypothesis {
     /// of the JSON when empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub tied_with: Vec<usize>,
-    /// The checks ([`crate::check::audit_transform`]) that warn or fail on the stored
+    /// The checks ([`crate::check::audit_edge`]) that warn or fail on the stored
     /// value of the edge (or edges) this hypothesis changes; among tied hypotheses, one
     /// with failing checks ranks first. Left out of the JSON when empty.
     #[serde(skip_serializing_if = "Vec::is_empty")]

@@ -303,7 +303,7 @@ impl Args {
                     }
                 };
                 recording::check(&recorder, &transform);
-                for finding in check::audit_transform(&transform, &tolerances) {
+                for finding in check::audit_edge(&transform, &tolerances) {
                     report.finding(subject.clone(), &finding);
                 }
                 if let Some(Ok(composed)) = &nominal
