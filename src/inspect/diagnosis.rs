@@ -40,7 +40,7 @@ pub struct DiagnosisRow {
 impl DiagnosisRow {
     /// A warning or an error: a diagnosis, explained or not.
     pub fn is_problem(&self) -> bool {
-        matches!(self.severity.as_str(), "warn" | "error")
+        super::findings::is_problem_severity(&self.severity)
     }
 
     /// The hypothesis the findings line names (the best one), if the miss is explained.

@@ -36,10 +36,15 @@ pub struct FindingRow {
     pub message: String,
 }
 
+/// Whether a severity, as recordings write it, is a problem: a warning or an error.
+pub(super) fn is_problem_severity(severity: &str) -> bool {
+    matches!(severity, "warn" | "error")
+}
+
 impl FindingRow {
     /// Warnings and errors.
     pub fn is_problem(&self) -> bool {
-        matches!(self.severity.as_str(), "warn" | "error")
+        is_problem_severity(&self.severity)
     }
 
     /// A refused insert, not a finding of a lookup.

@@ -34,7 +34,7 @@ pub struct LoggedFinding {
 impl LoggedFinding {
     /// Warnings and errors.
     pub fn is_problem(&self) -> bool {
-        matches!(self.severity.as_str(), "warn" | "error")
+        super::findings::is_problem_severity(&self.severity)
     }
 
     /// The edge as the bag audit names it: `parent -> child`, or the frame alone.
@@ -201,7 +201,7 @@ pub struct ProgramLine {
 impl ProgramLine {
     /// Warnings and errors.
     pub fn is_problem(&self) -> bool {
-        matches!(self.severity.as_str(), "warn" | "error")
+        super::findings::is_problem_severity(&self.severity)
     }
 }
 

@@ -154,7 +154,7 @@ impl Report {
     pub fn has_problems(&self) -> bool {
         self.findings
             .iter()
-            .any(|g| matches!(g.severity.as_str(), "warn" | "error"))
+            .any(|g| super::findings::is_problem_severity(&g.severity))
             || !self.failing_lookups.is_empty()
             || self.bag_findings.iter().any(LoggedFinding::is_problem)
             || self.program_lines.iter().any(ProgramLine::is_problem)
@@ -314,7 +314,7 @@ impl Recording {
         let failing_lookups = self
             .lookups
             .iter()
-            .filter(|l| matches!(l.worst.as_str(), "warn" | "error") || l.error.is_some())
+            .filter(|l| super::findings::is_problem_severity(&l.worst) || l.error.is_some())
             .map(|l| {
                 let findings = findings_of.get(&l.lookup).cloned().unwrap_or_default();
                 let hops = hops_of.get(&l.lookup).cloned().unwrap_or_default();

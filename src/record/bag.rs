@@ -229,7 +229,7 @@ impl SampleObserver for BagRecorder {
             edge.entity = Some(EntityPath::from(parts));
             edge.parent = sample.parent.to_owned();
             edge.child = sample.child.to_owned();
-            edge.label = format!("{} -> {}", sample.parent, sample.child);
+            edge.label = edge_label(sample.parent, sample.child);
             edge.is_static = is_static;
             // The segment is drawn in the parent's frame: from its origin to the child's.
             let segment = segment_path(&edge.label, is_static);
@@ -356,6 +356,12 @@ fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apa
     .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
 }
 
+/// An edge as the bag recording names it, in entity paths (`segments/`, `delay_s/`), the
+/// blueprint's exclusions and the findings log: one spelling, or they stop matching.
+fn edge_label(parent: &str, child: &str) -> String {
+    format!("{parent} -> {child}")
+}
+
 /// `segments/<edge>`, or `segments/<edge>/static` for a static edge: a bag may publish the
 /// same edge both ways (`fault_static_and_dynamic`), and one entity would let the static
 /// strip hide the moving one.
@@ -416,7 +422,7 @@ fn apart_from(report: &BagReport, root: &str) -> Apart {
         .iter()
         .filter(|e| !connected.contains(e.child.as_str()))
     {
-        let label = format!("{} -> {}", e.parent, e.child);
+        let label = edge_label(&e.parent, &e.child);
         // Both the dynamic and the static segment of the edge (`/**` holds the path itself).
         entities.push(format!("{}/**", segment_path(&label, false)));
     }
@@ -434,12 +440,7 @@ fn other_clock_delays(report: &BagReport) -> Vec<EntityPath> {
         .findings
         .iter()
         .filter(|f| f.check == BagCheck::ClockDomain)
-        .map(|f| {
-            EntityPath::from(vec![
-                part(DELAY),
-                part(&format!("{} -> {}", f.parent, f.child)),
-            ])
-        })
+        .map(|f| EntityPath::from(vec![part(DELAY), part(&edge_label(&f.parent, &f.child))]))
         .collect();
     entities.sort();
     entities.dedup();
@@ -494,7 +495,7 @@ fn log_findings(rec: &RecordingStream, report: &BagReport) -> Result<(), String>
         let edge = if finding.parent.is_empty() {
             finding.child.clone()
         } else {
-            format!("{} -> {}", finding.parent, finding.child)
+            edge_label(&finding.parent, &finding.child)
         };
         rec.log(
             FINDINGS,
