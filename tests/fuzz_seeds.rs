@@ -18,6 +18,9 @@ mod evidence_json;
 #[cfg(feature = "rerun")]
 #[path = "fuzz/rrd_reader.rs"]
 mod rrd_reader;
+#[cfg(any(feature = "spec", feature = "bag", feature = "rerun"))]
+#[path = "fuzz/tolerances_file.rs"]
+mod tolerances_file;
 #[cfg(feature = "spec")]
 #[path = "fuzz/tree_file.rs"]
 mod tree_file;
@@ -31,11 +34,12 @@ mod urdf;
 const SEEDS: &str = include_str!("../fuzz/seeds");
 
 /// Every fuzz target, as named in `fuzz/Cargo.toml` and `fuzz/seeds`.
-const TARGETS: [&str; 7] = [
+const TARGETS: [&str; 8] = [
     "bag_reader",
     "cdr",
     "evidence_json",
     "rrd_reader",
+    "tolerances_file",
     "tree_file",
     "tree_ops",
     "urdf",
@@ -151,6 +155,12 @@ fn cdr_seeds() {
 #[test]
 fn evidence_json_seeds() {
     replay("evidence_json", evidence_json::run);
+}
+
+#[cfg(any(feature = "spec", feature = "bag", feature = "rerun"))]
+#[test]
+fn tolerances_file_seeds() {
+    replay("tolerances_file", tolerances_file::run);
 }
 
 #[cfg(feature = "rerun")]

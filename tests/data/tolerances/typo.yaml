@@ -1,0 +1,1 @@
+robot_extend_m: 5

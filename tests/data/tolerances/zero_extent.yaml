@@ -1,0 +1,1 @@
+robot_extent_m: 0
