@@ -5,12 +5,15 @@
 use std::collections::{BTreeMap, HashMap};
 
 use super::cdr::{TransformSample, decode_header, decode_tf_message};
+use super::chain_delay::ChainDelay;
 use super::channel::{ChannelRole, role_of};
 use super::edge::EdgeState;
 use super::finding::{BagCheck, FindingSet};
 use super::options::BagOptions;
 use super::report::{BagReport, BagSummary};
 use super::structure_checks::{self, NameUse};
+use super::split_checks::FileSpan;
+use super::{authority_checks, split_checks};
 use super::{geometry_checks, sample_checks, static_checks, time_checks};
 use crate::check::Severity;
 
@@ -46,10 +49,18 @@ pub(crate) struct Auditor<'o> {
     first_log_ns: Option<i64>,
     last_log_ns: i64,
     saw_transform_topic: bool,
+    /// The files of a bag directory read so far, the current one last (empty for a
+    /// single file).
+    files: Vec<FileSpan>,
+    /// The chain whose net delay is measured, when one was asked for.
+    chain: Option<ChainDelay>,
 }
 
 impl<'o> Auditor<'o> {
     pub(crate) fn new(options: BagOptions) -> Auditor<'o> {
+        let chain = options.chain.as_ref().map(|(source, target)| {
+            ChainDelay::new(source, target, options.tolerances.clock_domain_gap_ns)
+        });
         Auditor {
             observer: None,
             options,
@@ -66,12 +77,19 @@ impl<'o> Auditor<'o> {
             first_log_ns: None,
             last_log_ns: 0,
             saw_transform_topic: false,
+            files: Vec::new(),
+            chain,
         }
     }
 
     /// Lets `observer` see every accepted sample.
     pub(crate) fn observe_with(&mut self, observer: &'o mut dyn SampleObserver) {
         self.observer = Some(observer);
+    }
+
+    /// Starts the next file of a bag directory (`name` as the report names it).
+    pub(crate) fn begin_file(&mut self, name: &str) {
+        self.files.push(FileSpan::new(name));
     }
 
     /// Registers a schema (MCAP: before the channels that use it).
@@ -111,6 +129,9 @@ impl<'o> Auditor<'o> {
         self.messages += 1;
         self.first_log_ns = Some(self.first_log_ns.map_or(log_ns, |f| f.min(log_ns)));
         self.last_log_ns = self.last_log_ns.max(log_ns);
+        if let Some(file) = self.files.last_mut() {
+            file.extend(log_ns);
+        }
         let Some(role) = self.channels.get(&channel_id) else {
             return;
         };
@@ -217,6 +238,9 @@ impl<'o> Auditor<'o> {
             let [x, y, z, w] = sample.rotation_xyzw;
             let norm = (x * x + y * y + z * z + w * w).sqrt();
             let unit = [x / norm, y / norm, z / norm, w / norm];
+            if let Some(file) = self.files.len().checked_sub(1) {
+                split_checks::observe(edge, u32::try_from(file).unwrap_or(u32::MAX));
+            }
             static_checks::observe(
                 edge,
                 sample.stamp_ns,
@@ -234,8 +258,13 @@ impl<'o> Auditor<'o> {
                 &self.options,
                 &mut self.findings,
             );
+            edge.publishers.observe(sample, log_ns);
         }
         geometry_checks::observe(edge, sample, log_ns, &self.options, &mut self.findings);
+        if let Some(chain) = self.chain.as_mut() {
+            let names = (sample.parent, sample.child, is_static);
+            chain.sample(index, names, sample.stamp_ns, log_ns);
+        }
         if let Some(observer) = self.observer.as_deref_mut() {
             observer.sample(index, is_static, sample, log_ns);
         }
@@ -272,8 +301,10 @@ impl<'o> Auditor<'o> {
                 static_checks::finish(edge, bag_first, &self.options, &mut self.findings);
             } else {
                 time_checks::finish(edge, &self.options, &mut self.findings);
+                authority_checks::finish(edge, &mut self.findings);
             }
         }
+        split_checks::finish(&self.edges, &self.files, &mut self.findings);
         for edge in self.edges.iter().filter(|e| e.is_static) {
             let twin = self
                 .edges
@@ -317,7 +348,7 @@ impl<'o> Auditor<'o> {
         edges.sort_by(|a, b| {
             (&a.parent, &a.child, a.is_static).cmp(&(&b.parent, &b.child, b.is_static))
         });
-        BagReport {
+        let mut report = BagReport {
             bag: BagSummary {
                 path: path.to_owned(),
                 storage: storage.to_owned(),
@@ -328,6 +359,9 @@ impl<'o> Auditor<'o> {
             },
             edges,
             findings: self.findings.into_sorted(),
-        }
+            chain: None,
+        };
+        report.chain = self.chain.as_ref().and_then(|c| c.report(&report.edges));
+        report
     }
 }

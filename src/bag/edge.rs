@@ -2,6 +2,7 @@
 
 use serde::Serialize;
 
+use super::authority_checks::PublisherTrack;
 use super::gaps::GapHistogram;
 
 /// At most this many long-gap candidates are kept per edge to time the stalls (the stall
@@ -40,6 +41,10 @@ pub(crate) struct EdgeState {
     /// Whether every sample must go through the library's geometry checks (an optical
     /// frame pair, whose rotation is checked).
     pub(crate) geometry_every_sample: bool,
+    /// The two-publishers rule's state (dynamic edges).
+    pub(crate) publishers: PublisherTrack,
+    /// The files of a bag directory a static edge was sent in, by number, ascending.
+    pub(crate) files: Vec<u32>,
 }
 
 impl EdgeState {
@@ -63,6 +68,8 @@ impl EdgeState {
             delay_max_ns: i64::MIN,
             static_value: None,
             geometry_every_sample: parent.contains("optical") || child.contains("optical"),
+            publishers: PublisherTrack::default(),
+            files: Vec::new(),
         }
     }
 

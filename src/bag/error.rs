@@ -65,6 +65,18 @@ pub enum BagError {
         /// The directory.
         path: PathBuf,
     },
+    /// The chain asked for (`BagOptions::chain`) has no path in the bag's tree.
+    #[error("{path}: {reason}")]
+    NoChain {
+        /// The bag.
+        path: PathBuf,
+        /// The chain's source frame.
+        source_frame: String,
+        /// The chain's target frame.
+        target_frame: String,
+        /// Each frame's place in the tree (or that no transform names it).
+        reason: String,
+    },
 }
 
 impl BagError {
@@ -77,7 +89,8 @@ impl BagError {
             | BagError::Mcap { path, .. }
             | BagError::Sqlite { path, .. }
             | BagError::Metadata { path, .. }
-            | BagError::NoBag { path } => path,
+            | BagError::NoBag { path }
+            | BagError::NoChain { path, .. } => path,
         }
     }
 }

@@ -61,6 +61,12 @@ pub enum BagCheck {
     /// The file ends before its footer (a recorder that crashed), or is corrupt after some
     /// point: the audit covers what was read.
     Truncated,
+    /// A static edge of a split bag (a rosbag2 directory of several files) that a later
+    /// file lacks: playing that file alone loses it (informational).
+    StaticNotInLaterFile,
+    /// The samples of one dynamic edge alternate between two groups of values: two
+    /// publishers of one child (roswtf's "multiple authority").
+    TwoPublishers,
 }
 
 impl BagCheck {
@@ -91,6 +97,8 @@ impl BagCheck {
             BagCheck::Undecodable => "undecodable",
             BagCheck::NoTransforms => "no_transforms",
             BagCheck::Truncated => "truncated",
+            BagCheck::StaticNotInLaterFile => "static_not_in_later_file",
+            BagCheck::TwoPublishers => "two_publishers",
         }
     }
 }

@@ -26,7 +26,9 @@
 //! ```
 
 mod audit;
+mod authority_checks;
 mod cdr;
+mod chain_delay;
 mod channel;
 mod directory;
 mod edge;
@@ -38,6 +40,7 @@ mod mcap_reader;
 mod options;
 mod report;
 mod sample_checks;
+mod split_checks;
 #[cfg(feature = "bag-sqlite")]
 mod sqlite_reader;
 mod static_checks;
@@ -49,6 +52,7 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
+pub use chain_delay::{ChainEdge, ChainReport};
 pub use cdr::{CdrError, TransformSample, decode_header, decode_tf_message};
 // What the bag's recording (`crate::record`, above) hears while the audit streams a bag.
 #[cfg(feature = "rerun")]
@@ -160,6 +164,8 @@ pub(crate) fn audit_bag_observed(
     let storage = if path.is_dir() {
         let (storage, files) = directory::bag_files(path)?;
         for file in &files {
+            let name = file.strip_prefix(path).unwrap_or(file);
+            auditor.begin_file(&name.display().to_string());
             read_file(file, &mut auditor)?;
         }
         if storage == "sqlite3" {
@@ -170,7 +176,21 @@ pub(crate) fn audit_bag_observed(
     } else {
         read_file(path, &mut auditor)?
     };
-    Ok(auditor.finish(&path.display().to_string(), storage))
+    require_chain(auditor.finish(&path.display().to_string(), storage), path, options)
+}
+
+/// The report, or [`BagError::NoChain`] when a chain was asked for and the bag's tree has
+/// no path for it.
+fn require_chain(report: BagReport, path: &Path, options: &BagOptions) -> Result<BagReport, BagError> {
+    match &options.chain {
+        Some((source, target)) if report.chain.is_none() => Err(BagError::NoChain {
+            path: path.to_owned(),
+            source_frame: source.clone(),
+            target_frame: target.clone(),
+            reason: chain_delay::no_path_reason(&report.edges, source, target),
+        }),
+        _ => Ok(report),
+    }
 }
 
 /// Audits an MCAP file held in memory (`name` stands for its path in the report).
@@ -206,7 +226,7 @@ pub fn audit_mcap_bytes(
     }
     let mut auditor = Auditor::new(options.clone());
     mcap_reader::read(path, bytes, bytes.len() as u64, &mut auditor)?;
-    Ok(auditor.finish(name, "mcap"))
+    require_chain(auditor.finish(name, "mcap"), path, options)
 }
 
 /// Audits many bags in parallel and combines them: each bag's report, the bags that

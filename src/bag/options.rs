@@ -31,6 +31,9 @@ pub struct BagOptions {
     /// Values of one static edge that differ by more than this (metres, or radians of
     /// rotation) are a change (1e-9).
     pub static_change: f64,
+    /// The chain whose net delay to measure, `(source, target)`, as `tf2_monitor source
+    /// target` (`None`: no chain). A chain the bag's tree does not have is an error.
+    pub chain: Option<(String, String)>,
 }
 
 impl Default for BagOptions {
@@ -45,6 +48,7 @@ impl Default for BagOptions {
             max_stamp_lead_ns: 1_000_000,
             static_late_ns: 1_000_000_000,
             static_change: 1e-9,
+            chain: None,
         }
     }
 }

@@ -6,6 +6,7 @@ use std::fmt;
 
 use serde::Serialize;
 
+use super::chain_delay::ChainReport;
 use super::edge::EdgeReport;
 use super::finding::BagFinding;
 use crate::check::Severity;
@@ -37,6 +38,10 @@ pub struct BagReport {
     pub edges: Vec<EdgeReport>,
     /// The grouped findings, most severe first.
     pub findings: Vec<BagFinding>,
+    /// The net delay of the chain asked for with [`super::BagOptions::chain`] (absent
+    /// from the JSON when none was asked).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub chain: Option<ChainReport>,
 }
 
 impl BagReport {
@@ -87,6 +92,43 @@ fn write_edge(
     }
 }
 
+/// The chain's net delay, as `tf2_monitor` prints it: the chain, the net delay, each edge.
+fn write_chain(f: &mut fmt::Formatter<'_>, chain: &ChainReport) -> fmt::Result {
+    let mut frames = vec![chain.source.as_str()];
+    for edge in &chain.edges {
+        let next = if frames.last() == Some(&edge.child.as_str()) {
+            edge.parent.as_str()
+        } else {
+            edge.child.as_str()
+        };
+        frames.push(next);
+    }
+    writeln!(f, "chain {} -> {}: {}", chain.source, chain.target, frames.join(" -> "))?;
+    match (chain.net_delay_avg_ms, chain.net_delay_max_ms) {
+        (Some(avg), Some(max)) => writeln!(
+            f,
+            "  net delay avg {avg:.2} ms, max {max:.2} ms ({} evaluations)",
+            chain.evaluations
+        )?,
+        _ => writeln!(f, "  net delay: none (no dynamic edge with a sample on each)")?,
+    }
+    for edge in &chain.edges {
+        if edge.is_static {
+            writeln!(f, "  {} -> {}: static", edge.parent, edge.child)?;
+        } else {
+            writeln!(
+                f,
+                "  {} -> {}: delay avg {}, max {}",
+                edge.parent,
+                edge.child,
+                opt(edge.delay_avg_ms, 1.0, "ms", 2),
+                opt(edge.delay_max_ms, 1.0, "ms", 2)
+            )?;
+        }
+    }
+    Ok(())
+}
+
 impl fmt::Display for BagReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let b = &self.bag;
@@ -135,6 +177,9 @@ impl fmt::Display for BagReport {
                     stack.extend(grand.iter().rev().map(|e| (depth + 1, *e)));
                 }
             }
+        }
+        if let Some(chain) = &self.chain {
+            write_chain(f, chain)?;
         }
         if self.findings.is_empty() {
             writeln!(f, "no findings")?;

@@ -19,6 +19,10 @@ pub struct Args {
     topics: Vec<String>,
     #[command(flatten)]
     judged: ToleranceArgs,
+    /// The net delay of the chain from SOURCE to TARGET, as `tf2_monitor SOURCE TARGET`
+    /// gives it (exit 2 when the bag's tree has no such chain).
+    #[arg(long, num_args = 2, value_names = ["SOURCE", "TARGET"])]
+    chain: Vec<String>,
 }
 
 fn status_of(has_problems: bool) -> Status {
@@ -34,6 +38,9 @@ impl Args {
         let mut options = BagOptions::default();
         options.extra_topics = self.topics.clone();
         options.tolerances = self.judged.tolerances()?;
+        if let [source, target] = self.chain.as_slice() {
+            options.chain = Some((source.clone(), target.clone()));
+        }
         let mut paths = Vec::new();
         let mut unreadable = Vec::new();
         for path in &self.paths {
