@@ -4,7 +4,9 @@
 //! Reads `tf2_msgs/msg/TFMessage` on `/tf` and `/tf_static` (and any topic named in
 //! [`BagOptions::extra_topics`]), CDR little- or big-endian, from MCAP files (streamed; a
 //! truncated file is read as far as it goes), rosbag2 sqlite3 files (`.db3`) and rosbag2
-//! directories (`metadata.yaml`). Memory grows with the number of edges and frames, not
+//! directories (`metadata.yaml`; their files in order, into one audit). With
+//! [`BagOptions::chain`], the report also gives the chain's net delay ([`ChainReport`]).
+//! Memory grows with the number of edges and frames, not
 //! with the length of the bag.
 //!
 //! | family | checks |
@@ -13,7 +15,8 @@
 //! | accepted, not to be trusted | `quaternion_untrusted` |
 //! | structure | `two_parents`, `cycle`, `disconnected`, `leading_slash`, `frame_not_in_tree` |
 //! | time | `stall`, `stamp_backwards`, `repeated_stamp`, `stamp_ahead_of_log`, `delay`, `clock_domain` |
-//! | statics | `static_changed`, `static_late`, `static_and_dynamic` |
+//! | statics | `static_changed`, `static_late`, `static_and_dynamic`, `static_not_in_later_file` |
+//! | publishers | `two_publishers` |
 //! | geometry | the library's [`crate::check::audit_edge`] checks, by their own names |
 //! | the file | `unknown_schema`, `undecodable`, `no_transforms`, `truncated` |
 //!
