@@ -305,6 +305,7 @@ impl<'o> Auditor<'o> {
             }
         }
         split_checks::finish(&self.edges, &self.files, &mut self.findings);
+        geometry_checks::optical_not_judged(&self.edges, &mut self.findings);
         for edge in self.edges.iter().filter(|e| e.is_static) {
             let twin = self
                 .edges

@@ -67,6 +67,9 @@ pub enum BagCheck {
     /// The samples of one dynamic edge alternate between two groups of values: two
     /// publishers of one child (roswtf's "multiple authority").
     TwoPublishers,
+    /// A frame named like an optical frame that the optical convention check does not
+    /// judge, and why (informational; [`crate::check::optical_coverage`]).
+    OpticalNotJudged,
 }
 
 impl BagCheck {
@@ -99,6 +102,7 @@ impl BagCheck {
             BagCheck::Truncated => "truncated",
             BagCheck::StaticNotInLaterFile => "static_not_in_later_file",
             BagCheck::TwoPublishers => "two_publishers",
+            BagCheck::OpticalNotJudged => "optical_not_judged",
         }
     }
 }

@@ -13,7 +13,7 @@ use super::cdr::TransformSample;
 use super::edge::EdgeState;
 use super::finding::{BagCheck, FindingSet};
 use super::options::BagOptions;
-use crate::check::{CheckKind, audit_edge};
+use crate::check::{CheckKind, Severity, audit_edge, optical_coverage};
 use crate::frame::Stamp;
 use crate::transform::Transform;
 
@@ -56,5 +56,56 @@ pub(crate) fn observe(
             finding.measured,
             || format!("{} (on {topic})", finding.message),
         );
+    }
+}
+
+/// The optical frames of the bag's tree the optical check does not judge, one
+/// informational finding each, with the reason ([`optical_coverage`]).
+pub(crate) fn optical_not_judged(edges: &[EdgeState], findings: &mut FindingSet) {
+    let coverage = optical_coverage(edges.iter().map(|e| (e.parent.as_str(), e.child.as_str())));
+    for skipped in &coverage.skipped {
+        let parent = skipped.parent.as_deref().unwrap_or("");
+        let seen = edges
+            .iter()
+            .filter(|e| e.child == skipped.frame || e.parent == skipped.frame);
+        let first = seen.clone().map(|e| e.first_log_ns).min().unwrap_or(0);
+        let last = seen.map(|e| e.last_log_ns).max().unwrap_or(first);
+        findings.add_many(
+            BagCheck::OpticalNotJudged,
+            Severity::Info,
+            parent,
+            &skipped.frame,
+            1,
+            (first, last),
+            0.0,
+            || format!("{} ({})", skipped.message, skipped.reason.name()),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_skipped_optical_frame_is_one_informational_finding() {
+        let edges = [
+            EdgeState::new("camera_link", "camera_color_optical_frame", true, "/tf_static"),
+            EdgeState::new(
+                "camera_color_optical_frame",
+                "camera_depth_optical_frame",
+                true,
+                "/tf_static",
+            ),
+        ];
+        let mut findings = FindingSet::default();
+        optical_not_judged(&edges, &mut findings);
+        let findings = findings.into_sorted();
+        assert_eq!(findings.len(), 1, "{findings:#?}");
+        assert_eq!(findings[0].check.name(), "optical_not_judged");
+        assert_eq!(findings[0].child, "camera_depth_optical_frame");
+        assert_eq!(findings[0].parent, "camera_color_optical_frame");
+        assert_eq!(findings[0].severity, Severity::Info);
+        assert!(findings[0].message.contains("optical_parent"));
     }
 }

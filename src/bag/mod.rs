@@ -17,7 +17,7 @@
 //! | time | `stall`, `stamp_backwards`, `repeated_stamp`, `stamp_ahead_of_log`, `delay`, `clock_domain` |
 //! | statics | `static_changed`, `static_late`, `static_and_dynamic`, `static_not_in_later_file` |
 //! | publishers | `two_publishers` |
-//! | geometry | the library's [`crate::check::audit_edge`] checks, by their own names |
+//! | geometry | the library's [`crate::check::audit_edge`] checks, by their own names; `optical_not_judged` |
 //! | the file | `unknown_schema`, `undecodable`, `no_transforms`, `truncated` |
 //!
 //! ```no_run

@@ -343,7 +343,14 @@ impl Args {
         } else {
             Status::Clean
         };
-        print_report(out, &loaded.name, &report, status);
+        let optical = check::optical_coverage(
+            loaded
+                .file
+                .edges
+                .iter()
+                .map(|e| (e.parent.as_str(), e.child.as_str())),
+        );
+        print_report(out, &loaded.name, &report, &optical, status);
         Ok(status)
     }
 
@@ -405,7 +412,13 @@ fn counts(report: &Report) -> [usize; 3] {
     ]
 }
 
-fn print_report(out: &Output, name: &str, report: &Report, status: Status) {
+fn print_report(
+    out: &Output,
+    name: &str,
+    report: &Report,
+    optical: &check::OpticalCoverage,
+    status: Status,
+) {
     let [errors, warnings, infos] = counts(report);
     if out.json {
         let document = json!({
@@ -413,6 +426,7 @@ fn print_report(out: &Output, name: &str, report: &Report, status: Status) {
             "ok": status == Status::Clean,
             "counts": {"error": errors, "warn": warnings, "info": infos},
             "findings": report.rows,
+            "optical_frames": optical,
         });
         println!("{document}");
         return;
@@ -439,9 +453,26 @@ fn print_report(out: &Output, name: &str, report: &Report, status: Status) {
             );
         }
     }
+    print_optical(optical);
     println!(
         "{name}: {errors} error{}, {warnings} warning{}, {infos} info",
         if errors == 1 { "" } else { "s" },
         if warnings == 1 { "" } else { "s" }
     );
+}
+
+/// What the REP 103 optical check judged: a line when the tree has optical frames, and one
+/// per frame it did not judge, with the reason.
+fn print_optical(optical: &check::OpticalCoverage) {
+    if optical.judged.is_empty() && optical.skipped.is_empty() {
+        return;
+    }
+    println!(
+        "optical frames: {} judged against the REP 103 optical rotation, {} not judged",
+        optical.judged.len(),
+        optical.skipped.len()
+    );
+    for skipped in &optical.skipped {
+        println!("  not judged ({}): {}", skipped.reason.name(), skipped.message);
+    }
 }
