@@ -37,7 +37,10 @@ fn a_split_bag_carries_its_statics_to_the_later_files() {
         let split = audit(name);
         assert_eq!(split.edges.len(), whole.edges.len(), "{name}");
         for (a, b) in split.edges.iter().zip(&whole.edges) {
-            assert_eq!((&a.parent, &a.child, a.is_static), (&b.parent, &b.child, b.is_static));
+            assert_eq!(
+                (&a.parent, &a.child, a.is_static),
+                (&b.parent, &b.child, b.is_static)
+            );
             if !a.is_static {
                 assert_eq!(a.count, b.count, "{name}: {} -> {}", a.parent, a.child);
             }
@@ -109,13 +112,12 @@ fn two_publishers_on_one_edge_are_found_with_both_groups() {
             .iter()
             .map(|n| n.as_u64().unwrap())
             .collect();
-        let text = format!(
-            "{} sample(s) (the latest at",
-            samples[0]
-        );
+        let text = format!("{} sample(s) (the latest at", samples[0]);
         assert!(finding.message.contains(&text), "{finding}");
         assert!(
-            finding.message.contains(&format!("and {} (the latest at", samples[1])),
+            finding
+                .message
+                .contains(&format!("and {} (the latest at", samples[1])),
             "{finding}"
         );
         // Every sample of the minority publisher switches back once and out once.
@@ -134,9 +136,14 @@ fn no_correct_bag_gets_a_new_finding() {
         };
         for finding in &report.findings {
             match finding.check.name() {
-                "two_publishers" => assert!(name.starts_with("two_publishers"), "{name}: {finding}"),
+                "two_publishers" => {
+                    assert!(name.starts_with("two_publishers"), "{name}: {finding}")
+                }
                 "static_not_in_later_file" => {
-                    assert!(["split_statics_first", "split_db3"].contains(&name.as_str()), "{name}")
+                    assert!(
+                        ["split_statics_first", "split_db3"].contains(&name.as_str()),
+                        "{name}"
+                    )
                 }
                 _ => {}
             }
@@ -159,8 +166,14 @@ fn the_chain_delay_is_what_tf2_monitor_measures() {
     let chain = report.chain.clone().expect("a chain");
     let close = |a: f64, b: &serde_json::Value| (a - b.as_f64().unwrap()).abs() < 1e-6;
     assert_eq!(chain.evaluations, expected["evaluations"].as_u64().unwrap());
-    assert!(close(chain.net_delay_avg_ms.unwrap(), &expected["net_avg_ms"]), "{chain:?}");
-    assert!(close(chain.net_delay_max_ms.unwrap(), &expected["net_max_ms"]), "{chain:?}");
+    assert!(
+        close(chain.net_delay_avg_ms.unwrap(), &expected["net_avg_ms"]),
+        "{chain:?}"
+    );
+    assert!(
+        close(chain.net_delay_max_ms.unwrap(), &expected["net_max_ms"]),
+        "{chain:?}"
+    );
     let order: Vec<(&str, &str)> = chain
         .edges
         .iter()
@@ -168,7 +181,11 @@ fn the_chain_delay_is_what_tf2_monitor_measures() {
         .collect();
     assert_eq!(
         order,
-        [("base_link", "camera_link"), ("odom", "base_link"), ("map", "odom")]
+        [
+            ("base_link", "camera_link"),
+            ("odom", "base_link"),
+            ("map", "odom")
+        ]
     );
     for edge in &chain.edges {
         let name = format!("{} -> {}", edge.parent, edge.child);
@@ -182,17 +199,40 @@ fn the_chain_delay_is_what_tf2_monitor_measures() {
     }
     // The JSON object and the human report.
     let json = serde_json::to_value(&report).unwrap();
-    let mut keys: Vec<&str> = json["chain"].as_object().unwrap().keys().map(String::as_str).collect();
+    let mut keys: Vec<&str> = json["chain"]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
     keys.sort_unstable();
     assert_eq!(
         keys,
-        ["edges", "evaluations", "net_delay_avg_ms", "net_delay_max_ms", "source", "target"]
+        [
+            "edges",
+            "evaluations",
+            "net_delay_avg_ms",
+            "net_delay_max_ms",
+            "source",
+            "target"
+        ]
     );
-    let mut edge_keys: Vec<&str> = json["chain"]["edges"][1].as_object().unwrap().keys().map(String::as_str).collect();
+    let mut edge_keys: Vec<&str> = json["chain"]["edges"][1]
+        .as_object()
+        .unwrap()
+        .keys()
+        .map(String::as_str)
+        .collect();
     edge_keys.sort_unstable();
-    assert_eq!(edge_keys, ["child", "delay_avg_ms", "delay_max_ms", "parent", "static"]);
+    assert_eq!(
+        edge_keys,
+        ["child", "delay_avg_ms", "delay_max_ms", "parent", "static"]
+    );
     let text = report.to_string();
-    assert!(text.contains("chain camera_link -> map: camera_link -> base_link -> odom -> map"), "{text}");
+    assert!(
+        text.contains("chain camera_link -> map: camera_link -> base_link -> odom -> map"),
+        "{text}"
+    );
     // Without --chain the JSON has no chain object.
     let plain = serde_json::to_value(audit("chain_delay.mcap")).unwrap();
     assert!(plain.get("chain").is_none());
@@ -205,10 +245,21 @@ fn a_chain_without_a_path_is_an_error_naming_both_frames() {
     let error = audit_bag(&bags().join("fault_disconnected.mcap"), &options).unwrap_err();
     assert!(matches!(error, BagError::NoChain { .. }), "{error}");
     let text = error.to_string();
-    assert!(text.contains("\"camera_optical_frame\" is connected to camera_link"), "{text}");
+    assert!(
+        text.contains("\"camera_optical_frame\" is connected to camera_link"),
+        "{text}"
+    );
     assert!(text.contains("rooted at \"map\""), "{text}");
-    assert!(text.contains("\"robot2/base_link\" is connected to robot2/odom"), "{text}");
+    assert!(
+        text.contains("\"robot2/base_link\" is connected to robot2/odom"),
+        "{text}"
+    );
     options.chain = Some(("camera_link".into(), "nowhere".into()));
     let error = audit_bag(&bags().join("clean.mcap"), &options).unwrap_err();
-    assert!(error.to_string().contains("no transform in the bag names \"nowhere\""), "{error}");
+    assert!(
+        error
+            .to_string()
+            .contains("no transform in the bag names \"nowhere\""),
+        "{error}"
+    );
 }

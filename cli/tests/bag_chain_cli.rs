@@ -57,6 +57,12 @@ fn a_chain_with_no_path_is_exit_2_naming_both_frames() {
         path.as_os_str(),
     ]);
     assert_eq!(code, 2, "{stderr}");
-    assert!(stderr.contains("\"camera_optical_frame\" is connected to"), "{stderr}");
-    assert!(stderr.contains("\"robot2/base_link\" is connected to robot2/odom"), "{stderr}");
+    assert!(
+        stderr.contains("\"camera_optical_frame\" is connected to"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("\"robot2/base_link\" is connected to robot2/odom"),
+        "{stderr}"
+    );
 }

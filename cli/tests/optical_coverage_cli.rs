@@ -46,7 +46,10 @@ fn every_optical_frame_of_the_real_robots_is_judged_and_none_skipped() {
             .collect();
         assert_eq!(judged, optical_links(&urdf), "{robot}");
         assert_eq!(
-            document["optical_frames"]["skipped"].as_array().unwrap().len(),
+            document["optical_frames"]["skipped"]
+                .as_array()
+                .unwrap()
+                .len(),
             0,
             "{robot}: {document}"
         );
@@ -86,7 +89,10 @@ fn optical_frames_not_judged_are_named_with_the_reason() {
     assert_eq!(checked.status, 0, "{} {}", checked.stdout, checked.stderr);
     let document = json(&checked);
     let optical = &document["optical_frames"];
-    assert_eq!(optical["judged"], serde_json::json!(["camera_color_optical_frame"]));
+    assert_eq!(
+        optical["judged"],
+        serde_json::json!(["camera_color_optical_frame"])
+    );
     let skipped: Vec<(String, String, String)> = optical["skipped"]
         .as_array()
         .unwrap()
@@ -100,7 +106,11 @@ fn optical_frames_not_judged_are_named_with_the_reason() {
         })
         .collect();
     let expected = [
-        ("camera_depth_optical_frame", "camera_color_optical_frame", "optical_parent"),
+        (
+            "camera_depth_optical_frame",
+            "camera_color_optical_frame",
+            "optical_parent",
+        ),
         ("camera_optical_chin", "camera_chin", "unrecognised_name"),
     ];
     let expected: Vec<(String, String, String)> = expected
@@ -109,7 +119,10 @@ fn optical_frames_not_judged_are_named_with_the_reason() {
         .collect();
     assert_eq!(skipped, expected);
     let human = run(&["check", path]).stdout;
-    assert!(human.contains("1 judged against the REP 103 optical rotation, 2 not judged"), "{human}");
+    assert!(
+        human.contains("1 judged against the REP 103 optical rotation, 2 not judged"),
+        "{human}"
+    );
     assert!(human.contains("not judged (optical_parent): camera_depth_optical_frame is under camera_color_optical_frame"), "{human}");
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -28,8 +28,9 @@ use super::edge::EdgeState;
 use super::finding::{BagCheck, FindingSet};
 use crate::check::Severity;
 
-/// Translation and rotation of a sample: `[x, y, z]` metres, quaternion `[x, y, z, w]`.
-type Value = [f64; 7];
+/// Translation and rotation of a sample: `[x, y, z]` metres, quaternion `[x, y, z, w]`,
+/// and the quaternion's squared norm.
+type Value = [f64; 8];
 
 /// Distances below these are no jump whatever the edge's own step: 1 cm, and the
 /// quaternion chord of 0.01 rad (`|q_a - q_b| ~ angle / 2`).
@@ -48,12 +49,14 @@ const MEDIAN_FLOOR_SQ: f64 = 1.0 / JUMP_STEPS_SQ;
 const MIN_RETURNS_EACH: u64 = 3;
 const MIN_RETURN_SHARE: f64 = 0.01;
 
-/// Running state of the rule on one dynamic edge.
+/// Running state of the rule on one dynamic edge: three values and a few counters.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct PublisherTrack {
-    last: Option<Value>,
-    before_last: Option<Value>,
-    /// The last value of the group the edge left at its latest jump.
+    /// Samples seen.
+    seen: u64,
+    last: Value,
+    before_last: Value,
+    /// The last value of the group the edge left at its latest jump (after one jump).
     other: Option<Value>,
     /// Running median of the own step, squared, in floor units (1 = 1 cm or 0.01 rad).
     own_step_sq: f64,
@@ -61,26 +64,25 @@ pub(crate) struct PublisherTrack {
     group: usize,
     samples: [u64; 2],
     returns: [u64; 2],
-    /// The latest value of each group.
-    values: [Value; 2],
     /// Log time of each group's first return, and of the latest return.
     first_return_log_ns: [i64; 2],
     last_return_log_ns: i64,
 }
 
+const PER_M_SQ: f64 = 1.0 / (JUMP_FLOOR_M * JUMP_FLOOR_M);
+const PER_CHORD_SQ: f64 = 1.0 / (JUMP_FLOOR_CHORD * JUMP_FLOOR_CHORD);
+
 /// The squared distance of two values in floor units: the larger of the translation and
-/// the rotation (quaternion chord, either sign), each over its floor.
+/// the rotation (the quaternion chord of the nearer sign, `|a|^2 + |b|^2 - 2 |a.b|`), each
+/// over its floor. About twenty multiplications and additions, no division or root.
 fn distance_sq(a: &Value, b: &Value) -> f64 {
-    let [ax, ay, az, aqx, aqy, aqz, aqw] = *a;
-    let [bx, by, bz, bqx, bqy, bqz, bqw] = *b;
-    let t = (ax - bx).powi(2) + (ay - by).powi(2) + (az - bz).powi(2);
+    let [ax, ay, az, aqx, aqy, aqz, aqw, an] = *a;
+    let [bx, by, bz, bqx, bqy, bqz, bqw, bn] = *b;
+    let (dx, dy, dz) = (ax - bx, ay - by, az - bz);
+    let t = dx * dx + dy * dy + dz * dz;
     let dot = aqx * bqx + aqy * bqy + aqz * bqz + aqw * bqw;
-    let s = if dot < 0.0 { -1.0 } else { 1.0 };
-    let q = (aqx - s * bqx).powi(2)
-        + (aqy - s * bqy).powi(2)
-        + (aqz - s * bqz).powi(2)
-        + (aqw - s * bqw).powi(2);
-    (t / (JUMP_FLOOR_M * JUMP_FLOOR_M)).max(q / (JUMP_FLOOR_CHORD * JUMP_FLOOR_CHORD))
+    let q = an + bn - 2.0 * dot.abs();
+    (t * PER_M_SQ).max(q * PER_CHORD_SQ)
 }
 
 impl PublisherTrack {
@@ -88,66 +90,91 @@ impl PublisherTrack {
     pub(crate) fn observe(&mut self, sample: &TransformSample<'_>, log_ns: i64) {
         let [x, y, z] = sample.translation_m;
         let [qx, qy, qz, qw] = sample.rotation_xyzw;
-        let value = [x, y, z, qx, qy, qz, qw];
-        let Some(last) = self.last else {
-            self.last = Some(value);
-            self.values[0] = value;
+        let value = [
+            x,
+            y,
+            z,
+            qx,
+            qy,
+            qz,
+            qw,
+            qx * qx + qy * qy + qz * qz + qw * qw,
+        ];
+        self.seen += 1;
+        if self.seen == 1 {
+            self.last = value;
             self.samples[0] = 1;
             return;
-        };
-        let to_last = distance_sq(&value, &last);
-        let own = self
-            .before_last
-            .map_or(to_last, |b| to_last.min(distance_sq(&value, &b)));
-        // A multiplicative running median of the own step.
-        self.own_step_sq = if own > self.own_step_sq {
+        }
+        let to_last = distance_sq(&value, &self.last);
+        // The running median moves up only when the own step is above it, and the own
+        // step is at most `to_last`: the second distance is needed only then.
+        let above = to_last > self.own_step_sq
+            && (self.seen == 2 || distance_sq(&value, &self.before_last) > self.own_step_sq);
+        self.own_step_sq = if above {
             (self.own_step_sq * MEDIAN_STEP).max(MEDIAN_FLOOR_SQ)
         } else {
             (self.own_step_sq / MEDIAN_STEP).max(MEDIAN_FLOOR_SQ)
         };
         if to_last > (JUMP_STEPS_SQ * self.own_step_sq).max(1.0) {
-            let back = self
-                .other
-                .is_some_and(|o| distance_sq(&value, &o) * RETURN_NEARER_SQ < to_last);
-            self.group = 1 - self.group.min(1);
-            let group = self.group;
-            if back {
-                if let (Some(r), Some(first)) = (
-                    self.returns.get_mut(group),
-                    self.first_return_log_ns.get_mut(group),
-                ) {
-                    if *r == 0 {
-                        *first = log_ns;
-                    }
-                    *r += 1;
-                }
-                self.last_return_log_ns = log_ns;
-            } else {
-                // A value near neither group: it replaces the group left before, whose
-                // count starts again (an outlier, or a correction, is a group of its own
-                // that nothing returns to).
-                if let (Some(r), Some(n)) =
-                    (self.returns.get_mut(group), self.samples.get_mut(group))
-                {
-                    *r = 0;
-                    *n = 0;
-                }
-            }
-            self.other = Some(last);
+            self.jump(&value, to_last, log_ns);
         }
         if let Some(n) = self.samples.get_mut(self.group) {
             *n += 1;
         }
-        if let Some(v) = self.values.get_mut(self.group) {
-            *v = value;
+        self.before_last = self.last;
+        self.last = value;
+    }
+
+    /// A sample far from the previous one: a return to the other group, or a new group.
+    fn jump(&mut self, value: &Value, to_last: f64, log_ns: i64) {
+        let back = self
+            .other
+            .is_some_and(|o| distance_sq(value, &o) * RETURN_NEARER_SQ < to_last);
+        self.group = 1 - self.group.min(1);
+        let group = self.group;
+        if back {
+            if let (Some(r), Some(first)) = (
+                self.returns.get_mut(group),
+                self.first_return_log_ns.get_mut(group),
+            ) {
+                if *r == 0 {
+                    *first = log_ns;
+                }
+                *r += 1;
+            }
+            self.last_return_log_ns = log_ns;
+        } else if let (Some(r), Some(n)) =
+            (self.returns.get_mut(group), self.samples.get_mut(group))
+        {
+            // A value near neither group replaces the group left before, whose counts
+            // start again (an outlier, or a correction, is a group nothing returns to).
+            *r = 0;
+            *n = 0;
         }
-        self.before_last = Some(last);
-        self.last = Some(value);
+        self.other = Some(self.last);
+    }
+
+    /// Whether the edge alternated between two groups often enough to be two publishers.
+    fn alternates(&self) -> bool {
+        let returns = self.returns[0] + self.returns[1];
+        self.returns.iter().all(|&r| r >= MIN_RETURNS_EACH)
+            && returns as f64 >= MIN_RETURN_SHARE * self.seen as f64
+    }
+
+    /// The latest value of each group.
+    fn latest(&self) -> [Value; 2] {
+        let other = self.other.unwrap_or(self.last);
+        if self.group == 0 {
+            [self.last, other]
+        } else {
+            [other, self.last]
+        }
     }
 }
 
 fn describe(value: &Value) -> String {
-    let [x, y, z, qx, qy, qz, qw] = *value;
+    let [x, y, z, qx, qy, qz, qw, _] = *value;
     let yaw_deg = (2.0 * (qw * qz + qx * qy))
         .atan2(1.0 - 2.0 * (qy * qy + qz * qz))
         .to_degrees();
@@ -159,15 +186,12 @@ fn describe(value: &Value) -> String {
 pub(crate) fn finish(edge: &EdgeState, findings: &mut FindingSet) {
     let track = &edge.publishers;
     let returns = track.returns[0] + track.returns[1];
-    let enough_each = track.returns.iter().all(|&r| r >= MIN_RETURNS_EACH);
-    if edge.is_static
-        || !enough_each
-        || (returns as f64) < MIN_RETURN_SHARE * edge.count as f64
-    {
+    if edge.is_static || !track.alternates() {
         return;
     }
     let (parent, child, topic) = (&edge.parent, &edge.child, &edge.topic);
     let [a, b] = track.samples;
+    let latest = track.latest();
     findings.add_many(
         BagCheck::TwoPublishers,
         Severity::Warn,
@@ -186,8 +210,8 @@ pub(crate) fn finish(edge: &EdgeState, findings: &mut FindingSet) {
                  (the latest at {}), switching back {returns} time(s). tf2 keeps whichever came last, so lookups \
                  jump between the two; find the second node that publishes {child} (ros2 \
                  topic info -v {topic})",
-                describe(&track.values[0]),
-                describe(&track.values[1])
+                describe(&latest[0]),
+                describe(&latest[1])
             )
         },
     );
@@ -220,9 +244,48 @@ mod tests {
             fast.observe(&sample(3.0 * t, 2.0 * t), i64::from(i));
         }
         assert!(two.returns.iter().all(|&r| r >= 30), "{:?}", two.returns);
+        assert!(two.alternates());
         // The first B starts the second group (a reset of its count), then no more resets.
         assert!(two.samples[0] + two.samples[1] >= 96, "{:?}", two.samples);
         assert_eq!(fast.returns, [0, 0]);
+    }
+
+    /// Gaussian noise from a small linear congruential generator (Box-Muller).
+    struct Noise(u64);
+
+    impl Noise {
+        fn uniform(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((self.0 >> 11) as f64 + 0.5) / (1u64 << 53) as f64
+        }
+
+        fn gauss(&mut self, sigma: f64) -> f64 {
+            let (u, v) = (self.uniform(), self.uniform());
+            sigma * (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
+        }
+    }
+
+    #[test]
+    fn a_noisy_odometry_standing_or_driving_is_one_publisher() {
+        for (speed_m_per_sample, sigma_m) in [(0.0, 0.005), (0.0, 0.02), (0.04, 0.01)] {
+            let mut noise = Noise(7);
+            let mut track = PublisherTrack::default();
+            for i in 0..100_000 {
+                let x = speed_m_per_sample * f64::from(i) + noise.gauss(sigma_m);
+                let mut s = sample(x, noise.gauss(sigma_m));
+                s.translation_m[1] = noise.gauss(sigma_m);
+                s.translation_m[2] = noise.gauss(sigma_m);
+                track.observe(&s, i64::from(i));
+            }
+            assert!(
+                !track.alternates(),
+                "{speed_m_per_sample} {sigma_m}: {:?}",
+                track.returns
+            );
+        }
     }
 
     #[test]
@@ -237,6 +300,10 @@ mod tests {
         }
         // Each outlier is followed by one return to the main group, never into its own.
         assert!(track.returns.contains(&0), "{:?}", track.returns);
-        assert!(track.returns.iter().sum::<u64>() >= 1, "{:?}", track.returns);
+        assert!(
+            track.returns.iter().sum::<u64>() >= 1,
+            "{:?}",
+            track.returns
+        );
     }
 }

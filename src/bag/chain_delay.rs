@@ -116,12 +116,10 @@ impl ChainDelay {
     fn path(&self) -> Option<Vec<usize>> {
         let (up_source, frames_source) = self.up(&self.source);
         let (up_target, frames_target) = self.up(&self.target);
-        let (i, j) = frames_source.iter().enumerate().find_map(|(i, f)| {
-            frames_target
-                .iter()
-                .position(|g| g == f)
-                .map(|j| (i, j))
-        })?;
+        let (i, j) = frames_source
+            .iter()
+            .enumerate()
+            .find_map(|(i, f)| frames_target.iter().position(|g| g == f).map(|j| (i, j)))?;
         let mut chain: Vec<usize> = up_source.get(..i)?.to_vec();
         chain.extend(up_target.get(..j)?.iter().rev());
         Some(chain)
@@ -150,7 +148,8 @@ impl ChainDelay {
         log_ns: i64,
     ) {
         if index >= self.edges.len() {
-            self.edges.push((parent.to_owned(), child.to_owned(), is_static));
+            self.edges
+                .push((parent.to_owned(), child.to_owned(), is_static));
             self.newest_stamp_ns.push(i64::MIN);
             self.on_chain.push(false);
             self.parent_edge.insert(child.to_owned(), index);
@@ -298,7 +297,10 @@ mod tests {
         assert_eq!(report.edges[0].child, "base_link");
         assert_eq!(report.edges[1].child, "odom");
         let avg = report.net_delay_avg_ms.unwrap() * 1e6;
-        assert!((avg - (30.0 + 80.0 + 55.0 + 30.0) / 4.0).abs() < 1e-6, "{avg}");
+        assert!(
+            (avg - (30.0 + 80.0 + 55.0 + 30.0) / 4.0).abs() < 1e-6,
+            "{avg}"
+        );
     }
 
     #[test]

@@ -90,7 +90,12 @@ mod tests {
     #[test]
     fn a_skipped_optical_frame_is_one_informational_finding() {
         let edges = [
-            EdgeState::new("camera_link", "camera_color_optical_frame", true, "/tf_static"),
+            EdgeState::new(
+                "camera_link",
+                "camera_color_optical_frame",
+                true,
+                "/tf_static",
+            ),
             EdgeState::new(
                 "camera_color_optical_frame",
                 "camera_depth_optical_frame",

@@ -55,8 +55,8 @@ use std::path::Path;
 
 use rayon::prelude::*;
 
-pub use chain_delay::{ChainEdge, ChainReport};
 pub use cdr::{CdrError, TransformSample, decode_header, decode_tf_message};
+pub use chain_delay::{ChainEdge, ChainReport};
 // What the bag's recording (`crate::record`, above) hears while the audit streams a bag.
 #[cfg(feature = "rerun")]
 pub(crate) use audit::SampleObserver;
@@ -179,12 +179,20 @@ pub(crate) fn audit_bag_observed(
     } else {
         read_file(path, &mut auditor)?
     };
-    require_chain(auditor.finish(&path.display().to_string(), storage), path, options)
+    require_chain(
+        auditor.finish(&path.display().to_string(), storage),
+        path,
+        options,
+    )
 }
 
 /// The report, or [`BagError::NoChain`] when a chain was asked for and the bag's tree has
 /// no path for it.
-fn require_chain(report: BagReport, path: &Path, options: &BagOptions) -> Result<BagReport, BagError> {
+fn require_chain(
+    report: BagReport,
+    path: &Path,
+    options: &BagOptions,
+) -> Result<BagReport, BagError> {
     match &options.chain {
         Some((source, target)) if report.chain.is_none() => Err(BagError::NoChain {
             path: path.to_owned(),

@@ -103,14 +103,23 @@ fn write_chain(f: &mut fmt::Formatter<'_>, chain: &ChainReport) -> fmt::Result {
         };
         frames.push(next);
     }
-    writeln!(f, "chain {} -> {}: {}", chain.source, chain.target, frames.join(" -> "))?;
+    writeln!(
+        f,
+        "chain {} -> {}: {}",
+        chain.source,
+        chain.target,
+        frames.join(" -> ")
+    )?;
     match (chain.net_delay_avg_ms, chain.net_delay_max_ms) {
         (Some(avg), Some(max)) => writeln!(
             f,
             "  net delay avg {avg:.2} ms, max {max:.2} ms ({} evaluations)",
             chain.evaluations
         )?,
-        _ => writeln!(f, "  net delay: none (no dynamic edge with a sample on each)")?,
+        _ => writeln!(
+            f,
+            "  net delay: none (no dynamic edge with a sample on each)"
+        )?,
     }
     for edge in &chain.edges {
         if edge.is_static {

@@ -171,6 +171,10 @@ mod tests {
                 ("b_optical_frame", OpticalSkip::OpticalParent)
             ]
         );
-        assert!(optical_coverage([("base_link", "laser")]).skipped.is_empty());
+        assert!(
+            optical_coverage([("base_link", "laser")])
+                .skipped
+                .is_empty()
+        );
     }
 }

@@ -473,6 +473,10 @@ fn print_optical(optical: &check::OpticalCoverage) {
         optical.skipped.len()
     );
     for skipped in &optical.skipped {
-        println!("  not judged ({}): {}", skipped.reason.name(), skipped.message);
+        println!(
+            "  not judged ({}): {}",
+            skipped.reason.name(),
+            skipped.message
+        );
     }
 }
