@@ -89,6 +89,9 @@ impl<'o> Auditor<'o> {
 
     /// Starts the next file of a bag directory (`name` as the report names it).
     pub(crate) fn begin_file(&mut self, name: &str) {
+        // Schema and channel ids are numbered per file: a later file defines its own.
+        self.schemas.clear();
+        self.channels.clear();
         self.files.push(FileSpan::new(name));
     }
 
