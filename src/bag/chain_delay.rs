@@ -184,11 +184,11 @@ impl ChainDelay {
     /// The report at the end of the bag (`edges` as the bag report gives them), or
     /// `None` when the bag's tree has no path from source to target.
     pub(crate) fn report(&self, edges: &[EdgeReport]) -> Option<ChainReport> {
-        let chain = if self.source == self.target {
-            Vec::new()
-        } else {
-            self.path()?
-        };
+        let named = |frame: &str| self.edges.iter().any(|e| e.0 == frame || e.1 == frame);
+        if !named(&self.source) || !named(&self.target) {
+            return None;
+        }
+        let chain = self.path()?;
         let ms = |s: Option<f64>| s.map(|s| s * 1e3);
         let chain_edges = chain
             .iter()
@@ -313,5 +313,10 @@ mod tests {
         assert_eq!(names, ["laser", "camera"]);
         assert_eq!(report.net_delay_avg_ms, None);
         assert!(ChainDelay::new("laser", "moon", 0).report(&[]).is_none());
+        // A frame to itself is a chain of no edge, if the bag names the frame.
+        assert!(ChainDelay::new("moon", "moon", 0).report(&[]).is_none());
+        let mut itself = ChainDelay::new("laser", "laser", 0);
+        itself.sample(0, ("base", "laser", true), 0, 0);
+        assert!(itself.report(&[]).is_some_and(|r| r.edges.is_empty()));
     }
 }
