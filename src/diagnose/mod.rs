@@ -79,6 +79,12 @@
 //! - **The stale-sample search looks at every sample.** With a single noisy point, a
 //!   moving edge can pass close to the point at some stamp by chance; the confidence
 //!   shows how close the next explanation is.
+//! - **A query past an edge's data** takes the edge at its newest sample. With observed
+//!   points, "the program used the newest sample" is a reading of its own
+//!   (`stale_timestamp`, `stored_chain: correct`, `extrapolated: true`), scored by how
+//!   exactly the newest sample reproduces the observed points and by how far the expected
+//!   points lie beyond the edge's motion (its value at the query time is in no buffer, so
+//!   a miss of the size of the motion is accounted for; a larger one is not).
 //! - **Provenance the tree cannot store.** `degrees_as_radians` needs the roll-pitch-yaw
 //!   numbers as written, `wrong_multiplication_order` the two factors: give them in
 //!   [`EdgeProvenance`], or those hypotheses are not tried.

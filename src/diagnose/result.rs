@@ -46,7 +46,9 @@ pub struct Parameters {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stale_by_ns: Option<i64>,
     /// True when the query time is past the edge's data, so the right value was
-    /// extrapolated from its two newest samples at constant velocity.
+    /// extrapolated from its two newest samples at constant velocity. With
+    /// `stored_chain: correct`, the program used the edge's newest sample
+    /// (`stamp_used_ns`) for the query time (`stamp_right_ns`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub extrapolated: Option<bool>,
     /// For a pair of mistakes: the second one (on an edge nearer the target).
@@ -333,10 +335,14 @@ impl fmt::Display for Parameters {
                 seconds(used),
                 seconds(right),
                 (right - used) as f64 * 1e-9,
-                if self.extrapolated == Some(true) {
-                    "; the query is past the edge's data, right value extrapolated"
-                } else {
-                    ""
+                match (self.extrapolated, self.stored_chain) {
+                    (Some(true), StoredChain::Correct) => {
+                        "; the query is past the edge's data: the program used its newest sample"
+                    }
+                    (Some(true), StoredChain::HasMistake) => {
+                        "; the query is past the edge's data, right value extrapolated"
+                    }
+                    _ => "",
                 }
             ));
         }

@@ -36,6 +36,10 @@ struct Stale {
     used_ns: i64,
     right_ns: i64,
     extrapolated: bool,
+    /// For the reading "the program used the newest sample" (stored edge correct, query
+    /// past the edge's data): the edge's right value at the query time, extrapolated,
+    /// which the corrected points use (the change's own value is the program's).
+    right_value: Option<Pose>,
 }
 
 /// A candidate with the edge's value undone (stored edge has the mistake) and applied
@@ -90,6 +94,9 @@ pub(crate) struct Scorer<'a> {
     /// Whether any observed point differs from the stored chain's, so the reading "the
     /// stored chain is correct" can do better than no change at all.
     try_correct_reading: bool,
+    /// Whether the observed points were given (not taken from the stored chain): only
+    /// then is "the program used the newest sample" a reading the points can support.
+    observed_given: bool,
     /// Per hop, the checks that fail on the edge's stored value (see `edge_checks.rs`):
     /// they break ties. Empty until [`Scorer::with_edge_checks`].
     edge_checks: Vec<Vec<&'static str>>,
@@ -147,6 +154,7 @@ impl<'a> Scorer<'a> {
         ];
         let (mut stored_vs_observed, mut stored_vs_expected) = (0.0, 0.0);
         let mut try_correct_reading = false;
+        let observed_given = points.iter().any(|p| p.observed_m.is_some());
         for (i, point) in points.iter().enumerate() {
             let (source, expected, observed) = (point.source_m, point.expected_m, point.observed_m);
             let mut x = source;
@@ -177,6 +185,7 @@ impl<'a> Scorer<'a> {
             stored_vs_observed,
             stored_vs_expected,
             try_correct_reading,
+            observed_given,
             edge_checks: Vec::new(),
         }
     }
@@ -313,9 +322,29 @@ impl<'a> Scorer<'a> {
                     used_ns: newest_ns,
                     right_ns: query_ns,
                     extrapolated: true,
+                    right_value: None,
                 };
                 consider(reading, residual_m, value, stale);
             }
+        }
+        // The stored edge is right and the program used its newest sample for a time
+        // past it (it skipped the extrapolation check): the chain it used is the stored
+        // one, so the observed half is how exactly the stored chain reproduces the
+        // observed points; the expected half is what the edge's motion cannot account for
+        // (`beyond_motion`), since its right value at the query time is in no buffer.
+        if self.observed_given
+            && let (Some(Clamp::PastNewest(newest_ns)), Some(right)) =
+                (edge.clamp, edge.extrapolated)
+            && let Some(beyond) = self.beyond_motion(k, &right)
+        {
+            let stale = Stale {
+                used_ns: newest_ns,
+                right_ns: query_ns,
+                extrapolated: true,
+                right_value: Some(right),
+            };
+            let residual_m = self.rms(self.stored_vs_observed + beyond);
+            consider(StoredChain::Correct, residual_m, edge.value, stale);
         }
         let evaluated_ns = match edge.clamp {
             Some(Clamp::PastNewest(ns) | Clamp::BeforeOldest(ns)) => ns,
@@ -351,6 +380,7 @@ impl<'a> Scorer<'a> {
                 used_ns: evaluated_ns,
                 right_ns: stamp_ns,
                 extrapolated: false,
+                right_value: None,
             };
             let residual_m = self.rms(sum + self.stored_vs_observed);
             consider(StoredChain::HasMistake, residual_m, pose, stale);
@@ -361,11 +391,35 @@ impl<'a> Scorer<'a> {
                 used_ns: stamp_ns,
                 right_ns: evaluated_ns,
                 extrapolated: false,
+                right_value: None,
             };
             let residual_m = self.rms(sum + self.stored_vs_expected);
             consider(StoredChain::Correct, residual_m, pose, stale);
         }
         best
+    }
+
+    /// For edge `k` past its data, whose right value at the query time is estimated by
+    /// `right` (its motion continued at the velocity of its two newest samples): the sum
+    /// over points of the squared distance by which each expected point lies beyond that
+    /// motion. Where the edge really got to after its data is unknown (the robot may have
+    /// sped up, slowed or turned), so an expected point counts against the reading only
+    /// as far as it lies further from the extrapolated point than the extrapolation moved
+    /// the point from the newest sample: a miss of the size of the edge's motion is
+    /// accounted for, a miss far larger than it (a unit mistake's) is not. `None` when the
+    /// extrapolation moves no point (an edge at rest tells nothing about motion).
+    fn beyond_motion(&self, k: usize, right: &Pose) -> Option<f64> {
+        let hop = self.chain.edges[k].hop(right);
+        let (mut beyond, mut moved) = (0.0, 0.0);
+        for slot in &self.at_hop[k * self.points..(k + 1) * self.points] {
+            let y = hop.apply_point(slot.before);
+            let motion_squared = squared_distance(y, slot.after);
+            moved += motion_squared;
+            let excess =
+                (squared_distance(y, slot.expected).sqrt() - motion_squared.sqrt()).max(0.0);
+            beyond += excess * excess;
+        }
+        (moved > NO_OP_SQUARED_M).then_some(beyond)
     }
 
     /// Pairs of closed-form candidates on two different edges, in one reading each.
@@ -497,6 +551,25 @@ impl<'a> Scorer<'a> {
         x
     }
 
+    /// Where the right chain of a reading whose stored edge is correct puts each point:
+    /// the stored chain's points, or, when the program used an edge's newest sample past
+    /// its data, the chain with that edge's extrapolated value.
+    fn right_points(&self, s: &Scored, sources: &[[f64; 3]], stored: &[[f64; 3]]) -> Vec<[f64; 3]> {
+        let right: Vec<Change> = s
+            .changes
+            .iter()
+            .filter_map(|c| {
+                let value = c.stale?.right_value?;
+                Some(Change { value, ..*c })
+            })
+            .collect();
+        if right.is_empty() {
+            stored.to_vec()
+        } else {
+            self.points_with(&right, sources)
+        }
+    }
+
     fn parameters(&self, change: &Change, reading: StoredChain) -> Parameters {
         let mut p = Parameters::new(reading);
         p.axis = change.candidate.axis;
@@ -608,7 +681,7 @@ impl<'a> Scorer<'a> {
                 let changed = self.points_with(&s.changes, sources);
                 let (corrected_m, with_mistake_m) = match s.reading {
                     StoredChain::HasMistake => (changed, stored.to_vec()),
-                    StoredChain::Correct => (stored.to_vec(), changed),
+                    StoredChain::Correct => (self.right_points(s, sources, stored), changed),
                 };
                 Some(Hypothesis {
                     parent,
