@@ -65,6 +65,45 @@ fn diagnose_args(file: &str, expect: &str) -> Vec<String> {
     ])
 }
 
+/// `diagnose` on a bag whose camera mount is in millimetres, with the true point from its
+/// robot's true tree (`tests/bags/make_diagnose_bag.py`).
+fn diagnose_bag_args() -> Vec<String> {
+    let at = "1700000002000000000ns";
+    let out = run(&[
+        "--json",
+        "trace",
+        &data("diagnose/bag_truth.yaml"),
+        "--target",
+        "map",
+        "--source",
+        "camera_optical_frame",
+        "--at",
+        at,
+        "--point",
+        "0.2,-0.1,2",
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let landed = &json(&out)["landed_m"];
+    let expect = (0..3)
+        .map(|k| format!("{:.17}", landed[k].as_f64().unwrap()))
+        .collect::<Vec<_>>()
+        .join(",");
+    s(&[
+        "diagnose",
+        &data("bags/diagnose_mm_mount.mcap"),
+        "--target",
+        "map",
+        "--source",
+        "camera_optical_frame",
+        "--at",
+        at,
+        "--point",
+        "0.2,-0.1,2",
+        "--expect",
+        &expect,
+    ])
+}
+
 fn cases() -> Vec<Case> {
     let robot = data("robot.yaml");
     let expect = true_point("1,0.2,0.5");
@@ -135,6 +174,12 @@ fn cases() -> Vec<Case> {
             args: diagnose_args("diagnose/correct_mount.yaml", &expect),
             kind: "diagnosis",
             inspect_status: 0,
+        },
+        Case {
+            name: "diagnose_bag",
+            args: diagnose_bag_args(),
+            kind: "diagnosis",
+            inspect_status: 1,
         },
         Case {
             name: "bag_clean",

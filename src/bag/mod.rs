@@ -43,6 +43,7 @@ mod sqlite_reader;
 mod static_checks;
 mod structure_checks;
 mod time_checks;
+mod tree_at;
 
 use std::io::Read;
 use std::path::Path;
@@ -59,6 +60,7 @@ pub use error::BagError;
 pub use finding::{BagCheck, BagFinding};
 pub use options::BagOptions;
 pub use report::{BagReport, BagSummary, FleetError, FleetFinding, FleetReport};
+pub use tree_at::{BagClock, BagTime, BagTree, RefusedSample, TreeAtError, TreeAtOptions, tree_at};
 
 use audit::Auditor;
 

@@ -315,23 +315,15 @@ impl<'a> Scorer<'a> {
                 });
             }
         };
-        if let (Some(Clamp::PastNewest(newest_ns)), Some(value)) = (edge.clamp, edge.extrapolated) {
-            let [has_mistake, _] = self.score_change(k, Some(value), None);
-            if let Some((reading, residual_m, value)) = has_mistake {
-                let stale = Stale {
-                    used_ns: newest_ns,
-                    right_ns: query_ns,
-                    extrapolated: true,
-                    right_value: None,
-                };
-                consider(reading, residual_m, value, stale);
-            }
-        }
         // The stored edge is right and the program used its newest sample for a time
         // past it (it skipped the extrapolation check): the chain it used is the stored
         // one, so the observed half is how exactly the stored chain reproduces the
         // observed points; the expected half is what the edge's motion cannot account for
         // (`beyond_motion`), since its right value at the query time is in no buffer.
+        // It is never worse than the reading below (the excess beyond the motion is at
+        // most the distance to the extrapolated point), so it replaces it: the observed
+        // points say the program used the newest sample.
+        let mut newest_offered = false;
         if self.observed_given
             && let (Some(Clamp::PastNewest(newest_ns)), Some(right)) =
                 (edge.clamp, edge.extrapolated)
@@ -345,6 +337,22 @@ impl<'a> Scorer<'a> {
             };
             let residual_m = self.rms(self.stored_vs_observed + beyond);
             consider(StoredChain::Correct, residual_m, edge.value, stale);
+            newest_offered = true;
+        }
+        if !newest_offered
+            && let (Some(Clamp::PastNewest(newest_ns)), Some(value)) =
+                (edge.clamp, edge.extrapolated)
+        {
+            let [has_mistake, _] = self.score_change(k, Some(value), None);
+            if let Some((reading, residual_m, value)) = has_mistake {
+                let stale = Stale {
+                    used_ns: newest_ns,
+                    right_ns: query_ns,
+                    extrapolated: true,
+                    right_value: None,
+                };
+                consider(reading, residual_m, value, stale);
+            }
         }
         let evaluated_ns = match edge.clamp {
             Some(Clamp::PastNewest(ns) | Clamp::BeforeOldest(ns)) => ns,

@@ -2,17 +2,21 @@
 //! the mistake that explain it (`frame_audit::diagnose`), with the tree file's provenance
 //! (the rotation form each edge was written in, the product it was composed from).
 
+use std::path::Path;
+
 use anyhow::Context as _;
-use frame_audit::Stamp;
+use frame_audit::bag::{BagClock, BagTime, BagTree, RefusedSample, TreeAtOptions};
 use frame_audit::diagnose::{
     self, AngleUnit, Composition, EdgeProvenance, KnownPoint, Options, Provenance, QuaternionOrder,
     Query, RotationForm,
 };
 use frame_audit::spec::{EdgeEntry, PoseEntry, Rotation, TreeFile};
+use frame_audit::spec::{SampleEntry, StampForm};
 use frame_audit::tree::{LookupTime, Pose};
+use frame_audit::{LengthUnit, Stamp};
 
 use super::{parse_point, parse_time};
-use crate::input::{InputArgs, ToleranceArgs};
+use crate::input::{InputArgs, Loaded, ToleranceArgs};
 use crate::output::{Outcome, Output, Status};
 use crate::recording;
 
@@ -26,8 +30,14 @@ Points: give --point and --expect once per known point, in the same order (the k
 stored chain reproduces the failure) or for every point (the k-th --observed belongs to \
 the k-th --point); any other count is refused.
 
+A ROS 2 bag (.mcap, .db3 or a rosbag2 directory) is diagnosed against the tree it holds at \
+--at: a time inside the bag's stamp range is a stamp (the chain is looked up at it); a time \
+outside it but inside the log-time range is a log time (the tree is what was logged up to \
+it, looked up at the latest common time); `latest` is the end of the bag; --clock forces \
+one reading. Bags are metres and REP 103.
+
 Exit status: 0 when every point lands within the tolerance (no diagnosis), 1 when there \
-is a diagnosis (explained or not), 2 on bad input.")]
+is a diagnosis (explained or not), 2 on bad input (a time in neither of a bag's ranges).")]
 pub struct Args {
     #[command(flatten)]
     input: InputArgs,
@@ -38,9 +48,17 @@ pub struct Args {
     #[arg(long)]
     source: String,
     /// When the failing program evaluated the chain: `latest`, seconds or nanoseconds
-    /// (`1500000000ns`).
+    /// (`1500000000ns`). For a bag: a stamp or a log time of the bag (see below).
     #[arg(long, value_name = "T", default_value = "latest", value_parser = parse_time)]
     at: LookupTime,
+    /// For a bag: read --at as a header stamp or as a log time, instead of choosing by
+    /// the bag's ranges.
+    #[arg(long, value_name = "CLOCK", value_parser = ["stamp", "log"])]
+    clock: Option<String>,
+    /// For a bag: the history each dynamic edge keeps behind its newest stamp, seconds
+    /// (tf2's cache).
+    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
+    cache: f64,
     /// A known point in the source frame, metres: `X,Y,Z`. Repeat for more points.
     #[arg(long = "point", value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true, required = true)]
     points: Vec<[f64; 3]>,
@@ -97,12 +115,70 @@ impl Args {
             .collect())
     }
 
+    /// The bag's tree at --at as a tree file's `Loaded`, with how the time was read, when
+    /// the input is a bag; `None` for a tree file or URDF.
+    fn load_bag(&self) -> anyhow::Result<Option<(Loaded, BagRead)>> {
+        let path = &self.input.file;
+        if !is_bag(path, self.input.format.as_deref()) {
+            if self.clock.is_some() {
+                anyhow::bail!("--clock applies to a bag input only");
+            }
+            return Ok(None);
+        }
+        if self.input.joints.is_some() || !self.input.joint.is_empty() {
+            anyhow::bail!(
+                "{}: --joints and --joint apply to a URDF input only",
+                path.display()
+            );
+        }
+        if !(self.cache.is_finite() && self.cache > 0.0) {
+            anyhow::bail!(
+                "--cache {}: expected a positive number of seconds",
+                self.cache
+            );
+        }
+        let options = TreeAtOptions {
+            cache_window_ns: (self.cache * 1e9).round() as i64,
+            clock: match self.clock.as_deref() {
+                Some("stamp") => Some(BagClock::Stamp),
+                Some("log") => Some(BagClock::Log),
+                _ => None,
+            },
+            ..TreeAtOptions::default()
+        };
+        let BagTree {
+            tree,
+            time,
+            samples,
+            refused,
+        } = frame_audit::bag::tree_at(path, self.at, &options)?;
+        let loaded = Loaded {
+            name: path.display().to_string(),
+            file: tree_file_of(&tree),
+            findings: Vec::new(),
+            tree,
+            refused: Vec::new(),
+        };
+        Ok(Some((
+            loaded,
+            BagRead {
+                time,
+                samples,
+                refused,
+            },
+        )))
+    }
+
     pub fn run(self, out: &Output) -> Outcome {
         let points = self.known_points()?;
-        let loaded = self.input.load()?;
+        let (loaded, bag) = match self.load_bag()? {
+            Some((loaded, bag)) => (loaded, Some(bag)),
+            None => (self.input.load()?, None),
+        };
+        let at = bag.as_ref().map_or(self.at, |b| b.time.lookup_time());
         let checks = self.judged.tolerances()?;
         let recorder = recording::open_diagnosis(out, &loaded, &checks)?;
-        let query = Query::new(self.target.as_str(), self.source.as_str(), self.at)?;
+        let query = Query::new(self.target.as_str(), self.source.as_str(), at)?;
         let options = Options {
             tolerance_m: self.tolerance,
             max_hypotheses: self.top,
@@ -117,10 +193,18 @@ impl Args {
             &options,
         )
         .with_context(|| format!("{}: cannot diagnose", loaded.name))?;
-        if out.json {
-            println!("{}", serde_json::to_string(&diagnosis)?);
-        } else {
-            print!("{diagnosis}");
+        match (&bag, out.json) {
+            (None, true) => println!("{}", serde_json::to_string(&diagnosis)?),
+            (None, false) => print!("{diagnosis}"),
+            (Some(bag), true) => {
+                let mut json = serde_json::to_value(&diagnosis)?;
+                json["bag"] = bag_json(bag, diagnosis.query)?;
+                println!("{json}");
+            }
+            (Some(bag), false) => {
+                println!("{}", bag_text(&loaded.name, bag, diagnosis.query));
+                print!("{diagnosis}");
+            }
         }
         recording::diagnosis(&recorder, &loaded.tree, &diagnosis, RECORDED_HYPOTHESES)?;
         recording::finish(&recorder, out)?;
@@ -130,6 +214,96 @@ impl Args {
             Status::Findings
         })
     }
+}
+
+/// How a bag's time was read, and what its tree holds (the tree itself goes to `Loaded`).
+struct BagRead {
+    time: BagTime,
+    samples: usize,
+    refused: Vec<RefusedSample>,
+}
+
+/// Whether `path` is a ROS 2 bag: a directory, or an `.mcap` or `.db3` file, unless
+/// --format names a tree file format.
+fn is_bag(path: &Path, format: Option<&str>) -> bool {
+    if format.is_some() {
+        return false;
+    }
+    path.is_dir()
+        || path
+            .extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| e.eq_ignore_ascii_case("mcap") || e.eq_ignore_ascii_case("db3"))
+}
+
+/// The bag's tree as a tree file: every edge in metres with the samples the tree holds,
+/// rotations as ROS messages give them (`quat_xyzw`, so the quaternion-order mistakes are
+/// tried), for the recording and the provenance.
+fn tree_file_of(tree: &frame_audit::tree::FrameTree) -> TreeFile {
+    let edges = tree
+        .export_edges()
+        .into_iter()
+        .map(|edge| EdgeEntry {
+            parent: edge.parent.as_str().to_owned(),
+            child: edge.child.as_str().to_owned(),
+            is_static: edge.is_static,
+            unit: LengthUnit::Meter,
+            authority: None,
+            samples: edge
+                .samples
+                .iter()
+                .map(|(stamp, pose)| SampleEntry {
+                    stamp: *stamp,
+                    stamp_given_in: StampForm::Nanoseconds,
+                    pose: PoseEntry::quat_xyzw(pose.rotation_xyzw, pose.translation_m),
+                })
+                .collect(),
+            composed_from: None,
+        })
+        .collect();
+    TreeFile {
+        frames: Vec::new(),
+        edges,
+    }
+}
+
+/// `bag run.mcap at 1700000002.000000000s: a stamp, as ...`, and what the tree refused.
+fn bag_text(name: &str, bag: &BagRead, query: Stamp) -> String {
+    let at = bag.time.at_ns.map_or_else(
+        || "latest".to_owned(),
+        |ns| Stamp::from_nanos(ns).to_string(),
+    );
+    let mut text = format!(
+        "bag {name}: {at} read as a {} ({}); looked up at {query}; {} sample(s) in the tree",
+        bag.time.clock.name(),
+        bag.time.reason,
+        bag.samples
+    );
+    if let Some(first) = bag.refused.first() {
+        text.push_str(&format!(
+            ", {} refused (first: {} -> {} at {}: {})",
+            bag.refused.len(),
+            first.parent,
+            first.child,
+            Stamp::from_nanos(first.stamp_ns),
+            first.reason
+        ));
+    }
+    text
+}
+
+/// The `"bag"` object of the JSON: the clock, why, both ranges, the stamp looked up at.
+fn bag_json(bag: &BagRead, query: Stamp) -> anyhow::Result<serde_json::Value> {
+    Ok(serde_json::json!({
+        "clock": bag.time.clock,
+        "at_ns": bag.time.at_ns,
+        "lookup_ns": query.nanos(),
+        "reason": bag.time.reason,
+        "stamp_range_ns": bag.time.stamp_range_ns,
+        "log_range_ns": bag.time.log_range_ns,
+        "samples": bag.samples,
+        "refused": serde_json::to_value(&bag.refused)?,
+    }))
 }
 
 /// What a tree file (or a URDF read as one) says about where each edge's numbers came
