@@ -150,7 +150,7 @@ pub enum TreeAtError {
     },
     /// The time is in neither of the bag's ranges (or not in the clock's range asked for).
     #[error(
-        "{path}: {at} is {where_}: the bag's stamps run from {} to {}, its log times from {} to {}",
+        "{path}: {at} is {missed}: the bag's stamps run from {} to {}, its log times from {} to {}",
         Stamp::from_nanos(stamp_range_ns[0]),
         Stamp::from_nanos(stamp_range_ns[1]),
         Stamp::from_nanos(log_range_ns[0]),
@@ -162,7 +162,7 @@ pub enum TreeAtError {
         /// The time given.
         at: Stamp,
         /// Which range it missed: `in neither range`, or `not a stamp of the bag`.
-        where_: &'static str,
+        missed: &'static str,
         /// The oldest and newest stamp.
         stamp_range_ns: [i64; 2],
         /// The first and last log time.
@@ -433,7 +433,7 @@ pub fn tree_at(
         return Err(TreeAtError::OutsideBag {
             path: path.to_owned(),
             at: Stamp::from_nanos(at_ns.unwrap_or_default()),
-            where_: match options.clock {
+            missed: match options.clock {
                 Some(BagClock::Stamp) => "not a stamp of the bag",
                 Some(BagClock::Log) => "not a log time of the bag",
                 None => "in neither range",
