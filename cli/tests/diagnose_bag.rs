@@ -275,3 +275,47 @@ fn the_newest_odometry_used_past_its_data_is_named_from_a_bag() {
     assert_eq!(p["extrapolated"], true);
     assert!(doc["hypotheses"][0]["residual_after_m"].as_f64().unwrap() < 1e-3);
 }
+
+#[test]
+fn the_recording_says_how_the_time_was_read_and_inspect_reads_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("bag_diagnosis.rrd");
+    let at = START_NS + 2 * S;
+    let expect = csv(&truth("map", "camera_optical_frame", at, POINT));
+    let rrd_arg = rrd.display().to_string();
+    let (bag, at_arg) = (data("bags/diagnose_mm_mount.mcap"), ns(at));
+    let args = [
+        "--rrd",
+        rrd_arg.as_str(),
+        "diagnose",
+        &bag,
+        "--target",
+        "map",
+        "--source",
+        "camera_optical_frame",
+        "--at",
+        &at_arg,
+        "--point",
+        POINT,
+        "--expect",
+        &expect,
+    ];
+    let out = run(&args);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    let inspected = run(&["inspect", "--json", &rrd_arg]);
+    assert_eq!(inspected.status, 1, "{}", inspected.stderr);
+    let doc = json(&inspected);
+    assert_eq!(doc["kind"], "diagnosis");
+    let lines = doc["program_lines"].as_array().unwrap();
+    assert!(
+        lines.iter().any(|l| {
+            let text = l["text"].as_str().unwrap_or_default();
+            text.contains("bag_time") && text.contains("read as a stamp")
+        }),
+        "{doc}"
+    );
+    assert!(
+        doc.to_string().contains("translation_mm_as_m"),
+        "inspect names the mistake: {doc}"
+    );
+}

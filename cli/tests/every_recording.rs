@@ -65,9 +65,9 @@ fn diagnose_args(file: &str, expect: &str) -> Vec<String> {
     ])
 }
 
-/// `diagnose` on a bag whose camera mount is in millimetres, with the true point from its
-/// robot's true tree (`tests/bags/make_diagnose_bag.py`).
-fn diagnose_bag_args() -> Vec<String> {
+/// `diagnose` on a bag of `tests/bags/make_diagnose_bag.py` (its camera mount in
+/// millimetres, or right), with the true point from its robot's true tree.
+fn diagnose_bag_args(bag: &str) -> Vec<String> {
     let at = "1700000002000000000ns";
     let out = run(&[
         "--json",
@@ -90,7 +90,7 @@ fn diagnose_bag_args() -> Vec<String> {
         .join(",");
     s(&[
         "diagnose",
-        &data("bags/diagnose_mm_mount.mcap"),
+        &data(bag),
         "--target",
         "map",
         "--source",
@@ -177,9 +177,15 @@ fn cases() -> Vec<Case> {
         },
         Case {
             name: "diagnose_bag",
-            args: diagnose_bag_args(),
+            args: diagnose_bag_args("bags/diagnose_mm_mount.mcap"),
             kind: "diagnosis",
             inspect_status: 1,
+        },
+        Case {
+            name: "diagnose_bag_correct",
+            args: diagnose_bag_args("bags/diagnose_stale_odom.mcap"),
+            kind: "diagnosis",
+            inspect_status: 0,
         },
         Case {
             name: "bag_clean",

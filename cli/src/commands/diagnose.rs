@@ -6,11 +6,12 @@ use std::path::Path;
 
 use anyhow::Context as _;
 use frame_audit::bag::{BagClock, BagTime, BagTree, RefusedSample, TreeAtOptions};
+use frame_audit::check::Severity;
 use frame_audit::diagnose::{
     self, AngleUnit, Composition, EdgeProvenance, KnownPoint, Options, Provenance, QuaternionOrder,
     Query, RotationForm,
 };
-use frame_audit::spec::{EdgeEntry, PoseEntry, Rotation, TreeFile};
+use frame_audit::spec::{EdgeEntry, FileFinding, PoseEntry, Rotation, TreeFile};
 use frame_audit::spec::{SampleEntry, StampForm};
 use frame_audit::tree::{LookupTime, Pose};
 use frame_audit::{LengthUnit, Stamp};
@@ -152,21 +153,29 @@ impl Args {
             samples,
             refused,
         } = frame_audit::bag::tree_at(path, self.at, &options)?;
+        let read = BagRead {
+            time,
+            samples,
+            refused,
+        };
         let loaded = Loaded {
             name: path.display().to_string(),
             file: tree_file_of(&tree),
-            findings: Vec::new(),
+            // How the time was read goes into the recording's findings panel as an info
+            // line (no problem: it changes no exit status).
+            findings: vec![FileFinding {
+                check: "bag_time",
+                severity: Severity::Info,
+                parent: None,
+                child: None,
+                measured: 0.0,
+                threshold: 0.0,
+                message: bag_text(&path.display().to_string(), &read, None),
+            }],
             tree,
             refused: Vec::new(),
         };
-        Ok(Some((
-            loaded,
-            BagRead {
-                time,
-                samples,
-                refused,
-            },
-        )))
+        Ok(Some((loaded, read)))
     }
 
     pub fn run(self, out: &Output) -> Outcome {
@@ -202,7 +211,7 @@ impl Args {
                 println!("{json}");
             }
             (Some(bag), false) => {
-                println!("{}", bag_text(&loaded.name, bag, diagnosis.query));
+                println!("{}", bag_text(&loaded.name, bag, Some(diagnosis.query)));
                 print!("{diagnosis}");
             }
         }
@@ -267,14 +276,20 @@ fn tree_file_of(tree: &frame_audit::tree::FrameTree) -> TreeFile {
     }
 }
 
-/// `bag run.mcap at 1700000002.000000000s: a stamp, as ...`, and what the tree refused.
-fn bag_text(name: &str, bag: &BagRead, query: Stamp) -> String {
+/// `bag run.mcap: 1700000002.000000000s read as a stamp (inside ...); looked up at ...`,
+/// and what the tree refused; `query` is the stamp the diagnosis used, once known.
+fn bag_text(name: &str, bag: &BagRead, query: Option<Stamp>) -> String {
     let at = bag.time.at_ns.map_or_else(
         || "latest".to_owned(),
         |ns| Stamp::from_nanos(ns).to_string(),
     );
+    let lookup = match (query, bag.time.lookup_ns) {
+        (Some(stamp), _) => stamp.to_string(),
+        (None, Some(ns)) => Stamp::from_nanos(ns).to_string(),
+        (None, None) => "the latest common time".to_owned(),
+    };
     let mut text = format!(
-        "bag {name}: {at} read as a {} ({}); looked up at {query}; {} sample(s) in the tree",
+        "bag {name}: {at} read as a {} ({}); looked up at {lookup}; {} sample(s) in the tree",
         bag.time.clock.name(),
         bag.time.reason,
         bag.samples
