@@ -319,3 +319,69 @@ fn the_recording_says_how_the_time_was_read_and_inspect_reads_it() {
         "inspect names the mistake: {doc}"
     );
 }
+
+/// The answers of Debian's tf2 (`BufferCore`) fed the same samples, by
+/// `tests/bags/tf2_diagnose_answers.py`.
+fn tf2_answers() -> serde_json::Value {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../tests/fixtures/diagnose_bag_tf2.json");
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+#[test]
+fn the_bags_tree_answers_as_tf2_does_at_a_stamp_and_at_a_log_time() {
+    let answers = tf2_answers();
+    let bag = data(answers["bag"].as_str().unwrap());
+    let point = csv(&numbers(&answers["point_m"]));
+    let mut checked = 0;
+    for case in answers["cases"].as_array().unwrap() {
+        let clock = case["clock"].as_str().unwrap();
+        let at = case["at_ns"].as_i64().map_or("latest".to_owned(), ns);
+        let mut args = vec![
+            "diagnose",
+            &bag,
+            "--target",
+            "map",
+            "--source",
+            "camera_optical_frame",
+            "--at",
+            &at,
+            "--point",
+            &point,
+        ];
+        if case["at_ns"].is_i64() {
+            args.extend(["--clock", clock]);
+        }
+        if case.get("error").is_some() {
+            // tf2 refuses to extrapolate; the diagnosis takes the edge at its newest
+            // sample instead, and says so.
+            args.extend(["--expect", "0,0,0"]);
+            let out = run(&args);
+            assert_eq!(out.status, 1, "{at}: {}", out.stderr);
+            assert!(
+                out.stdout
+                    .contains("note: odom -> base_link has no data after"),
+                "{at}: {}",
+                out.stdout
+            );
+            continue;
+        }
+        // Within a micrometre: tf2_py carries stamps as double seconds, so it looks up a
+        // few hundred nanoseconds off at 1.7e9 s, and the robot moves at 0.5 m/s.
+        let expect = csv(&numbers(&case["landed_m"]));
+        args.extend(["--expect", &expect, "--tolerance", "1e-6"]);
+        args.insert(0, "--json");
+        let out = run(&args);
+        assert_eq!(out.status, 0, "{clock} {at}: {}{}", out.stdout, out.stderr);
+        let doc = json(&out);
+        assert_eq!(doc["bag"]["clock"], clock, "{at}");
+        let ours = doc["bag"]["lookup_ns"].as_i64().unwrap();
+        let theirs = case["stamp_ns"].as_i64().unwrap();
+        assert!(
+            (ours - theirs).abs() < 1_000,
+            "{clock} {at}: {ours} vs {theirs}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 7);
+}

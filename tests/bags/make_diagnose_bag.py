@@ -18,6 +18,9 @@ before its log time.
 - bag_truth.yaml: what the robot really did (mount right, odometry on to 4 s), for the
   expected points.
 
+tests/bags/tf2_diagnose_answers.py replays the same samples into Debian's tf2 for the
+answers `diagnose BAG` is checked against.
+
     python3 tests/bags/make_diagnose_bag.py tests/data/bags tests/data/diagnose
 """
 
@@ -27,17 +30,6 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from rosbags.rosbag2 import StoragePlugin, Writer
-from rosbags.typesys import Stores, get_typestore
-
-TS = get_typestore(Stores.ROS2_HUMBLE)
-TFMessage = TS.types["tf2_msgs/msg/TFMessage"]
-TransformStamped = TS.types["geometry_msgs/msg/TransformStamped"]
-Transform = TS.types["geometry_msgs/msg/Transform"]
-Vector3 = TS.types["geometry_msgs/msg/Vector3"]
-Quaternion = TS.types["geometry_msgs/msg/Quaternion"]
-Header = TS.types["std_msgs/msg/Header"]
-Time = TS.types["builtin_interfaces/msg/Time"]
 TF = "tf2_msgs/msg/TFMessage"
 
 START = 1_700_000_000 * 10**9  # log time of the first message, ns
@@ -91,7 +83,21 @@ def edges(mount_m, odom_end_s):
     ]
 
 
-def message(parent, child, stamp_ns, xyz, q):
+def typestore():
+    # Imported here so that tests/bags/tf2_diagnose_answers.py, run by the interpreter
+    # that has Debian's tf2 but not rosbags, can import edges() from this file.
+    from rosbags.typesys import Stores, get_typestore
+    return get_typestore(Stores.ROS2_HUMBLE)
+
+
+def message(ts, parent, child, stamp_ns, xyz, q):
+    TFMessage = ts.types["tf2_msgs/msg/TFMessage"]
+    TransformStamped = ts.types["geometry_msgs/msg/TransformStamped"]
+    Transform = ts.types["geometry_msgs/msg/Transform"]
+    Vector3 = ts.types["geometry_msgs/msg/Vector3"]
+    Quaternion = ts.types["geometry_msgs/msg/Quaternion"]
+    Header = ts.types["std_msgs/msg/Header"]
+    Time = ts.types["builtin_interfaces/msg/Time"]
     sec, nanosec = divmod(stamp_ns, 10**9)
     return TFMessage(transforms=[TransformStamped(
         header=Header(stamp=Time(sec=sec, nanosec=nanosec), frame_id=parent),
@@ -104,11 +110,13 @@ def message(parent, child, stamp_ns, xyz, q):
 
 
 def write_bag(path, tree, storage):
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    ts = typestore()
     events = []
     for parent, child, is_static, samples in tree:
         topic = "/tf_static" if is_static else "/tf"
         for log, stamp, xyz, q in samples:
-            events.append((log, topic, message(parent, child, stamp, xyz, q)))
+            events.append((log, topic, message(ts, parent, child, stamp, xyz, q)))
     events.sort(key=lambda e: e[0])
     suffix = ".mcap" if storage == StoragePlugin.MCAP else ".db3"
     with tempfile.TemporaryDirectory() as tmp:
@@ -117,8 +125,8 @@ def write_bag(path, tree, storage):
             connections = {}
             for log, topic, msg in events:
                 if topic not in connections:
-                    connections[topic] = writer.add_connection(topic, TF, typestore=TS)
-                writer.write(connections[topic], log, bytes(TS.serialize_cdr(msg, TF)))
+                    connections[topic] = writer.add_connection(topic, TF, typestore=ts)
+                writer.write(connections[topic], log, bytes(ts.serialize_cdr(msg, TF)))
         shutil.copy(next(bag_dir.glob(f"*{suffix}")), path)
 
 
@@ -149,6 +157,7 @@ def main():
     args = parser.parse_args()
     args.bags.mkdir(parents=True, exist_ok=True)
     args.trees.mkdir(parents=True, exist_ok=True)
+    from rosbags.rosbag2 import StoragePlugin
     mm = edges(tuple(v * 1000.0 for v in MOUNT_M), ODOM_END_S)
     write_bag(args.bags / "diagnose_mm_mount.mcap", mm, StoragePlugin.MCAP)
     write_bag(args.bags / "diagnose_mm_mount.db3", mm, StoragePlugin.SQLITE3)
