@@ -385,3 +385,23 @@ fn the_bags_tree_answers_as_tf2_does_at_a_stamp_and_at_a_log_time() {
     }
     assert_eq!(checked, 7);
 }
+
+#[test]
+fn the_bag_options_are_refused_on_a_tree_file() {
+    let expect = csv(&truth(
+        "map",
+        "camera_optical_frame",
+        START_NS + 2 * S,
+        POINT,
+    ));
+    let tree = data("diagnose/bag_mm_mount.yaml");
+    for (flag, value) in [("--cache", "5"), ("--clock", "log")] {
+        let out = diagnose(&tree, &ns(START_NS + 2 * S), &expect, &[flag, value]);
+        assert_eq!(out.status, 2, "{flag}: {}", out.stdout);
+        assert!(
+            out.stderr.contains(&format!("{flag} applies to a bag input only")),
+            "{flag}: {}",
+            out.stderr
+        );
+    }
+}

@@ -24,6 +24,9 @@ use crate::recording;
 /// How many hypotheses the recording shows.
 const RECORDED_HYPOTHESES: usize = 3;
 
+/// tf2's default cache, seconds, for a bag input without --cache.
+const DEFAULT_CACHE_S: f64 = 10.0;
+
 #[derive(Debug, clap::Args)]
 #[command(after_help = "\
 Points: give --point and --expect once per known point, in the same order (the k-th \
@@ -57,9 +60,9 @@ pub struct Args {
     #[arg(long, value_name = "CLOCK", value_parser = ["stamp", "log"])]
     clock: Option<String>,
     /// For a bag: the history each dynamic edge keeps behind its newest stamp, seconds
-    /// (tf2's cache).
-    #[arg(long, value_name = "SECONDS", default_value_t = 10.0)]
-    cache: f64,
+    /// (tf2's cache; 10 when not given).
+    #[arg(long, value_name = "SECONDS")]
+    cache: Option<f64>,
     /// A known point in the source frame, metres: `X,Y,Z`. Repeat for more points.
     #[arg(long = "point", value_name = "X,Y,Z", value_parser = parse_point, allow_hyphen_values = true, required = true)]
     points: Vec<[f64; 3]>,
@@ -124,6 +127,9 @@ impl Args {
             if self.clock.is_some() {
                 anyhow::bail!("--clock applies to a bag input only");
             }
+            if self.cache.is_some() {
+                anyhow::bail!("--cache applies to a bag input only");
+            }
             return Ok(None);
         }
         if self.input.joints.is_some() || !self.input.joint.is_empty() {
@@ -132,14 +138,12 @@ impl Args {
                 path.display()
             );
         }
-        if !(self.cache.is_finite() && self.cache > 0.0) {
-            anyhow::bail!(
-                "--cache {}: expected a positive number of seconds",
-                self.cache
-            );
+        let cache_s = self.cache.unwrap_or(DEFAULT_CACHE_S);
+        if !(cache_s.is_finite() && cache_s > 0.0) {
+            anyhow::bail!("--cache {cache_s}: expected a positive number of seconds");
         }
         let options = TreeAtOptions {
-            cache_window_ns: (self.cache * 1e9).round() as i64,
+            cache_window_ns: (cache_s * 1e9).round() as i64,
             clock: match self.clock.as_deref() {
                 Some("stamp") => Some(BagClock::Stamp),
                 Some("log") => Some(BagClock::Log),
