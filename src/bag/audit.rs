@@ -10,6 +10,8 @@ use super::edge::EdgeState;
 use super::finding::{BagCheck, FindingSet};
 use super::options::BagOptions;
 use super::report::{BagReport, BagSummary};
+use super::sensor_readiness::{MessageOutcome, ReadinessOptions, SensorRecorder};
+use super::sensor_summary::SensorSummary;
 use super::structure_checks::{self, NameUse};
 use super::{geometry_checks, sample_checks, static_checks, time_checks};
 use crate::check::Severity;
@@ -26,6 +28,10 @@ pub(crate) trait SampleObserver {
     /// One sample of edge number `edge` (stable for the bag), accepted by the sample
     /// checks; `rotation_xyzw` as published.
     fn sample(&mut self, edge: usize, is_static: bool, sample: &TransformSample<'_>, log_ns: i64);
+
+    /// What became of one sensor message against one target (at the end of the bag, in
+    /// the messages' log-time order).
+    fn sensor(&mut self, _outcome: &MessageOutcome<'_>) {}
 }
 
 /// Streams one bag (possibly several files of one bag directory) through the checks.
@@ -46,11 +52,19 @@ pub(crate) struct Auditor<'o> {
     first_log_ns: Option<i64>,
     last_log_ns: i64,
     saw_transform_topic: bool,
+    /// Sensor messages and the transforms they are judged against.
+    sensors: SensorRecorder,
 }
 
 impl<'o> Auditor<'o> {
     pub(crate) fn new(options: BagOptions) -> Auditor<'o> {
+        let sensors = SensorRecorder::new(ReadinessOptions {
+            target_frames: options.target_frames.clone(),
+            cache_ns: options.cache_ns,
+            wait_ns: options.wait_ns,
+        });
         Auditor {
+            sensors,
             observer: None,
             options,
             schemas: HashMap::new(),
@@ -100,6 +114,9 @@ impl<'o> Auditor<'o> {
         let name = type_name.or(schema.map(|s| s.name.as_str())).unwrap_or("");
         let text = schema.and_then(|s| s.text.as_deref());
         let role = role_of(topic, name, message_encoding, text, &self.options);
+        if let ChannelRole::Header { topic } = &role {
+            self.sensors.channel(id, topic, name);
+        }
         if !matches!(role, ChannelRole::Skip | ChannelRole::Header { .. }) {
             self.saw_transform_topic = true;
         }
@@ -141,7 +158,8 @@ impl<'o> Auditor<'o> {
                 }
             }
             ChannelRole::Header { topic } => {
-                if let Ok((frame_id, _)) = decode_header(data) {
+                if let Ok((frame_id, stamp_ns)) = decode_header(data) {
+                    self.sensors.message(channel_id, frame_id, stamp_ns, log_ns);
                     if let Some(used) = self.header_uses.get_mut(frame_id) {
                         used.add(log_ns, topic);
                     } else {
@@ -192,6 +210,14 @@ impl<'o> Auditor<'o> {
     fn sample(&mut self, sample: &TransformSample<'_>, topic: &str, is_static: bool, log_ns: i64) {
         self.transforms += 1;
         if !sample_checks::accept(sample, topic, log_ns, &self.options, &mut self.findings) {
+            self.sensors.refused_transform(
+                sample.parent,
+                sample.child,
+                (sample.translation_m, sample.rotation_xyzw),
+                sample.stamp_ns,
+                log_ns,
+                is_static,
+            );
             return;
         }
         let parent = self.frame(sample.parent, log_ns, topic);
@@ -210,6 +236,15 @@ impl<'o> Auditor<'o> {
                 index
             }
         };
+        self.sensors.transform(
+            index,
+            sample.parent,
+            sample.child,
+            sample.rotation_xyzw,
+            sample.stamp_ns,
+            log_ns,
+            is_static,
+        );
         let Some(edge) = self.edges.get_mut(index) else {
             return;
         };
@@ -313,6 +348,15 @@ impl<'o> Auditor<'o> {
                 },
             );
         }
+        let mut summary = SensorSummary::default();
+        let mut observer = self.observer.take();
+        self.sensors.decide(|outcome| {
+            summary.add(&outcome);
+            if let Some(observer) = observer.as_deref_mut() {
+                observer.sensor(&outcome);
+            }
+        });
+        let sensors = summary.finish(self.options.wait_ns, self.options.cache_ns, &mut self.findings);
         let mut edges: Vec<_> = self.edges.iter().map(EdgeState::report).collect();
         edges.sort_by(|a, b| {
             (&a.parent, &a.child, a.is_static).cmp(&(&b.parent, &b.child, b.is_static))
@@ -327,6 +371,7 @@ impl<'o> Auditor<'o> {
                 first_log_time_ns: bag_first,
             },
             edges,
+            sensors,
             findings: self.findings.into_sorted(),
         }
     }

@@ -45,13 +45,40 @@ const HEADER_FIRST_TYPES: &[&str] = &[
     "sensor_msgs/msg/NavSatFix",
     "sensor_msgs/msg/JointState",
     "sensor_msgs/msg/Range",
+    "sensor_msgs/msg/MultiEchoLaserScan",
+    "sensor_msgs/msg/PointCloud",
+    "sensor_msgs/msg/MagneticField",
+    "sensor_msgs/msg/FluidPressure",
+    "sensor_msgs/msg/Temperature",
+    "sensor_msgs/msg/RelativeHumidity",
+    "sensor_msgs/msg/Illuminance",
+    "sensor_msgs/msg/TimeReference",
+    "sensor_msgs/msg/BatteryState",
+    "sensor_msgs/msg/Joy",
+    "sensor_msgs/msg/MultiDOFJointState",
     "geometry_msgs/msg/PoseStamped",
     "geometry_msgs/msg/PointStamped",
     "geometry_msgs/msg/TwistStamped",
+    "geometry_msgs/msg/AccelStamped",
+    "geometry_msgs/msg/WrenchStamped",
+    "geometry_msgs/msg/Vector3Stamped",
+    "geometry_msgs/msg/QuaternionStamped",
+    "geometry_msgs/msg/PolygonStamped",
+    "geometry_msgs/msg/InertiaStamped",
     "geometry_msgs/msg/PoseWithCovarianceStamped",
+    "geometry_msgs/msg/TwistWithCovarianceStamped",
+    "geometry_msgs/msg/AccelWithCovarianceStamped",
     "nav_msgs/msg/Odometry",
     "nav_msgs/msg/Path",
     "nav_msgs/msg/OccupancyGrid",
+    "nav_msgs/msg/GridCells",
+    "vision_msgs/msg/Detection2D",
+    "vision_msgs/msg/Detection2DArray",
+    "vision_msgs/msg/Detection3D",
+    "vision_msgs/msg/Detection3DArray",
+    "vision_msgs/msg/Classification",
+    "vision_msgs/msg/LabelInfo",
+    "vision_msgs/msg/VisionInfo",
     "visualization_msgs/msg/Marker",
     "std_msgs/msg/Header",
 ];
@@ -98,7 +125,8 @@ pub(crate) fn role_of(
             found: format!("type \"{type_name}\" in encoding \"{message_encoding}\""),
         };
     }
-    if cdr && type_name != TF_MESSAGE && starts_with_header(type_name, schema_text) {
+    let named = options.sensor_topics.iter().any(|t| t == topic);
+    if cdr && type_name != TF_MESSAGE && (named || starts_with_header(type_name, schema_text)) {
         return ChannelRole::Header {
             topic: topic.to_owned(),
         };
@@ -119,7 +147,24 @@ mod tests {
             Some("uint32 height\n")
         ));
         assert!(starts_with_header("sensor_msgs/msg/Imu", None));
+        assert!(starts_with_header("vision_msgs/msg/Detection2DArray", None));
+        assert!(starts_with_header("geometry_msgs/msg/WrenchStamped", None));
         assert!(!starts_with_header("std_msgs/msg/String", None));
+    }
+
+    #[test]
+    fn a_named_sensor_topic_is_read_for_its_header_whatever_its_type() {
+        let mut options = BagOptions::default();
+        let role = role_of("/thing", "my_msgs/msg/Thing", "cdr", None, &options);
+        assert_eq!(role, ChannelRole::Skip);
+        options.sensor_topics.push("/thing".into());
+        let role = role_of("/thing", "my_msgs/msg/Thing", "cdr", None, &options);
+        assert_eq!(
+            role,
+            ChannelRole::Header {
+                topic: "/thing".into()
+            }
+        );
     }
 
     #[test]

@@ -61,6 +61,12 @@ pub enum BagCheck {
     /// The file ends before its footer (a recorder that crashed), or is corrupt after some
     /// point: the audit covers what was read.
     Truncated,
+    /// Sensor messages in a frame tf2 refuses or does not know (`unknown_frame`).
+    SensorUnknownFrame,
+    /// Sensor messages tf2 never transforms into the target, up to the end of the bag.
+    SensorNotTransformable,
+    /// Sensor messages whose transform arrives later than the wait (`--wait`).
+    SensorLate,
 }
 
 impl BagCheck {
@@ -91,6 +97,9 @@ impl BagCheck {
             BagCheck::Undecodable => "undecodable",
             BagCheck::NoTransforms => "no_transforms",
             BagCheck::Truncated => "truncated",
+            BagCheck::SensorUnknownFrame => "sensor_unknown_frame",
+            BagCheck::SensorNotTransformable => "sensor_not_transformable",
+            BagCheck::SensorLate => "sensor_late",
         }
     }
 }

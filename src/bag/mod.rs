@@ -38,10 +38,13 @@ mod mcap_reader;
 mod options;
 mod report;
 mod sample_checks;
+mod sensor_readiness;
+mod sensor_summary;
 #[cfg(feature = "bag-sqlite")]
 mod sqlite_reader;
 mod static_checks;
 mod structure_checks;
+mod tf2_buffer;
 mod time_checks;
 
 use std::io::Read;
@@ -59,6 +62,10 @@ pub use error::BagError;
 pub use finding::{BagCheck, BagFinding};
 pub use options::BagOptions;
 pub use report::{BagReport, BagSummary, FleetError, FleetFinding, FleetReport};
+#[cfg(feature = "rerun")]
+#[allow(unused_imports)]
+pub(crate) use sensor_readiness::{MessageOutcome, NeverReason, Outcome};
+pub use sensor_summary::{SensorReport, WaitPercentiles};
 
 use audit::Auditor;
 

@@ -31,6 +31,18 @@ pub struct BagOptions {
     /// Values of one static edge that differ by more than this (metres, or radians of
     /// rotation) are a change (1e-9).
     pub static_change: f64,
+    /// Frames the sensor messages are looked up into (`--target-frame`); empty: the root
+    /// of each message's frame in the tree at the end of the bag.
+    pub target_frames: Vec<String>,
+    /// tf2's cache length for the sensor audit, nanoseconds (10 s, `BufferCore`'s
+    /// default; `--cache`).
+    pub cache_ns: i64,
+    /// How long after its arrival a sensor message may wait for its transform,
+    /// nanoseconds (0: a lookup on arrival; `--wait`).
+    pub wait_ns: i64,
+    /// Topics read as sensor topics (their messages start with a `std_msgs/Header`)
+    /// besides those the audit recognises from their schema or type name.
+    pub sensor_topics: Vec<String>,
 }
 
 impl Default for BagOptions {
@@ -45,6 +57,10 @@ impl Default for BagOptions {
             max_stamp_lead_ns: 1_000_000,
             static_late_ns: 1_000_000_000,
             static_change: 1e-9,
+            target_frames: Vec::new(),
+            cache_ns: 10_000_000_000,
+            wait_ns: 0,
+            sensor_topics: Vec::new(),
         }
     }
 }

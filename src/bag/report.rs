@@ -8,6 +8,7 @@ use serde::Serialize;
 
 use super::edge::EdgeReport;
 use super::finding::BagFinding;
+use super::sensor_summary::SensorReport;
 use crate::check::Severity;
 
 /// What was read.
@@ -35,6 +36,9 @@ pub struct BagReport {
     pub bag: BagSummary,
     /// Every edge, sorted by parent, child, static.
     pub edges: Vec<EdgeReport>,
+    /// Would tf2 have transformed the sensor messages: one entry per topic and target,
+    /// sorted by topic, then target (`null` last). Empty when the bag has no sensor topic.
+    pub sensors: Vec<SensorReport>,
     /// The grouped findings, most severe first.
     pub findings: Vec<BagFinding>,
 }
@@ -87,6 +91,33 @@ fn write_edge(
     }
 }
 
+fn write_sensor(f: &mut fmt::Formatter<'_>, s: &SensorReport) -> fmt::Result {
+    let target = s.target.as_deref().unwrap_or("(no tree)");
+    write!(
+        f,
+        "  {} [{}] {} -> {}: {} messages, {} ready, {} late",
+        s.topic,
+        s.type_name,
+        s.frame_ids.join(", "),
+        target,
+        s.messages,
+        s.ready,
+        s.late
+    )?;
+    if !s.never.is_empty() {
+        let never: Vec<String> = s.never.iter().map(|(r, c)| format!("{c} {r}")).collect();
+        write!(f, ", never: {}", never.join(", "))?;
+    }
+    if let Some(w) = s.wait_ms {
+        write!(
+            f,
+            "; wait p50 {:.1} ms, p99 {:.1} ms, max {:.1} ms",
+            w.p50, w.p99, w.max
+        )?;
+    }
+    writeln!(f)
+}
+
 impl fmt::Display for BagReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let b = &self.bag;
@@ -134,6 +165,12 @@ impl fmt::Display for BagReport {
                 if let Some(grand) = children.get(edge.child.as_str()) {
                     stack.extend(grand.iter().rev().map(|e| (depth + 1, *e)));
                 }
+            }
+        }
+        if !self.sensors.is_empty() {
+            writeln!(f, "sensor messages against the tree (would tf2 transform them):")?;
+            for sensor in &self.sensors {
+                write_sensor(f, sensor)?;
             }
         }
         if self.findings.is_empty() {

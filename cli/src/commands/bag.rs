@@ -17,8 +17,34 @@ pub struct Args {
     /// Another tf2_msgs/msg/TFMessage topic to read besides /tf and /tf_static (repeat it).
     #[arg(long = "topic")]
     topics: Vec<String>,
+    /// Look every sensor message up into this frame (repeat it); default: the root of the
+    /// message's frame in the tree at the end of the bag.
+    #[arg(long = "target-frame", value_name = "T")]
+    target_frames: Vec<String>,
+    /// tf2's cache length for the sensor audit, seconds [default: 10].
+    #[arg(long = "cache", value_name = "SECONDS", allow_negative_numbers = true)]
+    cache_s: Option<f64>,
+    /// How long a sensor message may wait after its arrival for its transform,
+    /// milliseconds [default: 0, a lookup on arrival].
+    #[arg(long = "wait", value_name = "MS", allow_negative_numbers = true)]
+    wait_ms: Option<f64>,
+    /// Read this topic as a sensor topic, its messages' std_msgs/Header (repeat it).
+    #[arg(long = "sensor-topic", value_name = "TOPIC")]
+    sensor_topics: Vec<String>,
     #[command(flatten)]
     judged: ToleranceArgs,
+}
+
+/// A non-negative duration given in `unit` (`ns_per_unit` nanoseconds each), refused with a
+/// sentence naming the flag and the value otherwise.
+fn duration_ns(flag: &str, value: f64, ns_per_unit: f64, unit: &str) -> Result<i64, BadInput> {
+    let ns = value * ns_per_unit;
+    if !(value.is_finite() && value >= 0.0 && ns < i64::MAX as f64) {
+        return Err(BadInput(anyhow::anyhow!(
+            "{flag} {value}: expected a duration in {unit}, zero or more"
+        )));
+    }
+    Ok(ns.round() as i64)
 }
 
 fn status_of(has_problems: bool) -> Status {
@@ -34,6 +60,21 @@ impl Args {
         let mut options = BagOptions::default();
         options.extra_topics = self.topics.clone();
         options.tolerances = self.judged.tolerances()?;
+        if let Some(cache_s) = self.cache_s {
+            options.cache_ns = duration_ns("--cache", cache_s, 1e9, "seconds")?;
+        }
+        if let Some(wait_ms) = self.wait_ms {
+            options.wait_ns = duration_ns("--wait", wait_ms, 1e6, "milliseconds")?;
+        }
+        for frame in &self.target_frames {
+            if frame.is_empty() {
+                return Err(BadInput(anyhow::anyhow!(
+                    "--target-frame \"\": expected a frame name"
+                )));
+            }
+        }
+        options.target_frames = self.target_frames.clone();
+        options.sensor_topics = self.sensor_topics.clone();
         let mut paths = Vec::new();
         let mut unreadable = Vec::new();
         for path in &self.paths {
