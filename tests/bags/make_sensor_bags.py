@@ -290,6 +290,34 @@ def b_startup():
     b.camera(0, end - 50 * MS, lag(25 * MS))
     b.periodic("/scan", SCAN, lambda s, q: laser_scan(s, "laser", q), 50 * MS, end - 50 * MS,
                100 * MS, lag(105 * MS))
+    # A cloud in `map` itself: identity once tf2 knows `map` (from 0.607 s), whatever its stamp.
+    b.periodic("/map_points", CLOUD, lambda s, q: point_cloud(s, "map", q), 100 * MS, end,
+               500 * MS, lag(100 * MS))
+    return b
+
+
+def b_localization_lag():
+    """A localization that publishes map -> odom at 10 Hz stamped 150 ms old and dies at 2.5 s,
+    an odometry (odom -> base_link, 50 Hz) that starts at 1.0 s, and an arm whose joint states
+    give base_link -> tool0 at 10 Hz stamped 50 ms old (a 15 Hz wrist camera under tool0).
+    The camera's images wait 125-225 ms for map -> odom (late), never get it after it dies
+    (extrapolation_future), and those logged from 1.0 s stamped before odometry's first sample
+    fail on two edges: odom -> base_link into the past and map -> odom into the future; tf2
+    names the one nearer the source (extrapolation_past). With --target-frame odom tf2 walks
+    up from odom first and names map -> odom's future, even before odometry exists."""
+    end = 4000 * MS
+    b = Bag()
+    robot_statics(b, extra=[WRIST_CAMERA])
+    b.dynamic("map", "odom", 100 * MS, 0, 2500 * MS, offset_ns=7 * MS, delay_ns=150 * MS,
+              value=lambda t: ((1.0, 2.0, 0.0), yaw_xyzw(0.2)))
+    b.dynamic("odom", "base_link", 20 * MS, 1000 * MS, end)
+    b.dynamic("base_link", "tool0", 100 * MS, 0, end, offset_ns=3 * MS, delay_ns=50 * MS,
+              value=lambda t: ((0.3, 0.0, 0.5 + 0.01 * t), IDENTITY))
+    b.camera(200 * MS, end - 100 * MS, lag(25 * MS))
+    b.camera(210 * MS, end - 100 * MS, lag(25 * MS), frame="wrist_camera_optical_frame",
+             ns="/wrist_camera", period_ns=10**9 // 15)
+    b.periodic("/scan", SCAN, lambda s, q: laser_scan(s, "laser", q), 250 * MS, end - 50 * MS,
+               100 * MS, lag(105 * MS))
     return b
 
 
@@ -350,6 +378,7 @@ BAGS = [
     ("lidar_jump.mcap", b_lidar_jump, "mcap-zstd"),
     ("stale.mcap", b_stale, "mcap-zstd"),
     ("startup.mcap", b_startup, "rosbags-mcap"),
+    ("localization_lag.mcap", b_localization_lag, "mcap-zstd"),
     ("unknown_frames.mcap", b_unknown_frames, "rosbags-mcap"),
     ("two_trees.mcap", b_two_trees, "rosbags-mcap"),
     ("single_sample.mcap", b_single_sample, "mcap-zstd"),

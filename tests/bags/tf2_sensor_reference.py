@@ -4,7 +4,7 @@
 Run from the repository root with the *system* interpreter (Debian's ROS tf2 0.7.6:
 `apt-get install -y python3-tf2`), after tests/bags/make_sensor_bags.py:
 
-    /usr/bin/python3 tests/bags/tf2_sensor_reference.py
+    /usr/bin/python3 tests/bags/tf2_sensor_reference.py [--verify] [--table]
 
 It writes tests/data/bags/sensors/expected.json in the format of the sensor spec (the
 `"sensors"` entries of `frame-audit bag FILE --json`). The system interpreter cannot import
@@ -23,12 +23,16 @@ L + W; it is used when the message never becomes ready. The default target is th
 F's tree (F without one leading '/') in the tree of the whole bag (each child's parent in
 its last sample); F in no transform at all has target null and is never ready
 (unknown_frame) without asking tf2. The output is deterministic (no randomness, integer ns).
+--verify also checks every answer against BufferCores built from scratch for each state;
+--table prints the totals per run as the Markdown table of the README.
 """
 
+import bisect
 import ctypes
 import gzip
 import json
 import os
+import re
 import sys
 import tempfile
 import time
@@ -64,6 +68,9 @@ RUNS = [
     ("stale.mcap", 0, 1, []),
     ("startup.mcap",) + DEFAULT,
     ("startup.mcap", 50, 10, []),
+    ("localization_lag.mcap",) + DEFAULT,
+    ("localization_lag.mcap", 0, 10, ["odom"]),
+    ("localization_lag.mcap", 300, 10, []),
     ("unknown_frames.mcap",) + DEFAULT,
     ("unknown_frames.mcap", 0, 10, ["map"]),
     ("two_trees.mcap",) + DEFAULT,
@@ -177,6 +184,11 @@ def stamped(parent, child, stamp_ns, xyz, xyzw):
     return m
 
 
+def template(text):
+    """An exception text without its frame names and numbers: one sample per template."""
+    return re.sub(r"\"[^\"]*\"|\[[^\]]*\]|'[^']*'|[0-9][0-9.]*", "_", text)
+
+
 def reason_of(e):
     name = type(e).__name__
     text = str(e)
@@ -193,6 +205,8 @@ def reason_of(e):
     raise RuntimeError(f"tf2 raised {name} ({text}): not in the spec's mapping")
 
 
+VERIFY = "--verify" in sys.argv[1:]
+VERIFIED = []
 SAMPLES = {}  # (exception class, reason) -> (bag key, target, frame, stamp, text): one of each
 TF2_PRINTED = []
 
@@ -256,8 +270,50 @@ def replay(key, tfs, queries, cache_ns, wait_ns):
             r = reason_of(e)
             reason[i] = r
             l, s, f, t = queries[i]
-            SAMPLES.setdefault((type(e).__name__, r), (key, t, f, s, str(e)))
+            SAMPLES.setdefault((type(e).__name__, r, template(str(e))), (key, t, f, s, str(e)))
     return list(zip(ready, reason))
+
+
+def verify(key, tfs, queries, answers, cache_ns, wait_ns):
+    """Check replay() against fresh BufferCores, one built from scratch per buffer state (the
+    transforms logged up to a time): a ready message fails at its log time and at the
+    candidate before R and succeeds at R; a never message fails at its log time and at the end
+    of the bag, with the reason replay() gave at L + wait."""
+    logs = [t[0] for t in tfs]
+    built = {}
+
+    def state(upto_ns):
+        k = bisect.bisect_right(logs, upto_ns)
+        if k not in built:
+            buf = tf2.BufferCore(rospy.Duration(cache_ns // NS, cache_ns % NS))
+            with Fd2Capture():
+                for _, static, transforms in tfs[:k]:
+                    for p, c, s, xyz, xyzw in transforms:
+                        m = stamped(p, c, s, xyz, xyzw)
+                        (buf.set_transform_static if static else buf.set_transform)(m, "bag")
+            built[k] = buf
+        return built[k]
+
+    def error(upto_ns, q):
+        try:
+            state(upto_ns).lookup_transform_core(q[3], q[2], rt(q[1]))
+            return None
+        except tf2.TransformException as e:
+            return e
+
+    for q, (r, why) in zip(queries, answers):
+        l = q[0]
+        if r is None:
+            e_wait, e_end = error(l + wait_ns, q), error(logs[-1] if logs else l, q)
+            ok = (error(l, q) is not None and e_wait is not None and e_end is not None
+                  and reason_of(e_wait) == why)
+        else:
+            earlier = [x for x in logs if l <= x < r]
+            ok = error(r, q) is None and (r == l or (
+                error(l, q) is not None and error(max(earlier, default=l), q) is not None))
+        if not ok:
+            raise RuntimeError(f"{key}: fresh buffers disagree on {q} -> {(r, why)}")
+    return len(queries)
 
 
 def nearest_rank(sorted_values, p):
@@ -282,6 +338,9 @@ def audit(name, wait_ms, cache_s, targets):
     answers = replay(key, tfs, [(sensors[i][0], sensors[i][4], sensors[i][3], t) for i, t in asked],
                      cache_ns, wait_ns)
     outcome = dict(zip(asked, answers))
+    if VERIFY:
+        VERIFIED.append(verify(key, tfs, [(sensors[i][0], sensors[i][4], sensors[i][3], t)
+                                          for i, t in asked], answers, cache_ns, wait_ns))
     groups = {}
     for i, t in pairs:
         l, topic, msgtype, f, _ = sensors[i]
@@ -365,11 +424,24 @@ def main():
             waits = f"p50 {w['p50']:.3f} p99 {w['p99']:.3f} max {w['max']:.3f} ms" if w else "no wait"
             print(f"  {e['topic']:28} -> {str(e['target']):14} {e['messages']:4} msgs: "
                   f"ready {e['ready']:4} late {e['late']:4} never {never}; {waits}")
-    print("tf2 exception texts (one of each kind):")
-    for (cls, reason), (key, t, f, s, text) in sorted(SAMPLES.items(), key=lambda kv: kv[0][1]):
+    if "--table" in sys.argv[1:]:
+        print("| run (key of `expected.json`) | messages | ready | late | never |")
+        print("|---|---|---|---|---|")
+        for key, run in bags.items():
+            tot = {f: sum(e[f] for e in run["sensors"]) for f in ("messages", "ready", "late")}
+            never = {}
+            for e in run["sensors"]:
+                for r, c in e["never"].items():
+                    never[r] = never.get(r, 0) + c
+            text = ", ".join(f"{r} {c}" for r, c in sorted(never.items())) or "-"
+            print(f"| `{key}` | {tot['messages']} | {tot['ready']} | {tot['late']} | {text} |")
+    print("tf2 exception texts (one per kind of text):")
+    for (cls, reason, _), (key, t, f, s, text) in sorted(SAMPLES.items(), key=lambda kv: kv[0]):
         print(f"  {reason} <- {cls} [{key}: target {t}, frame {f}, stamp {s}]:\n    {text}")
     for key, x, text in TF2_PRINTED[:5]:
         print(f"tf2 printed while fed ({key}, log {x}): {text}")
+    if VERIFY:
+        print(f"--verify: fresh BufferCores agree on all {sum(VERIFIED)} (message, target) pairs")
     print(f"wrote {os.path.relpath(OUT_PATH, REPO)} ({len(bags)} runs) in "
           f"{time.monotonic() - started:.1f} s")
 
