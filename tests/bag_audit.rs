@@ -21,6 +21,18 @@ fn audit(name: &str) -> BagReport {
         .unwrap_or_else(|e| panic!("{name} should be readable: {e}"))
 }
 
+/// The findings about the tree, without the sensor audit's (`sensor_*`), which
+/// `cli/tests/sensors_against_tf2.rs` checks against tf2: every bag here has a `/target`
+/// topic whose points tf2 can only place some time after they arrive.
+fn tree_findings(report: &BagReport) -> Vec<BagFinding> {
+    report
+        .findings
+        .iter()
+        .filter(|f| !f.check.name().starts_with("sensor_"))
+        .cloned()
+        .collect()
+}
+
 fn secs_after_start(ns: i64) -> f64 {
     (ns - START_NS) as f64 * 1e-9
 }
@@ -35,9 +47,10 @@ fn only_finding(
     window_s: (f64, f64),
 ) -> BagFinding {
     let report = audit(name);
-    let names: Vec<String> = report.findings.iter().map(|f| f.to_string()).collect();
-    assert_eq!(report.findings.len(), 1, "{name}: {names:#?}");
-    let finding = report.findings[0].clone();
+    let findings = tree_findings(&report);
+    let names: Vec<String> = findings.iter().map(|f| f.to_string()).collect();
+    assert_eq!(findings.len(), 1, "{name}: {names:#?}");
+    let finding = findings[0].clone();
     assert_eq!(finding.check.name(), check, "{name}: {finding}");
     assert_eq!(
         (finding.parent.as_str(), finding.child.as_str()),
@@ -67,7 +80,20 @@ fn the_clean_robot_has_no_finding_in_any_storage_or_byte_order() {
         "clean_dir",
     ] {
         let report = audit(name);
+        assert!(tree_findings(&report).is_empty(), "{name}: {:#?}", report.findings);
+        // Its points are stamped after the newest map -> odom at their arrival (10 Hz):
+        // tf2 places them 90 ms later. At the default wait that is advice, not a warning;
+        // with a 100 ms wait there is no finding at all.
+        assert!(!report.has_problems(), "{name}: {:#?}", report.findings);
+        let target = &report.sensors[0];
+        assert_eq!((target.topic.as_str(), target.target.as_deref()), ("/target", Some("map")));
+        assert_eq!((target.messages, target.late), (20, 20), "{name}");
+        assert_eq!(target.suggested_wait_ms, 90.0, "{name}");
+        let mut patient = BagOptions::default();
+        patient.wait_ns = 100_000_000;
+        let report = audit_bag(&bag(name), &patient).unwrap();
         assert!(report.findings.is_empty(), "{name}: {:#?}", report.findings);
+        assert_eq!(report.sensors[0].ready, 20, "{name}");
         assert_eq!(report.edges.len(), 5, "{name}");
         assert_eq!(report.bag.transforms, 123, "{name}");
         let odom = report
@@ -174,18 +200,18 @@ fn a_cycle_is_found_with_the_reparenting_that_closes_it() {
     // A cycle among frames that each have one parent has no root and is disconnected; this
     // one closes by re-parenting base_link, so the bag holds exactly these two findings.
     let report = audit("fault_cycle.mcap");
-    let mut checks: Vec<&str> = report.findings.iter().map(|f| f.check.name()).collect();
+    let findings = tree_findings(&report);
+    let mut checks: Vec<&str> = findings.iter().map(|f| f.check.name()).collect();
     checks.sort_unstable();
     assert_eq!(checks, ["cycle", "two_parents"], "{report}");
-    for f in &report.findings {
+    for f in &findings {
         assert_eq!(
             (f.parent.as_str(), f.child.as_str()),
             ("camera_link", "base_link")
         );
         assert!((secs_after_start(f.first_log_time_ns) - 2.0).abs() < 1e-6);
     }
-    let cycle = report
-        .findings
+    let cycle = findings
         .iter()
         .find(|f| f.check.name() == "cycle")
         .unwrap();
@@ -353,12 +379,17 @@ fn many_bags_give_one_combined_report() {
         bag("fault_stall.mcap"),
         bag("garbage.mcap"),
     ];
-    let fleet = audit_bags(&paths, &BagOptions::default());
+    let mut fleet = audit_bags(&paths, &BagOptions::default());
     assert_eq!(fleet.bags.len(), 2);
     assert_eq!(fleet.errors.len(), 1);
     assert!(fleet.errors[0].bag.ends_with("garbage.mcap"));
+    fleet
+        .findings
+        .retain(|f| !f.finding.check.name().starts_with("sensor_"));
     assert_eq!(fleet.findings.len(), 1);
     assert!(fleet.findings[0].bag.ends_with("fault_stall.mcap"));
+    // Each bag's report carries its own sensor entries.
+    assert!(fleet.bags.iter().all(|b| b.sensors.len() == 1));
     let json = serde_json::to_value(&fleet).unwrap();
     assert_eq!(json["findings"][0]["check"], "stall");
     assert!(
@@ -378,7 +409,25 @@ fn json_has_exactly_the_documented_fields() {
         k.sort();
         k
     };
-    assert_eq!(keys(&json), ["bag", "edges", "findings"]);
+    assert_eq!(keys(&json), ["bag", "edges", "findings", "sensors"]);
+    assert_eq!(
+        keys(&json["sensors"][0]),
+        [
+            "first_failure_log_time_ns",
+            "frame_ids",
+            "last_failure_log_time_ns",
+            "late",
+            "messages",
+            "never",
+            "ready",
+            "suggested_wait_ms",
+            "target",
+            "topic",
+            "type",
+            "wait_ms"
+        ]
+    );
+    assert_eq!(keys(&json["sensors"][0]["wait_ms"]), ["max", "p50", "p99"]);
     assert_eq!(
         keys(&json["bag"]),
         ["duration_s", "messages", "path", "storage", "transforms"]

@@ -233,7 +233,15 @@ fn check_cut(source: &Source, storage: Storage, pick: impl Fn(&[usize]) -> (usiz
     std::fs::create_dir_all(&dir).unwrap();
     let (file, half, _, ends) = bag_file(source, storage);
     let whole = audit(&dir, "whole.mcap", &file);
-    assert!(whole.findings.is_empty(), "{:#?}", whole.findings);
+    // The sensor audit's advice on /target (its points wait for their tf) aside.
+    assert!(
+        whole
+            .findings
+            .iter()
+            .all(|f| f.check.name() == "sensor_late" && !whole.has_problems()),
+        "{:#?}",
+        whole.findings
+    );
     assert_eq!(whole.bag.messages, source.messages.len() as u64);
     let (cut, intact) = pick(&ends);
     // The messages whose data ends at or before the cut, counted from the layout.

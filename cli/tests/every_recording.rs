@@ -349,7 +349,9 @@ fn a_bag_recording_shows_the_audits_findings_and_edges() {
         want.sort();
         got.sort();
         assert_eq!(got, want, "{bag}");
-        assert_eq!(want.is_empty(), bag == "clean.mcap", "{bag}");
+        // The clean robot has only advice (its points wait for their tf: sensor_late at
+        // info), every fault bag a warning.
+        assert_eq!(audit.status == 0, bag == "clean.mcap", "{bag}");
         let mut want_edges: Vec<(String, String, u64)> = audit_doc["edges"]
             .as_array()
             .unwrap()
