@@ -63,8 +63,7 @@ pub use finding::{BagCheck, BagFinding};
 pub use options::BagOptions;
 pub use report::{BagReport, BagSummary, FleetError, FleetFinding, FleetReport};
 #[cfg(feature = "rerun")]
-#[allow(unused_imports)]
-pub(crate) use sensor_readiness::{MessageOutcome, NeverReason, Outcome};
+pub(crate) use sensor_readiness::{MessageOutcome, Outcome};
 pub use sensor_summary::{SensorReport, WaitPercentiles};
 
 use audit::Auditor;

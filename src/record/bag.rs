@@ -18,11 +18,11 @@ use rerun::blueprint::{
 use rerun::{EntityPath, RecordingStream, TimeColumn};
 use thiserror::Error;
 
-use super::layout::bag::{DELAY, RATE, SEGMENTS, STATIC_EDGE};
+use super::layout::bag::{DELAY, RATE, SEGMENTS, SENSOR_FAILURES, SENSOR_WAIT, STATIC_EDGE};
 use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 use crate::bag::{
-    BagCheck, BagError, BagFinding, BagOptions, BagReport, SampleObserver, TransformSample,
-    audit_bag_observed,
+    BagCheck, BagError, BagFinding, BagOptions, BagReport, MessageOutcome, Outcome,
+    SampleObserver, TransformSample, audit_bag_observed,
 };
 use crate::check::Severity;
 
@@ -71,11 +71,31 @@ struct EdgeRows {
     segment_end_m: Vec<[f32; 3]>,
 }
 
+/// The wait series of one sensor topic against one target.
+#[derive(Default)]
+struct SensorRows {
+    log_ns: Vec<i64>,
+    wait_ms: Vec<f64>,
+}
+
 struct BagRecorder {
     rec: RecordingStream,
     edges: Vec<EdgeRows>,
     frames: HashSet<String>,
     error: Option<String>,
+    /// The sensor audit's wait, nanoseconds: a message later than it is a warning line
+    /// when the user gave one, advice at the default 0.
+    wait_ns: i64,
+    /// Per `topic -> target` label, in the order first seen.
+    sensors: Vec<(String, SensorRows)>,
+    sensor_failures: u64,
+    sensor_messages: u64,
+}
+
+/// A sensor topic against its target as the recording names it (`(no tree)` for a frame
+/// no transform names).
+fn sensor_label(topic: &str, target: Option<&str>) -> String {
+    format!("{topic} -> {}", target.unwrap_or("(no tree)"))
 }
 
 fn part(name: &str) -> rerun::EntityPathPart {
@@ -84,20 +104,40 @@ fn part(name: &str) -> rerun::EntityPathPart {
 }
 
 impl BagRecorder {
-    fn note_frame(&mut self, frame: &str) {
+    /// Names a frame's axes once. A frame first met on a moving edge is named from that
+    /// edge's first sample on (`since`: its log time and stamp), not before it: until the
+    /// edge arrives the viewer has no path to the frame and would put an error badge on
+    /// the 3D view instead of drawing the tree it can place.
+    fn note_frame(&mut self, frame: &str, since: Option<(i64, i64)>) {
         if self.frames.contains(frame) {
             return;
         }
         self.frames.insert(frame.to_owned());
         let entity = EntityPath::from(vec![part(FRAMES), part(frame)]);
-        let result = self.rec.log_static(
-            entity,
-            &[
-                &rerun::CoordinateFrame::new(frame) as &dyn rerun::AsComponents,
-                &rerun::TransformAxes3D::new(0.1_f32).with_show_frame(true),
-            ],
-        );
+        let axes: [&dyn rerun::AsComponents; 2] = [
+            &rerun::CoordinateFrame::new(frame),
+            &rerun::TransformAxes3D::new(0.1_f32).with_show_frame(true),
+        ];
+        let result = self.log_since(entity, &axes, since);
         self.keep(result);
+    }
+
+    /// Logs static rows, or from `since` (log time, stamp) on both timelines.
+    fn log_since(
+        &self,
+        entity: EntityPath,
+        rows: &[&dyn rerun::AsComponents; 2],
+        since: Option<(i64, i64)>,
+    ) -> rerun::RecordingStreamResult<()> {
+        let Some((log_ns, stamp_ns)) = since else {
+            return self.rec.log_static(entity, rows);
+        };
+        self.rec
+            .set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, log_ns);
+        self.rec.set_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp_ns);
+        let result = self.rec.log(entity, rows);
+        self.rec.reset_time();
+        result
     }
 
     fn keep<T, E: std::fmt::Display>(&mut self, result: Result<T, E>) {
@@ -205,15 +245,101 @@ impl BagRecorder {
     }
 }
 
+impl BagRecorder {
+    fn flush_sensors(&mut self) {
+        for (label, rows) in std::mem::take(&mut self.sensors) {
+            if rows.log_ns.is_empty() {
+                continue;
+            }
+            let entity = EntityPath::from(vec![part(SENSOR_WAIT), part(&label)]);
+            let times = [TimeColumn::new_timestamp_nanos_since_epoch(
+                TIMELINE_BAG_LOG_TIME,
+                rows.log_ns,
+            )];
+            let result = rerun::Scalars::new(rows.wait_ms)
+                .columns_of_unit_batches()
+                .map_err(|e| e.to_string())
+                .and_then(|c| {
+                    self.rec
+                        .send_columns(entity, times, c)
+                        .map_err(|e| e.to_string())
+                });
+            self.keep(result);
+        }
+    }
+}
+
 impl SampleObserver for BagRecorder {
+    fn sensor(&mut self, o: &MessageOutcome<'_>) {
+        self.sensor_messages += 1;
+        let label = sensor_label(o.topic, o.target);
+        let index = match self.sensors.iter().position(|(l, _)| *l == label) {
+            Some(index) => index,
+            None => {
+                self.sensors.push((label.clone(), SensorRows::default()));
+                self.sensors.len() - 1
+            }
+        };
+        let line = match o.outcome {
+            Outcome::Ready { wait_ns, late } => {
+                if let Some((_, rows)) = self.sensors.get_mut(index) {
+                    rows.log_ns.push(o.log_ns);
+                    rows.wait_ms.push(wait_ns as f64 / 1e6);
+                }
+                late.then(|| {
+                    let level = if self.wait_ns > 0 {
+                        rerun::TextLogLevel::WARN
+                    } else {
+                        rerun::TextLogLevel::INFO
+                    };
+                    let text = format!(
+                        "late by {:.1} ms: {} message in {} (stamp {:.6} s), transformable \
+                         into {} only {:.1} ms after it arrived",
+                        (wait_ns - self.wait_ns) as f64 / 1e6,
+                        o.topic,
+                        o.frame,
+                        o.stamp_ns as f64 * 1e-9,
+                        o.target.unwrap_or("(no tree)"),
+                        wait_ns as f64 / 1e6
+                    );
+                    (text, level)
+                })
+            }
+            Outcome::Never(reason) => Some((
+                format!(
+                    "never ({}): {} message in \"{}\" (stamp {:.6} s) cannot be transformed \
+                     into {} up to the end of the bag",
+                    reason.name(),
+                    o.topic,
+                    o.frame,
+                    o.stamp_ns as f64 * 1e-9,
+                    o.target.unwrap_or("(no tree: no transform names the frame)")
+                ),
+                rerun::TextLogLevel::WARN,
+            )),
+        };
+        if let Some((text, level)) = line {
+            self.sensor_failures += 1;
+            let entity = EntityPath::from(vec![part(SENSOR_FAILURES), part(&label)]);
+            self.rec
+                .set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, o.log_ns);
+            let result = self
+                .rec
+                .log(entity, &rerun::TextLog::new(text).with_level(level));
+            self.rec.reset_time();
+            self.keep(result);
+        }
+    }
+
     fn sample(&mut self, index: usize, is_static: bool, sample: &TransformSample<'_>, log_ns: i64) {
         if self.edges.len() <= index {
             self.edges.resize_with(index + 1, EdgeRows::default);
         }
         let fresh = self.edges.get(index).is_some_and(|e| e.entity.is_none());
+        let since = (!is_static).then_some((log_ns, sample.stamp_ns));
         if fresh {
-            self.note_frame(sample.parent);
-            self.note_frame(sample.child);
+            self.note_frame(sample.parent, since);
+            self.note_frame(sample.child, since);
         }
         let Some(edge) = self.edges.get_mut(index) else {
             return;
@@ -233,17 +359,14 @@ impl SampleObserver for BagRecorder {
             edge.is_static = is_static;
             // The segment is drawn in the parent's frame: from its origin to the child's.
             let segment = segment_path(&edge.label, is_static);
-            let result = self.rec.log_static(
-                segment,
-                &[
-                    &rerun::CoordinateFrame::new(sample.parent) as &dyn rerun::AsComponents,
-                    &rerun::LineStrips3D::update_fields()
-                        .with_colors([rerun::Color::from_rgb(150, 150, 150)])
-                        .with_radii([rerun::Radius::new_ui_points(1.5)])
-                        .with_labels([edge.label.clone()])
-                        .with_show_labels(false),
-                ],
-            );
+            let style = rerun::LineStrips3D::update_fields()
+                .with_colors([rerun::Color::from_rgb(150, 150, 150)])
+                .with_radii([rerun::Radius::new_ui_points(1.5)])
+                .with_labels([edge.label.clone()])
+                .with_show_labels(false);
+            let frame = rerun::CoordinateFrame::new(sample.parent);
+            let rows: [&dyn rerun::AsComponents; 2] = [&frame, &style];
+            let result = self.log_since(segment, &rows, since);
             self.keep(result);
         }
         let Some(edge) = self.edges.get_mut(index) else {
@@ -302,7 +425,12 @@ impl SampleObserver for BagRecorder {
 /// The 3D view renders in one root's frame: the frames of another tree (a `disconnected`
 /// bag) have no path to it, and the viewer would show an empty view with an error badge
 /// instead of the tree it can place; `apart` are their entities, left out.
-fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apart) -> Blueprint {
+fn blueprint(
+    worst: Option<&BagFinding>,
+    other_clock: &[EntityPath],
+    apart: &Apart,
+    sensors: &SensorViews,
+) -> Blueprint {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
     if apart.no_edges {
@@ -337,8 +465,27 @@ fn blueprint(worst: Option<&BagFinding>, other_clock: &[EntityPath], apart: &Apa
             std::iter::once(format!("+ /{DELAY}/**"))
                 .chain(other_clock.iter().map(|e| format!("- {e}"))),
         );
-    let left = Vertical::new([findings.into(), tree.into()]).with_row_shares(vec![1.0_f32, 1.2]);
+    let mut left: Vec<ContainerLike> = vec![findings.into()];
+    let mut shares = vec![1.0_f32];
+    if sensors.failures {
+        left.push(
+            TextLogView::new("sensor messages late or never transformable")
+                .with_origin(format!("/{SENSOR_FAILURES}"))
+                .into(),
+        );
+        shares.push(0.6);
+    }
+    left.push(tree.into());
+    shares.push(1.2);
+    let left = Vertical::new(left).with_row_shares(shares);
     let mut plots: Vec<ContainerLike> = vec![rate.into(), delay.into()];
+    if sensors.waits {
+        plots.push(
+            TimeSeriesView::new("sensor message wait for its tf, per topic -> target [ms]")
+                .with_origin(format!("/{SENSOR_WAIT}"))
+                .into(),
+        );
+    }
     if !other_clock.is_empty() {
         plots.push(
             TimeSeriesView::new("stamp-to-log delay, edges stamped on another clock [s]")
@@ -371,6 +518,15 @@ fn segment_path(label: &str, is_static: bool) -> EntityPath {
         parts.push(part(STATIC_EDGE));
     }
     EntityPath::from(parts)
+}
+
+/// Which sensor views the recording fills.
+#[derive(Default)]
+struct SensorViews {
+    /// Some sensor message became transformable: a wait series.
+    waits: bool,
+    /// The sensor failures log (a line says so when there is none).
+    failures: bool,
 }
 
 /// What the 3D view leaves out: the entities of frames with no path to its root.
@@ -432,6 +588,32 @@ fn apart_from(report: &BagReport, root: &str) -> Apart {
         frames: frames.len(),
         entities,
     }
+}
+
+/// The root of the static edges' largest tree (most frames), if the bag has static edges.
+fn static_root(report: &BagReport) -> Option<&str> {
+    let statics: Vec<_> = report.edges.iter().filter(|e| e.is_static).collect();
+    let has_parent: HashSet<&str> = statics.iter().map(|e| e.child.as_str()).collect();
+    let mut roots: Vec<&str> = statics
+        .iter()
+        .map(|e| e.parent.as_str())
+        .filter(|p| !has_parent.contains(p))
+        .collect();
+    roots.sort_unstable();
+    roots.dedup();
+    let size = |root: &str| {
+        let mut seen: HashSet<&str> = HashSet::from([root]);
+        let mut stack = vec![root];
+        while let Some(frame) = stack.pop() {
+            for e in statics.iter().filter(|e| e.parent == frame) {
+                if seen.insert(e.child.as_str()) {
+                    stack.push(e.child.as_str());
+                }
+            }
+        }
+        seen.len()
+    };
+    roots.into_iter().max_by_key(|r| size(r))
 }
 
 /// The `delay_s/<edge>` entities of the edges the audit found stamped on another clock.
@@ -560,7 +742,7 @@ pub fn record_bag(
         .map_err(|e| rerun_error(e.to_string()))?;
     // Sent first too, so a viewer opening a large file shows the layout while it loads;
     // the one sent last adds the worst finding's time range.
-    blueprint(None, &[], &Apart::default())
+    blueprint(None, &[], &Apart::default(), &SensorViews::default())
         .send(
             &rec,
             rerun::blueprint::BlueprintActivation {
@@ -574,6 +756,10 @@ pub fn record_bag(
         edges: Vec::new(),
         frames: HashSet::new(),
         error: None,
+        wait_ns: options.wait_ns,
+        sensors: Vec::new(),
+        sensor_failures: 0,
+        sensor_messages: 0,
     };
     let report = audit_bag_observed(path, options, Some(&mut recorder))?;
     for index in 0..recorder.edges.len() {
@@ -582,16 +768,43 @@ pub fn record_bag(
         }
         recorder.flush_edge(index);
     }
+    let sensor_views = SensorViews {
+        waits: recorder.sensors.iter().any(|(_, rows)| !rows.log_ns.is_empty()),
+        failures: recorder.sensor_messages > 0,
+    };
+    recorder.flush_sensors();
+    if recorder.sensor_messages > 0 && recorder.sensor_failures == 0 {
+        // Where the failures would be: an empty panel reads as "not audited".
+        rec.set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, report.bag.first_log_time_ns);
+        let result = rec.log(
+            SENSOR_FAILURES,
+            &rerun::TextLog::new(format!(
+                "every sensor message is transformable on arrival ({} message-target pairs on \
+                 {} topic(s))",
+                recorder.sensor_messages,
+                report.sensors.len()
+            ))
+            .with_level(rerun::TextLogLevel::INFO),
+        );
+        rec.reset_time();
+        recorder.keep(result);
+    }
     if let Some(reason) = recorder.error.take() {
         return Err(rerun_error(reason));
     }
-    // The view renders in the root of the largest tree (the first edge's root).
+    // The view renders in the root of the largest tree of static edges, else in the first
+    // edge's root. Static rows hold at every time, so that tree is placeable from the
+    // first instant and the moving frames join it as they arrive; a root reached only
+    // through a moving edge first sent after the bag's start (map -> odom 7 ms in) leaves
+    // the view empty, with an error badge, on the screen the viewer opens on.
     let has_parent: HashSet<&str> = report.edges.iter().map(|e| e.child.as_str()).collect();
-    let root = report
-        .edges
-        .iter()
-        .map(|e| e.parent.as_str())
-        .find(|p| !has_parent.contains(p));
+    let root = static_root(&report).or_else(|| {
+        report
+            .edges
+            .iter()
+            .map(|e| e.parent.as_str())
+            .find(|p| !has_parent.contains(p))
+    });
     let apart = root.map_or_else(
         || Apart {
             no_edges: report.edges.is_empty(),
@@ -615,6 +828,7 @@ pub fn record_bag(
         report.findings.first(),
         &other_clock_delays(&report),
         &apart,
+        &sensor_views,
     )
     .send(
         &rec,

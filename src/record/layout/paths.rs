@@ -92,6 +92,13 @@ pub mod bag {
     /// Each edge as a line from its parent's origin to its child's, in the parent's frame,
     /// once per second of log time: `segments/<parent> -> <child>`.
     pub const SEGMENTS: &str = "segments";
+    /// How long each sensor message waited for its transform, milliseconds, at its log
+    /// time: `sensor_wait_ms/<topic> -> <target>` (messages that never become
+    /// transformable have no point).
+    pub const SENSOR_WAIT: &str = "sensor_wait_ms";
+    /// One text line per sensor message that was late or never transformable, at its log
+    /// time, with the reason: `sensor_failures/<topic> -> <target>`.
+    pub const SENSOR_FAILURES: &str = "sensor_failures";
 }
 
 /// A diagnosis recording's own entities: all static (a diagnosis is one picture, not a
