@@ -80,13 +80,20 @@ fn the_clean_robot_has_no_finding_in_any_storage_or_byte_order() {
         "clean_dir",
     ] {
         let report = audit(name);
-        assert!(tree_findings(&report).is_empty(), "{name}: {:#?}", report.findings);
+        assert!(
+            tree_findings(&report).is_empty(),
+            "{name}: {:#?}",
+            report.findings
+        );
         // Its points are stamped after the newest map -> odom at their arrival (10 Hz):
         // tf2 places them 90 ms later. At the default wait that is advice, not a warning;
         // with a 100 ms wait there is no finding at all.
         assert!(!report.has_problems(), "{name}: {:#?}", report.findings);
         let target = &report.sensors[0];
-        assert_eq!((target.topic.as_str(), target.target.as_deref()), ("/target", Some("map")));
+        assert_eq!(
+            (target.topic.as_str(), target.target.as_deref()),
+            ("/target", Some("map"))
+        );
         assert_eq!((target.messages, target.late), (20, 20), "{name}");
         assert_eq!(target.suggested_wait_ms, 90.0, "{name}");
         let mut patient = BagOptions::default();
@@ -211,10 +218,7 @@ fn a_cycle_is_found_with_the_reparenting_that_closes_it() {
         );
         assert!((secs_after_start(f.first_log_time_ns) - 2.0).abs() < 1e-6);
     }
-    let cycle = findings
-        .iter()
-        .find(|f| f.check.name() == "cycle")
-        .unwrap();
+    let cycle = findings.iter().find(|f| f.check.name() == "cycle").unwrap();
     assert!(
         cycle
             .message

@@ -29,14 +29,20 @@ fn exit_status_follows_the_worst_finding() {
     // lookup on arrival), nothing with a 100 ms wait.
     let (code, stdout, _) = run(&[bag("clean.mcap").as_os_str()]);
     assert_eq!(code, 0, "{stdout}");
-    assert!(stdout.contains("[info] sensor_late map -> /target"), "{stdout}");
+    assert!(
+        stdout.contains("[info] sensor_late map -> /target"),
+        "{stdout}"
+    );
     let (code, stdout, _) = run(&["--wait=100".as_ref(), bag("clean.mcap").as_os_str()]);
     assert_eq!(code, 0, "{stdout}");
     assert!(stdout.contains("no findings"), "{stdout}");
     // Past a wait the user gave, a late message is a warning.
     let (code, stdout, _) = run(&["--wait=50".as_ref(), bag("clean.mcap").as_os_str()]);
     assert_eq!(code, 1, "{stdout}");
-    assert!(stdout.contains("[warn] sensor_late map -> /target"), "{stdout}");
+    assert!(
+        stdout.contains("[warn] sensor_late map -> /target"),
+        "{stdout}"
+    );
     let (code, stdout, _) = run(&[bag("fault_stall.mcap").as_os_str()]);
     assert_eq!(code, 1, "{stdout}");
     assert!(stdout.contains("stall odom -> base_link"), "{stdout}");

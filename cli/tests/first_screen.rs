@@ -675,3 +675,76 @@ fn check_of_a_correct_arm_says_so_in_the_findings_panel() {
         "{lines:?}"
     );
 }
+
+#[test]
+fn a_sensor_bag_plots_each_topics_wait_and_logs_each_failure() {
+    let file = data("bags/sensors/camera_ahead.mcap");
+    let (screen, _, _dir) = record("bag_sensors", &["bag", &file]);
+    assert_filled("a sensor bag", &screen);
+    let audit = run(&["bag", "--json", &file]);
+    let report: serde_json::Value = serde_json::from_str(&audit.stdout).expect("JSON");
+    let images = report["sensors"]
+        .as_array()
+        .expect("sensors")
+        .iter()
+        .find(|s| s["topic"] == "/camera/color/image_raw")
+        .expect("the images' entry")
+        .clone();
+    // One line per late or never image, and the never ones say why.
+    let lines: Vec<String> = screen
+        .chunks
+        .iter()
+        .filter(|c| {
+            let path = c.entity_path().to_string();
+            path.starts_with("/sensor_failures/") && path.contains("image_raw")
+        })
+        .flat_map(|c| strings(c, "TextLog:text"))
+        .collect();
+    let never: u64 = images["never"]
+        .as_object()
+        .expect("never")
+        .values()
+        .map(|v| v.as_u64().unwrap())
+        .sum();
+    assert_eq!(
+        lines.len() as u64,
+        images["late"].as_u64().unwrap() + never,
+        "{lines:#?}"
+    );
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("never (extrapolation_future)")),
+        "{lines:#?}"
+    );
+    // The wait plot holds the images' waits, up to the report's largest.
+    let wait_view = screen
+        .views
+        .iter()
+        .find(|v| v.class == "TimeSeries" && v.name.contains("sensor message wait"))
+        .expect("a sensor wait plot");
+    let waits: Vec<f64> = screen
+        .chunks
+        .iter()
+        .filter(|c| {
+            let path = c.entity_path().to_string();
+            shows(wait_view, &path) && path.contains("image_raw")
+        })
+        .flat_map(|c| {
+            let descriptor = c
+                .component_descriptors()
+                .find(|d| d.component.as_str() == "Scalars:scalars")
+                .map(|d| d.component);
+            descriptor
+                .map(|d| c.iter_slices::<f64>(d).flat_map(|s| s.to_vec()).collect())
+                .unwrap_or_else(Vec::new)
+        })
+        .collect();
+    assert_eq!(
+        waits.len() as u64,
+        images["ready"].as_u64().unwrap() + images["late"].as_u64().unwrap()
+    );
+    let max = waits.iter().copied().fold(0.0_f64, f64::max);
+    let reported = images["wait_ms"]["max"].as_f64().unwrap();
+    assert!((max - reported).abs() < 1e-9, "{max} vs {reported}");
+}

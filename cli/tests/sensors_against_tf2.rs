@@ -137,7 +137,12 @@ fn the_clean_sensor_bags_are_all_ready_with_no_sensor_finding() {
 #[test]
 fn bad_sensor_options_are_refused_with_the_flag_and_value() {
     let bag = sensors_dir().join("clean.mcap");
-    for (flag, value) in [("--wait", "-5"), ("--wait", "NaN"), ("--cache", "-1"), ("--cache", "inf")] {
+    for (flag, value) in [
+        ("--wait", "-5"),
+        ("--wait", "NaN"),
+        ("--cache", "-1"),
+        ("--cache", "inf"),
+    ] {
         let out = Command::new(env!("CARGO_BIN_EXE_frame-audit"))
             .arg("bag")
             .arg(&bag)

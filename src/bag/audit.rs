@@ -356,7 +356,11 @@ impl<'o> Auditor<'o> {
                 observer.sensor(&outcome);
             }
         });
-        let sensors = summary.finish(self.options.wait_ns, self.options.cache_ns, &mut self.findings);
+        let sensors = summary.finish(
+            self.options.wait_ns,
+            self.options.cache_ns,
+            &mut self.findings,
+        );
         let mut edges: Vec<_> = self.edges.iter().map(EdgeState::report).collect();
         edges.sort_by(|a, b| {
             (&a.parent, &a.child, a.is_static).cmp(&(&b.parent, &b.child, b.is_static))

@@ -168,7 +168,10 @@ impl fmt::Display for BagReport {
             }
         }
         if !self.sensors.is_empty() {
-            writeln!(f, "sensor messages against the tree (would tf2 transform them):")?;
+            writeln!(
+                f,
+                "sensor messages against the tree (would tf2 transform them):"
+            )?;
             for sensor in &self.sensors {
                 write_sensor(f, sensor)?;
             }

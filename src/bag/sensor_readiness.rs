@@ -15,7 +15,7 @@
 //! - per edge and per frame name, a few words.
 //!
 //! So memory grows by 24 bytes per transform and per sensor message, only for a bag that
-//! has sensor topics (2.4 M transforms: 58 MB).
+//! has sensor topics (2.4 M transforms: about 57 MB).
 //!
 //! The replay is exact and cheap: the transforms are fed to the model in log-time order
 //! (file order for ties); a message is first tried at `L` with everything logged up to
@@ -68,9 +68,7 @@ impl NeverReason {
             LookupFailure::Loop => NeverReason::UnknownFrame,
             LookupFailure::NoPath => NeverReason::NoPath,
             LookupFailure::Extrapolation(Extrapolation::Past) => NeverReason::ExtrapolationPast,
-            LookupFailure::Extrapolation(Extrapolation::Future) => {
-                NeverReason::ExtrapolationFuture
-            }
+            LookupFailure::Extrapolation(Extrapolation::Future) => NeverReason::ExtrapolationFuture,
             LookupFailure::Extrapolation(Extrapolation::OnlyTime) => NeverReason::NoData,
         }
     }
@@ -388,7 +386,10 @@ impl SensorRecorder {
                 continue;
             };
             if given.is_empty() {
-                let target = default_targets.get(message.frame as usize).copied().flatten();
+                let target = default_targets
+                    .get(message.frame as usize)
+                    .copied()
+                    .flatten();
                 queries.push(Query::new(m, target));
             } else {
                 for t in 0..given.len() as u32 {
@@ -718,8 +719,24 @@ mod tests {
     }
 
     /// Edge numbers stand for the auditor's: one per (parent, child, static).
-    fn tf(r: &mut SensorRecorder, edge: usize, parent: &str, child: &str, stamp_ms: i64, log_ms: i64, is_static: bool) {
-        r.transform(edge, parent, child, IDENTITY, stamp_ms * MS, log_ms * MS, is_static);
+    fn tf(
+        r: &mut SensorRecorder,
+        edge: usize,
+        parent: &str,
+        child: &str,
+        stamp_ms: i64,
+        log_ms: i64,
+        is_static: bool,
+    ) {
+        r.transform(
+            edge,
+            parent,
+            child,
+            IDENTITY,
+            stamp_ms * MS,
+            log_ms * MS,
+            is_static,
+        );
     }
 
     fn outcomes(r: SensorRecorder) -> Vec<(String, Option<String>, Outcome)> {
@@ -755,7 +772,10 @@ mod tests {
         // Ahead of every tf of the bag.
         r.message(7, "camera", 5000 * MS, 600 * MS);
         let got = outcomes(r);
-        assert_eq!(got[0], ("camera".into(), Some("map".into()), ready(50, true)));
+        assert_eq!(
+            got[0],
+            ("camera".into(), Some("map".into()), ready(50, true))
+        );
         assert_eq!(got[1].2, ready(0, false));
         assert_eq!(got[2].2, Outcome::Never(NeverReason::ExtrapolationFuture));
     }
@@ -805,7 +825,14 @@ mod tests {
         r.message(1, "nowhere", 100 * MS, 100 * MS);
         r.message(1, "/camera", 200 * MS, 200 * MS);
         let got = outcomes(r);
-        assert_eq!(got[0], ("nowhere".into(), None, Outcome::Never(NeverReason::UnknownFrame)));
+        assert_eq!(
+            got[0],
+            (
+                "nowhere".into(),
+                None,
+                Outcome::Never(NeverReason::UnknownFrame)
+            )
+        );
         assert_eq!(got[1].1.as_deref(), Some("map"));
         assert_eq!(got[1].2, Outcome::Never(NeverReason::UnknownFrame));
     }

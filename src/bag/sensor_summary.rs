@@ -253,8 +253,8 @@ fn add_findings(
     if group.late.count > 0 {
         let max_ms = report.suggested_wait_ms;
         let span_s = group.all.last_ns.saturating_sub(group.all.first_ns) as f64 * 1e-9;
-        let rate_hz = (group.all.count > 1 && span_s > 0.0)
-            .then(|| (group.all.count - 1) as f64 / span_s);
+        let rate_hz =
+            (group.all.count > 1 && span_s > 0.0).then(|| (group.all.count - 1) as f64 / span_s);
         let queue = rate_hz.map_or(String::new(), |hz| {
             // The slowest message plus those that arrive while it waits.
             let depth = 1 + (max_ms * 1e-3 * hz).floor() as u64;
@@ -461,8 +461,16 @@ mod tests {
             late.message
         );
         // 6 messages over 200 ms: 25 Hz; 48 ms at 25 Hz is the slowest plus one more.
-        assert!(late.message.contains("a queue of 2 at 25 Hz"), "{}", late.message);
-        assert!(found.iter().any(|f| f.check == BagCheck::SensorNotTransformable));
+        assert!(
+            late.message.contains("a queue of 2 at 25 Hz"),
+            "{}",
+            late.message
+        );
+        assert!(
+            found
+                .iter()
+                .any(|f| f.check == BagCheck::SensorNotTransformable)
+        );
     }
 
     #[test]
@@ -481,7 +489,10 @@ mod tests {
         let checks: Vec<&str> = found.iter().map(|f| f.check.name()).collect();
         assert!(checks.contains(&"leading_slash"), "{checks:?}");
         assert!(checks.contains(&"sensor_unknown_frame"), "{checks:?}");
-        let slash = found.iter().find(|f| f.check == BagCheck::LeadingSlash).unwrap();
+        let slash = found
+            .iter()
+            .find(|f| f.check == BagCheck::LeadingSlash)
+            .unwrap();
         assert!(slash.message.contains("MessageFilter"), "{}", slash.message);
     }
 }

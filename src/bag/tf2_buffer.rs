@@ -69,7 +69,9 @@ pub(crate) enum Read {
 
 #[derive(Debug, Clone)]
 enum Cache {
-    Static { parent: u32 },
+    Static {
+        parent: u32,
+    },
     /// `(stamp_ns, parent)`, oldest first (tf2 keeps them newest first; same set).
     Dynamic(VecDeque<(i64, u32)>),
 }
@@ -110,7 +112,13 @@ impl Tf2Buffer {
     /// of one `/`, not empty, not its own parent, no NaN, quaternion normalised): both
     /// frames become known, the child's cache is made if it has none, and the sample is
     /// inserted or refused as `insertData` does. Returns whether it was inserted.
-    pub(crate) fn insert(&mut self, child: u32, parent: u32, stamp_ns: i64, is_static: bool) -> bool {
+    pub(crate) fn insert(
+        &mut self,
+        child: u32,
+        parent: u32,
+        stamp_ns: i64,
+        is_static: bool,
+    ) -> bool {
         self.grow(child.max(parent));
         let (cache_ns, c) = (self.cache_ns, child as usize);
         if let Some(slot) = self.exists.get_mut(c) {
@@ -465,7 +473,10 @@ mod tests {
             answer(&b, ROOT2, CAMERA, 7 * S),
             Err(LookupFailure::Extrapolation(Extrapolation::Future))
         );
-        assert_eq!(answer(&b, ROOT2, CAMERA, 5 * S + 1), Err(LookupFailure::NoPath));
+        assert_eq!(
+            answer(&b, ROOT2, CAMERA, 5 * S + 1),
+            Err(LookupFailure::NoPath)
+        );
     }
 
     #[test]
@@ -493,7 +504,11 @@ mod tests {
         );
         assert_eq!(
             reads,
-            vec![(BASE, Read::Parent(ODOM)), (ODOM, Read::Failed), (CAMERA, Read::Failed)]
+            vec![
+                (BASE, Read::Parent(ODOM)),
+                (ODOM, Read::Failed),
+                (CAMERA, Read::Failed)
+            ]
         );
     }
 

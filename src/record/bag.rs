@@ -21,8 +21,8 @@ use thiserror::Error;
 use super::layout::bag::{DELAY, RATE, SEGMENTS, SENSOR_FAILURES, SENSOR_WAIT, STATIC_EDGE};
 use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
 use crate::bag::{
-    BagCheck, BagError, BagFinding, BagOptions, BagReport, MessageOutcome, Outcome,
-    SampleObserver, TransformSample, audit_bag_observed,
+    BagCheck, BagError, BagFinding, BagOptions, BagReport, MessageOutcome, Outcome, SampleObserver,
+    TransformSample, audit_bag_observed,
 };
 use crate::check::Severity;
 
@@ -134,7 +134,8 @@ impl BagRecorder {
         };
         self.rec
             .set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, log_ns);
-        self.rec.set_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp_ns);
+        self.rec
+            .set_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp_ns);
         let result = self.rec.log(entity, rows);
         self.rec.reset_time();
         result
@@ -313,7 +314,8 @@ impl SampleObserver for BagRecorder {
                     o.topic,
                     o.frame,
                     o.stamp_ns as f64 * 1e-9,
-                    o.target.unwrap_or("(no tree: no transform names the frame)")
+                    o.target
+                        .unwrap_or("(no tree: no transform names the frame)")
                 ),
                 rerun::TextLogLevel::WARN,
             )),
@@ -769,7 +771,10 @@ pub fn record_bag(
         recorder.flush_edge(index);
     }
     let sensor_views = SensorViews {
-        waits: recorder.sensors.iter().any(|(_, rows)| !rows.log_ns.is_empty()),
+        waits: recorder
+            .sensors
+            .iter()
+            .any(|(_, rows)| !rows.log_ns.is_empty()),
         failures: recorder.sensor_messages > 0,
     };
     recorder.flush_sensors();
