@@ -7,15 +7,17 @@
 //! decided while the bag streams. What is kept instead, and replayed at the end:
 //!
 //! - every transform tf2 would not refuse outright, as `(log_ns, stamp_ns, edge)` (24 bytes
-//!   each) from the moment the bag's first sensor topic is announced. Before that, the
-//!   transforms go into a running model of tf2's buffer ([`Tf2Buffer`], at most one cache
-//!   length of stamps per frame), which the replay starts from; a bag without sensor
-//!   topics therefore keeps nothing per transform;
+//!   each), from the bag's first sensor message on. Before it, the transforms go into a
+//!   running model of tf2's buffer ([`Tf2Buffer`], at most one cache length of stamps per
+//!   frame), which the replay starts from; a bag without sensor messages therefore keeps
+//!   nothing per transform (transforms logged before the first sensor message but written
+//!   after it in the file, which recorders do not do, are taken in file order);
 //! - every sensor message as `(log_ns, stamp_ns, topic, frame)` (24 bytes), its header only;
 //! - per edge and per frame name, a few words.
 //!
 //! So memory grows by 24 bytes per transform and per sensor message, only for a bag that
-//! has sensor topics (2.4 M transforms: about 57 MB).
+//! has sensor messages (2.4 M transforms: about 57 MB; measured, 56 MB more peak memory
+//! than the same bag without its camera).
 //!
 //! The replay is exact and cheap: the transforms are fed to the model in log-time order
 //! (file order for ties); a message is first tried at `L` with everything logged up to
@@ -216,21 +218,22 @@ impl SensorRecorder {
         }
     }
 
-    /// A sensor topic's channel: from now on every transform is kept for the replay.
+    /// A sensor topic's channel.
     pub(crate) fn channel(&mut self, id: u32, topic: &str, type_name: &str) {
         let number = self.topics.number(topic);
         if self.topic_types.len() <= number as usize {
             self.topic_types.push(type_name.to_owned());
         }
         self.channels.insert(id, number);
-        self.recording = true;
     }
 
-    /// One sensor message's header.
+    /// One sensor message's header: from the first on, every transform is kept for the
+    /// replay, which starts from the buffer as it stands now.
     pub(crate) fn message(&mut self, channel: u32, frame_id: &str, stamp_ns: i64, log_ns: i64) {
         let Some(&topic) = self.channels.get(&channel) else {
             return;
         };
+        self.recording = true;
         let frame = self.message_frames.number(frame_id);
         self.messages.push(Message {
             log_ns,
@@ -377,7 +380,10 @@ impl SensorRecorder {
                 Some(target_names.number(self.frames.name(root)))
             })
             .collect();
-        self.inserts.sort_by_key(|i| i.log_ns);
+        // A bag is written in log-time order, nearly always: sort only when it is not.
+        if !self.inserts.is_sorted_by_key(|i| i.log_ns) {
+            self.inserts.sort_by_key(|i| i.log_ns);
+        }
         let mut order: Vec<u32> = (0..self.messages.len() as u32).collect();
         order.sort_by_key(|&m| self.messages.get(m as usize).map_or(0, |m| m.log_ns));
         let mut queries: Vec<Query> = Vec::new();
@@ -764,13 +770,14 @@ mod tests {
     fn a_message_waits_for_the_tf_that_covers_its_stamp() {
         let mut r = recorder(&[], 0);
         r.channel(7, "/image", "sensor_msgs/msg/Image");
-        robot(&mut r, 1000);
         // Stamped 50 ms after the newest map -> odom at its arrival: ready at the next one.
         r.message(7, "camera", 345 * MS, 350 * MS);
         // Covered at arrival.
         r.message(7, "camera", 250 * MS, 350 * MS);
         // Ahead of every tf of the bag.
         r.message(7, "camera", 5000 * MS, 600 * MS);
+        // Written after the messages; the replay takes them in log-time order.
+        robot(&mut r, 1000);
         let got = outcomes(r);
         assert_eq!(
             got[0],
@@ -784,10 +791,11 @@ mod tests {
     fn the_wait_decides_late_and_the_reason_is_taken_at_its_end() {
         let mut r = recorder(&[], 60);
         r.channel(7, "/image", "sensor_msgs/msg/Image");
-        robot(&mut r, 300);
         r.message(7, "camera", 345 * MS, 350 * MS);
         // Stamped before the oldest tf held (past), never.
         r.message(7, "camera", -100 * MS, 150 * MS);
+        // Written after the messages; the replay takes them in log-time order.
+        robot(&mut r, 300);
         // In log-time order: the one logged at 150 ms first.
         let got = outcomes(r);
         assert_eq!(got[0].2, Outcome::Never(NeverReason::ExtrapolationPast));
@@ -798,12 +806,13 @@ mod tests {
     fn unknown_slashed_and_unconnected_frames_have_their_reasons() {
         let mut r = recorder(&["map"], 0);
         r.channel(1, "/scan", "sensor_msgs/msg/LaserScan");
-        robot(&mut r, 300);
-        tf(&mut r, 2, "robot2/odom", "laser2", 0, 0, true);
         r.message(1, "nowhere", 100 * MS, 100 * MS);
         r.message(1, "/camera", 90 * MS, 100 * MS);
         r.message(1, "laser2", 90 * MS, 100 * MS);
         r.message(1, "map", 90 * MS, 100 * MS);
+        // Written after the messages; the replay takes them in log-time order.
+        robot(&mut r, 300);
+        tf(&mut r, 2, "robot2/odom", "laser2", 0, 0, true);
         let got = outcomes(r);
         let reasons: Vec<Outcome> = got.iter().map(|g| g.2).collect();
         assert_eq!(
@@ -821,9 +830,10 @@ mod tests {
     fn a_default_target_is_the_root_and_unknown_frames_have_none() {
         let mut r = recorder(&[], 0);
         r.channel(1, "/scan", "sensor_msgs/msg/LaserScan");
-        robot(&mut r, 300);
         r.message(1, "nowhere", 100 * MS, 100 * MS);
         r.message(1, "/camera", 200 * MS, 200 * MS);
+        // Written after the messages; the replay takes them in log-time order.
+        robot(&mut r, 300);
         let got = outcomes(r);
         assert_eq!(
             got[0],
@@ -853,12 +863,26 @@ mod tests {
     }
 
     #[test]
+    fn nothing_is_kept_per_transform_before_the_first_sensor_message() {
+        let mut r = recorder(&[], 0);
+        r.channel(1, "/image", "sensor_msgs/msg/Image");
+        robot(&mut r, 1000);
+        assert!(r.inserts.is_empty());
+        r.message(1, "camera", 990 * MS, 1000 * MS);
+        tf(&mut r, 1, "map", "odom", 1095, 1100, false);
+        assert_eq!(r.inserts.len(), 1);
+        // The replay starts from the running model: the message is covered at arrival.
+        assert_eq!(outcomes(r)[0].2, ready(0, false));
+    }
+
+    #[test]
     fn a_frame_that_appears_later_wakes_its_messages() {
         let mut r = recorder(&[], 0);
         r.channel(1, "/image", "sensor_msgs/msg/Image");
-        robot(&mut r, 300);
         // laser is first published at 250 ms; a message in it at 100 ms waits for it.
         r.message(1, "laser", 0, 100 * MS);
+        // Written after the messages; the replay takes them in log-time order.
+        robot(&mut r, 300);
         tf(&mut r, 5, "odom", "laser", 0, 250, true);
         let got = outcomes(r);
         // Stamp 0 asks for the latest common time: the static edge and map -> odom.
