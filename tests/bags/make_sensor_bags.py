@@ -47,6 +47,9 @@ CAMERA_INFO = "sensor_msgs/msg/CameraInfo"
 SCAN = "sensor_msgs/msg/LaserScan"
 CLOUD = "sensor_msgs/msg/PointCloud2"
 STRING = "std_msgs/msg/String"
+ODOMETRY = "nav_msgs/msg/Odometry"
+IMU = "sensor_msgs/msg/Imu"
+FIX = "sensor_msgs/msg/NavSatFix"
 
 START_NS = 1_700_000_000 * 10**9  # log time 0 of every bag (wall clock, ns)
 MS = 1_000_000
@@ -64,6 +67,8 @@ CAMERA_LINK = ("base_link", "camera_link", (0.12, 0.0, 0.31), IDENTITY)
 CAMERA_OPTICAL = ("camera_link", "camera_color_optical_frame", (0.0, 0.015, 0.0), OPTICAL_XYZW)
 LASER = ("base_link", "laser", (0.2, 0.0, 0.15), IDENTITY)
 VELODYNE = ("base_link", "velodyne", (0.0, 0.0, 0.6), IDENTITY)
+IMU_LINK = ("base_link", "imu_link", (0.0, 0.0, 0.2), IDENTITY)
+GPS = ("base_link", "gps", (-0.1, 0.0, 0.8), IDENTITY)
 WRIST_CAMERA = ("tool0", "wrist_camera_optical_frame", (0.0, 0.05, 0.04), OPTICAL_XYZW)
 
 
@@ -127,6 +132,39 @@ def point_cloud(stamp_ns, frame_id, seq):
     return T[CLOUD](header=header(stamp_ns, frame_id), height=1, width=len(points), fields=fields,
                     is_bigendian=False, point_step=12, row_step=12 * len(points),
                     data=np.frombuffer(points.tobytes(), dtype=np.uint8), is_dense=True)
+
+
+def odometry(stamp_ns, frame_id, seq):
+    g = T
+    return g[ODOMETRY](
+        header=header(stamp_ns, frame_id), child_frame_id="base_link",
+        pose=g["geometry_msgs/msg/PoseWithCovariance"](
+            pose=g["geometry_msgs/msg/Pose"](
+                position=g["geometry_msgs/msg/Point"](x=0.05 * seq, y=0.0, z=0.0),
+                orientation=g["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0)),
+            covariance=np.zeros(36, dtype=np.float64)),
+        twist=g["geometry_msgs/msg/TwistWithCovariance"](
+            twist=g["geometry_msgs/msg/Twist"](
+                linear=g["geometry_msgs/msg/Vector3"](x=0.5, y=0.0, z=0.0),
+                angular=g["geometry_msgs/msg/Vector3"](x=0.0, y=0.0, z=0.1)),
+            covariance=np.zeros(36, dtype=np.float64)))
+
+
+def imu(stamp_ns, frame_id, seq):
+    v3 = T["geometry_msgs/msg/Vector3"]
+    cov = np.zeros(9, dtype=np.float64)
+    return T[IMU](header=header(stamp_ns, frame_id),
+                  orientation=T["geometry_msgs/msg/Quaternion"](x=0.0, y=0.0, z=0.0, w=1.0),
+                  orientation_covariance=cov, angular_velocity=v3(x=0.0, y=0.0, z=0.1),
+                  angular_velocity_covariance=cov,
+                  linear_acceleration=v3(x=0.0, y=0.0, z=9.81), linear_acceleration_covariance=cov)
+
+
+def nav_sat_fix(stamp_ns, frame_id, seq):
+    return T[FIX](header=header(stamp_ns, frame_id),
+                  status=T["sensor_msgs/msg/NavSatStatus"](status=0, service=1),
+                  latitude=48.1 + 1e-6 * seq, longitude=11.5, altitude=520.0,
+                  position_covariance=np.zeros(9, dtype=np.float64), position_covariance_type=0)
 
 
 class Bag:
@@ -202,10 +240,17 @@ def robot_statics(bag, log_ns=0, extra=()):
 
 
 def b_clean():
-    """Every sensor message stamped behind the tf already logged: all ready at wait 0."""
+    """Every sensor message stamped behind the tf already logged: all ready at wait 0. One
+    topic, /odometry/filtered, sits on the boundary: logged at the same time as the map ->
+    odom transform with its stamp, before it in the file."""
     end = 3000 * MS
     b = Bag()
     robot_statics(b)
+    # A boundary: odometry in `odom` logged in the same nanosecond as a map -> odom transform and
+    # before it in the file, stamped exactly as that transform. tf2 can place it at arrival
+    # only if everything logged up to that time counts (and the newest sample's own stamp).
+    b.periodic("/odometry/filtered", ODOMETRY, lambda s, q: odometry(s, "odom", q),
+               207 * MS, end - 50 * MS, 100 * MS, lag(TF_DELAY_NS))
     b.base(end)
     # A camera: exposure 25 ms before the message is logged; tf is 2 ms behind and at 50 Hz,
     # so at arrival tf already holds a sample on each edge newer than the image's stamp.
@@ -348,6 +393,35 @@ def b_two_trees():
     b.camera(200 * MS, end - 50 * MS, lag(25 * MS))
     b.camera(210 * MS, end - 50 * MS, lag(25 * MS), frame="wrist_camera_optical_frame",
              ns="/wrist_camera", period_ns=10**9 // 15)
+    # One topic in both trees (a merged cloud alternating its frame): by default two entries,
+    # one per root; against one target, one entry with both frame_ids.
+    b.periodic("/merged/points", CLOUD,
+               lambda s, q: point_cloud(s, ("camera_color_optical_frame", "wrist_camera_optical_frame")[q % 2], q),
+               260 * MS, end - 50 * MS, 100 * MS, lag(40 * MS))
+    return b
+
+
+def b_header_mistakes():
+    """Header mistakes of real drivers on the clean robot: an IMU driver that leaves frame_id
+    empty (/imu/data; /imu/data_raw says imu_link), a camera driver whose camera_info is never
+    stamped (stamp 0: tf2 then uses the latest common time), and a GPS receiver that stamps
+    in GPS time, 18 s ahead of UTC (/gps/fix: extrapolation into the future, never ready)."""
+    end = 3000 * MS
+    b = Bag()
+    robot_statics(b, extra=[IMU_LINK, GPS])
+    b.base(end)
+    b.periodic("/camera/color/image_raw", IMAGE,
+               lambda s, q: image(s, "camera_color_optical_frame", q), 200 * MS, end - 50 * MS,
+               HZ30_NS, lag(25 * MS))
+    b.periodic("/camera/color/camera_info", CAMERA_INFO,
+               lambda s, q: camera_info(s, "camera_color_optical_frame"), 200 * MS + 100_000,
+               end - 50 * MS, HZ30_NS, lambda log, q: -START_NS)
+    b.periodic("/imu/data", IMU, lambda s, q: imu(s, "", q), 203 * MS, end - 50 * MS,
+               20 * MS, lag(5 * MS))
+    b.periodic("/imu/data_raw", IMU, lambda s, q: imu(s, "imu_link", q), 204 * MS, end - 50 * MS,
+               20 * MS, lag(5 * MS))
+    b.periodic("/gps/fix", FIX, lambda s, q: nav_sat_fix(s, "gps", q), 250 * MS, end - 50 * MS,
+               200 * MS, lambda log, q: log + 18 * 10**9)
     return b
 
 
@@ -381,6 +455,7 @@ BAGS = [
     ("localization_lag.mcap", b_localization_lag, "mcap-zstd"),
     ("unknown_frames.mcap", b_unknown_frames, "rosbags-mcap"),
     ("two_trees.mcap", b_two_trees, "rosbags-mcap"),
+    ("header_mistakes.mcap", b_header_mistakes, "mcap-zstd"),
     ("single_sample.mcap", b_single_sample, "mcap-zstd"),
 ]
 
@@ -426,9 +501,17 @@ def write_mcap_zstd(path, bag):
 # ---------------------------------------------------------------------------
 
 def starts_with_header(schema_text):
-    first = next((line.strip() for line in schema_text.splitlines()
-                  if line.strip() and not line.strip().startswith("#")), "")
-    return first.split()[0] in ("std_msgs/Header", "std_msgs/msg/Header", "Header") if first else False
+    """Whether the first field of the (top-level) definition is a std_msgs/Header. Constants
+    (`uint8 COVARIANCE_TYPE_UNKNOWN=0`, which rosbags writes before the fields of NavSatFix)
+    are no fields; comments and blank lines are skipped."""
+    for line in schema_text.splitlines():
+        text = line.split("#", 1)[0].strip()
+        if not text or "=" in text:
+            continue
+        if text.startswith("MSG:") or text.startswith("==="):
+            return False
+        return text.split()[0] in ("std_msgs/Header", "std_msgs/msg/Header", "Header")
+    return False
 
 
 def read_mcap(path):

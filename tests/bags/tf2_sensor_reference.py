@@ -57,15 +57,17 @@ OUT_PATH = os.path.join(SENSORS, "expected.json")
 DEFAULT = (0, 10, [])
 RUNS = [
     ("clean.mcap",) + DEFAULT,
-    ("clean.mcap", 0, 10, ["base_link"]),
+    ("clean.mcap", 0, 10, ["odom"]),
     ("clean.db3",) + DEFAULT,
     ("camera_ahead.mcap",) + DEFAULT,
     ("camera_ahead.mcap", 50, 10, []),
+    ("camera_ahead.mcap", 20, 10, []),
     ("camera_ahead.db3",) + DEFAULT,
     ("lidar_jump.mcap",) + DEFAULT,
     ("lidar_jump.mcap", 50, 2, ["odom"]),
     ("stale.mcap",) + DEFAULT,
     ("stale.mcap", 0, 1, []),
+    ("stale.mcap", 0, 1.5, []),
     ("startup.mcap",) + DEFAULT,
     ("startup.mcap", 50, 10, []),
     ("localization_lag.mcap",) + DEFAULT,
@@ -76,6 +78,8 @@ RUNS = [
     ("two_trees.mcap",) + DEFAULT,
     ("two_trees.mcap", 0, 10, ["map"]),
     ("two_trees.mcap", 0, 10, ["map", "arm_base_link"]),
+    ("header_mistakes.mcap",) + DEFAULT,
+    ("header_mistakes.mcap", 0, 10, ["map"]),
     ("single_sample.mcap",) + DEFAULT,
 ]
 
@@ -403,7 +407,7 @@ def main():
         check(key, run)
         bags[key] = run
     # What the set must show.
-    for key in ("clean.mcap", "clean.db3", "clean.mcap?wait_ms=0&cache_s=10&target=base_link"):
+    for key in ("clean.mcap", "clean.db3", "clean.mcap?wait_ms=0&cache_s=10&target=odom"):
         for e in bags[key]["sensors"]:
             if e["ready"] != e["messages"]:
                 raise RuntimeError(f"{key} {e['topic']}: not all ready")
