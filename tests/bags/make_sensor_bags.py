@@ -35,6 +35,7 @@ from mcap.reader import make_reader
 from mcap.writer import CompressionType, Writer as McapWriter
 from rosbags.rosbag2 import StoragePlugin, Writer
 from rosbags.typesys import Stores, get_typestore
+from rosbags.typesys.base import Nodetype
 
 TS = get_typestore(Stores.ROS2_HUMBLE)
 T = TS.types
@@ -50,6 +51,7 @@ STRING = "std_msgs/msg/String"
 ODOMETRY = "nav_msgs/msg/Odometry"
 IMU = "sensor_msgs/msg/Imu"
 FIX = "sensor_msgs/msg/NavSatFix"
+MARKER = "visualization_msgs/msg/Marker"
 
 START_NS = 1_700_000_000 * 10**9  # log time 0 of every bag (wall clock, ns)
 MS = 1_000_000
@@ -165,6 +167,42 @@ def nav_sat_fix(stamp_ns, frame_id, seq):
                   status=T["sensor_msgs/msg/NavSatStatus"](status=0, service=1),
                   latitude=48.1 + 1e-6 * seq, longitude=11.5, altitude=520.0,
                   position_covariance=np.zeros(9, dtype=np.float64), position_covariance_type=0)
+
+
+NUMPY_OF = {"int8": np.int8, "uint8": np.uint8, "int16": np.int16, "uint16": np.uint16,
+            "int32": np.int32, "uint32": np.uint32, "int64": np.int64, "uint64": np.uint64,
+            "float32": np.float32, "float64": np.float64}
+
+
+def default_of(typename):
+    """A message of this type with every field zero / empty (nested messages too)."""
+    _, fields = TS.fielddefs[typename]
+    return TS.types[typename](**{name: _default_value(nt, desc) for name, (nt, desc) in fields})
+
+
+def _default_value(nodetype, desc):
+    if nodetype == Nodetype.BASE:
+        return "" if desc[0] == "string" else False if desc[0] == "bool" else \
+            0.0 if desc[0].startswith("float") else 0
+    if nodetype == Nodetype.NAME:
+        return default_of(desc)
+    (sub_type, sub_desc), length = desc
+    numeric = sub_type == Nodetype.BASE and sub_desc[0] in NUMPY_OF
+    if nodetype == Nodetype.ARRAY:
+        return np.zeros(length, dtype=NUMPY_OF[sub_desc[0]]) if numeric else \
+            [_default_value(sub_type, sub_desc) for _ in range(length)]
+    return np.zeros(0, dtype=NUMPY_OF[sub_desc[0]]) if numeric else []
+
+
+def marker(stamp_ns, frame_id, seq):
+    """visualization_msgs/msg/Marker: its definition has constants before its header."""
+    m = default_of(MARKER)
+    m.header = header(stamp_ns, frame_id)
+    m.ns, m.id, m.type = "obstacles", seq, 2  # SPHERE
+    m.pose.position.x, m.pose.orientation.w = 1.5, 1.0
+    m.scale.x = m.scale.y = m.scale.z = 0.3
+    m.color.g = m.color.a = 1.0
+    return m
 
 
 class Bag:
@@ -405,7 +443,9 @@ def b_header_mistakes():
     """Header mistakes of real drivers on the clean robot: an IMU driver that leaves frame_id
     empty (/imu/data; /imu/data_raw says imu_link), a camera driver whose camera_info is never
     stamped (stamp 0: tf2 then uses the latest common time), and a GPS receiver that stamps
-    in GPS time, 18 s ahead of UTC (/gps/fix: extrapolation into the future, never ready)."""
+    in GPS time, 18 s ahead of UTC (/gps/fix: extrapolation into the future, never ready).
+    NavSatFix (as rosbags writes it) and Marker (as every ROS 2 recorder writes it) define
+    constants before their header field: sensor topics all the same."""
     end = 3000 * MS
     b = Bag()
     robot_statics(b, extra=[IMU_LINK, GPS])
@@ -422,6 +462,9 @@ def b_header_mistakes():
                20 * MS, lag(5 * MS))
     b.periodic("/gps/fix", FIX, lambda s, q: nav_sat_fix(s, "gps", q), 250 * MS, end - 50 * MS,
                200 * MS, lambda log, q: log + 18 * 10**9)
+    # Marker's definition, in real bags too, lists its constants before `std_msgs/Header header`.
+    b.periodic("/visualization_marker", MARKER, lambda s, q: marker(s, "base_link", q), 270 * MS,
+               end - 50 * MS, 500 * MS, lag(30 * MS))
     return b
 
 
