@@ -90,10 +90,12 @@ pub(crate) fn starts_with_header(type_name: &str, schema_text: Option<&str>) -> 
         return true;
     }
     if let Some(text) = schema_text {
+        // Constants (`uint8 STATUS_FIX=0`, as NavSatFix and Marker list before their
+        // header) are no fields.
         let first_field = text
             .lines()
             .map(|line| line.split('#').next().unwrap_or("").trim())
-            .find(|line| !line.is_empty());
+            .find(|line| !line.is_empty() && !line.contains('='));
         return first_field.is_some_and(|field| {
             let mut words = field.split_whitespace();
             let ty = words.next().unwrap_or("");
@@ -146,6 +148,9 @@ mod tests {
             "my_msgs/msg/Thing",
             Some("uint32 height\n")
         ));
+        let constants_first =
+            "int8 STATUS_NO_FIX =  -1 # comment\nuint8 ADD=0\n\nstd_msgs/Header header\n";
+        assert!(starts_with_header("my_msgs/msg/Fix", Some(constants_first)));
         assert!(starts_with_header("sensor_msgs/msg/Imu", None));
         assert!(starts_with_header("vision_msgs/msg/Detection2DArray", None));
         assert!(starts_with_header("geometry_msgs/msg/WrenchStamped", None));
