@@ -98,7 +98,11 @@ fn write_sensor(f: &mut fmt::Formatter<'_>, s: &SensorReport) -> fmt::Result {
         "  {} [{}] {} -> {}: {} messages, {} ready, {} late",
         s.topic,
         s.type_name,
-        s.frame_ids.join(", "),
+        s.frame_ids
+            .iter()
+            .map(|f| if f.is_empty() { "\"\"" } else { f.as_str() })
+            .collect::<Vec<_>>()
+            .join(", "),
         target,
         s.messages,
         s.ready,
