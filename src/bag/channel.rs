@@ -103,7 +103,9 @@ pub(crate) fn starts_with_header(type_name: &str, schema_text: Option<&str>) -> 
                 && words.next().is_some()
         });
     }
-    HEADER_FIRST_TYPES.contains(&type_name)
+    // The whole `geometry_msgs/*Stamped` family starts with its header.
+    let stamped = type_name.starts_with("geometry_msgs/msg/") && type_name.ends_with("Stamped");
+    stamped || HEADER_FIRST_TYPES.contains(&type_name)
 }
 
 /// The role of a channel with this topic, type name, message encoding and schema text.
@@ -154,6 +156,11 @@ mod tests {
         assert!(starts_with_header("sensor_msgs/msg/Imu", None));
         assert!(starts_with_header("vision_msgs/msg/Detection2DArray", None));
         assert!(starts_with_header("geometry_msgs/msg/WrenchStamped", None));
+        assert!(starts_with_header(
+            "geometry_msgs/msg/PoseArrayStamped",
+            None
+        ));
+        assert!(!starts_with_header("geometry_msgs/msg/Pose", None));
         assert!(!starts_with_header("std_msgs/msg/String", None));
     }
 

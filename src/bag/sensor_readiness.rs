@@ -187,6 +187,8 @@ pub(crate) struct SensorRecorder {
     inserts: Vec<Insert>,
     /// The parent of the last transform of each child frame, by frame number.
     last_parent: Vec<Option<u32>>,
+    /// Whether a transform tf2 takes names the frame (as child or parent).
+    named: Vec<bool>,
     /// Channel id -> topic number.
     channels: HashMap<u32, u32>,
     /// Topic names and, by the same number, their type names.
@@ -210,6 +212,7 @@ impl SensorRecorder {
             recording: false,
             inserts: Vec::new(),
             last_parent: Vec::new(),
+            named: Vec::new(),
             channels: HashMap::new(),
             topics: Names::default(),
             topic_types: Vec::new(),
@@ -335,6 +338,15 @@ impl SensorRecorder {
         if let Some(slot) = self.last_parent.get_mut(child as usize) {
             *slot = Some(parent);
         }
+        let most = child.max(parent) as usize;
+        if self.named.len() <= most {
+            self.named.resize(most + 1, false);
+        }
+        for frame in [child, parent] {
+            if let Some(slot) = self.named.get_mut(frame as usize) {
+                *slot = true;
+            }
+        }
         if self.recording {
             self.inserts.push(Insert {
                 log_ns,
@@ -347,9 +359,13 @@ impl SensorRecorder {
     }
 
     /// The root of `frame`'s tree (one `/` stripped) in the tree of the last transform of
-    /// each child; `None` when no transform names it.
+    /// each child; `None` when no transform tf2 takes names it (one it refuses, for a NaN,
+    /// does not count).
     fn default_target(&self, frame: &str) -> Option<u32> {
         let mut at = self.frames.get(strip_slash(frame))?;
+        if !self.named.get(at as usize).copied().unwrap_or(false) {
+            return None;
+        }
         // A loop has no root: stop where it closes.
         let mut seen = std::collections::HashSet::new();
         while let Some(Some(parent)) = self.last_parent.get(at as usize) {
@@ -860,6 +876,24 @@ mod tests {
         let got = outcomes(r);
         assert_eq!(got[0].2, Outcome::Never(NeverReason::NoData));
         assert_eq!(got[1].2, ready(0, false));
+    }
+
+    #[test]
+    fn a_frame_only_in_refused_transforms_has_no_target() {
+        let mut r = recorder(&[], 0);
+        r.channel(1, "/image", "sensor_msgs/msg/Image");
+        r.message(1, "camera", 100 * MS, 100 * MS);
+        // tf2 refuses a quaternion this far from unit: the frame stays unknown.
+        r.transform(0, "base_link", "camera", [0.0, 0.0, 0.0, 2.0], 0, 0, true);
+        let got = outcomes(r);
+        assert_eq!(
+            got[0],
+            (
+                "camera".into(),
+                None,
+                Outcome::Never(NeverReason::UnknownFrame)
+            )
+        );
     }
 
     #[test]
