@@ -157,7 +157,7 @@ mod tests {
         assert!(starts_with_header("vision_msgs/msg/Detection2DArray", None));
         assert!(starts_with_header("geometry_msgs/msg/WrenchStamped", None));
         assert!(starts_with_header(
-            "geometry_msgs/msg/PoseArrayStamped",
+            "geometry_msgs/msg/TransformStamped",
             None
         ));
         assert!(!starts_with_header("geometry_msgs/msg/Pose", None));
