@@ -7,7 +7,7 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use frame_audit::bag::{BagError, BagOptions, BagReport, audit_bag, expand_bag_paths};
+use frame_audit::bag::{BagError, BagFinding, BagOptions, BagReport, audit_bag, expand_bag_paths};
 use frame_audit::check::Severity;
 
 fn bags() -> PathBuf {
@@ -24,8 +24,21 @@ fn expected() -> serde_json::Value {
     serde_json::from_str(&text).unwrap()
 }
 
+/// The tree's findings: not the sensor audit's (the `/target` points of these bags wait
+/// 90 ms for their tf, an informational `sensor_late`; `tests/bag_audit.rs` covers those).
+fn tree_findings(report: &BagReport) -> Vec<&BagFinding> {
+    report
+        .findings
+        .iter()
+        .filter(|f| !f.check.name().starts_with("sensor_"))
+        .collect()
+}
+
 fn checks(report: &BagReport) -> Vec<&'static str> {
-    report.findings.iter().map(|f| f.check.name()).collect()
+    tree_findings(report)
+        .iter()
+        .map(|f| f.check.name())
+        .collect()
 }
 
 #[test]
@@ -45,11 +58,14 @@ fn a_split_bag_carries_its_statics_to_the_later_files() {
                 assert_eq!(a.count, b.count, "{name}: {} -> {}", a.parent, a.child);
             }
         }
+        // The sensor audit sees the statics of the first file in the later ones too: the
+        // split bag's sensor messages fare as the whole bag's.
+        assert_eq!(split.sensors, whole.sensors, "{name}");
         assert!(
-            split
-                .findings
-                .iter()
-                .all(|f| f.check.name() == "static_not_in_later_file"),
+            split.findings.iter().all(|f| {
+                f.check.name() == "static_not_in_later_file"
+                    || f.check.name().starts_with("sensor_")
+            }),
             "{name}: {:#?}",
             split.findings
         );
@@ -72,7 +88,7 @@ fn a_later_file_without_the_statics_is_named_with_the_edges_it_loses() {
             }
         }
         let mut got: BTreeMap<String, Vec<String>> = BTreeMap::new();
-        for finding in &report.findings {
+        for finding in tree_findings(&report) {
             assert_eq!(finding.severity, Severity::Info, "{finding}");
             let edge = format!("{} -> {}", finding.parent, finding.child);
             let lost = finding
@@ -93,7 +109,7 @@ fn a_later_file_without_the_statics_is_named_with_the_edges_it_loses() {
         assert_eq!(got, want, "{name}");
     }
     // Sent again in every file: nothing to say.
-    assert!(audit("split_statics_resent").findings.is_empty());
+    assert!(tree_findings(&audit("split_statics_resent")).is_empty());
 }
 
 #[test]
@@ -102,7 +118,7 @@ fn two_publishers_on_one_edge_are_found_with_both_groups() {
     for (name, want) in expected["two_publishers"].as_object().unwrap() {
         let report = audit(&format!("{name}.mcap"));
         assert_eq!(checks(&report), ["two_publishers"], "{name}: {report}");
-        let finding = &report.findings[0];
+        let finding = tree_findings(&report)[0];
         assert_eq!(finding.parent, want["parent"].as_str().unwrap());
         assert_eq!(finding.child, want["child"].as_str().unwrap());
         assert_eq!(finding.severity, Severity::Warn);

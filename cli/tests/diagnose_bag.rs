@@ -399,7 +399,8 @@ fn the_bag_options_are_refused_on_a_tree_file() {
         let out = diagnose(&tree, &ns(START_NS + 2 * S), &expect, &[flag, value]);
         assert_eq!(out.status, 2, "{flag}: {}", out.stdout);
         assert!(
-            out.stderr.contains(&format!("{flag} applies to a bag input only")),
+            out.stderr
+                .contains(&format!("{flag} applies to a bag input only")),
             "{flag}: {}",
             out.stderr
         );

@@ -70,6 +70,12 @@ pub enum BagCheck {
     /// A frame named like an optical frame that the optical convention check does not
     /// judge, and why (informational; [`crate::check::optical_coverage`]).
     OpticalNotJudged,
+    /// Sensor messages in a frame tf2 refuses or does not know (`unknown_frame`).
+    SensorUnknownFrame,
+    /// Sensor messages tf2 never transforms into the target, up to the end of the bag.
+    SensorNotTransformable,
+    /// Sensor messages whose transform arrives later than the wait (`--wait`).
+    SensorLate,
 }
 
 impl BagCheck {
@@ -103,6 +109,9 @@ impl BagCheck {
             BagCheck::StaticNotInLaterFile => "static_not_in_later_file",
             BagCheck::TwoPublishers => "two_publishers",
             BagCheck::OpticalNotJudged => "optical_not_judged",
+            BagCheck::SensorUnknownFrame => "sensor_unknown_frame",
+            BagCheck::SensorNotTransformable => "sensor_not_transformable",
+            BagCheck::SensorLate => "sensor_late",
         }
     }
 }

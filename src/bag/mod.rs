@@ -43,11 +43,14 @@ mod mcap_reader;
 mod options;
 mod report;
 mod sample_checks;
+mod sensor_readiness;
+mod sensor_summary;
 mod split_checks;
 #[cfg(feature = "bag-sqlite")]
 mod sqlite_reader;
 mod static_checks;
 mod structure_checks;
+mod tf2_buffer;
 mod time_checks;
 mod tree_at;
 
@@ -67,6 +70,9 @@ pub use error::BagError;
 pub use finding::{BagCheck, BagFinding};
 pub use options::BagOptions;
 pub use report::{BagReport, BagSummary, FleetError, FleetFinding, FleetReport};
+#[cfg(feature = "rerun")]
+pub(crate) use sensor_readiness::{MessageOutcome, Outcome};
+pub use sensor_summary::{SensorReport, WaitPercentiles};
 pub use tree_at::{BagClock, BagTime, BagTree, RefusedSample, TreeAtError, TreeAtOptions, tree_at};
 
 use audit::Auditor;

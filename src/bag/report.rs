@@ -9,6 +9,7 @@ use serde::Serialize;
 use super::chain_delay::ChainReport;
 use super::edge::EdgeReport;
 use super::finding::BagFinding;
+use super::sensor_summary::SensorReport;
 use crate::check::Severity;
 
 /// What was read.
@@ -36,6 +37,9 @@ pub struct BagReport {
     pub bag: BagSummary,
     /// Every edge, sorted by parent, child, static.
     pub edges: Vec<EdgeReport>,
+    /// Would tf2 have transformed the sensor messages: one entry per topic and target,
+    /// sorted by topic, then target (`null` last). Empty when the bag has no sensor topic.
+    pub sensors: Vec<SensorReport>,
     /// The grouped findings, most severe first.
     pub findings: Vec<BagFinding>,
     /// The net delay of the chain asked for with [`super::BagOptions::chain`] (absent
@@ -138,6 +142,37 @@ fn write_chain(f: &mut fmt::Formatter<'_>, chain: &ChainReport) -> fmt::Result {
     Ok(())
 }
 
+fn write_sensor(f: &mut fmt::Formatter<'_>, s: &SensorReport) -> fmt::Result {
+    let target = s.target.as_deref().unwrap_or("(no tree)");
+    write!(
+        f,
+        "  {} [{}] {} -> {}: {} messages, {} ready, {} late",
+        s.topic,
+        s.type_name,
+        s.frame_ids
+            .iter()
+            .map(|f| if f.is_empty() { "\"\"" } else { f.as_str() })
+            .collect::<Vec<_>>()
+            .join(", "),
+        target,
+        s.messages,
+        s.ready,
+        s.late
+    )?;
+    if !s.never.is_empty() {
+        let never: Vec<String> = s.never.iter().map(|(r, c)| format!("{c} {r}")).collect();
+        write!(f, ", never: {}", never.join(", "))?;
+    }
+    if let Some(w) = s.wait_ms {
+        write!(
+            f,
+            "; wait p50 {:.1} ms, p99 {:.1} ms, max {:.1} ms",
+            w.p50, w.p99, w.max
+        )?;
+    }
+    writeln!(f)
+}
+
 impl fmt::Display for BagReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let b = &self.bag;
@@ -189,6 +224,15 @@ impl fmt::Display for BagReport {
         }
         if let Some(chain) = &self.chain {
             write_chain(f, chain)?;
+        }
+        if !self.sensors.is_empty() {
+            writeln!(
+                f,
+                "sensor messages against the tree (would tf2 transform them):"
+            )?;
+            for sensor in &self.sensors {
+                write_sensor(f, sensor)?;
+            }
         }
         if self.findings.is_empty() {
             writeln!(f, "no findings")?;

@@ -268,7 +268,11 @@ pub(crate) fn disconnected(edges: &[EdgeState], findings: &mut FindingSet) {
     }
 }
 
-/// The same frame with and without a leading `/`: two different frames for ROS 2's tf2.
+/// The same frame with and without a leading `/`. tf2's `setTransform` strips one leading
+/// `/` (ROS 1 Noetic and ROS 2 alike), so the transforms build one tree; but every lookup,
+/// message filter target or `frame_id` compared by name elsewhere sees two spellings, and
+/// `lookupTransform` refuses the one with the `/`. A warning, not an error: tf2 itself
+/// joins them.
 pub(crate) fn leading_slash(frame_uses: &BTreeMap<String, NameUse>, findings: &mut FindingSet) {
     for (name, with_slash) in frame_uses {
         let bare = name.trim_start_matches('/');
@@ -280,7 +284,7 @@ pub(crate) fn leading_slash(frame_uses: &BTreeMap<String, NameUse>, findings: &m
         };
         findings.add_many(
             BagCheck::LeadingSlash,
-            Severity::Error,
+            Severity::Warn,
             name,
             bare,
             with_slash.count,
@@ -288,9 +292,10 @@ pub(crate) fn leading_slash(frame_uses: &BTreeMap<String, NameUse>, findings: &m
             0.0,
             || {
                 format!(
-                    "\"{name}\" ({} uses, first on {}) and \"{bare}\" ({} uses, first on {}) are \
-                     the same frame to a person but two frames to tf2: the tree is split \
-                     between them. Drop the leading '/'",
+                    "\"{name}\" ({} uses, first on {}) and \"{bare}\" ({} uses, first on {}) \
+                     spell one frame two ways: tf2 strips the '/' when it stores a transform, \
+                     but refuses a lookup of \"{name}\" (frame_ids cannot start with a '/'), \
+                     and code comparing frame names sees two frames. Drop the leading '/'",
                     with_slash.count, with_slash.topic, without.count, without.topic
                 )
             },
