@@ -7,6 +7,7 @@ use std::collections::{BTreeMap, HashMap};
 use super::cdr::{TransformSample, decode_header, decode_tf_message};
 use super::channel::{ChannelRole, role_of};
 use super::edge::EdgeState;
+use super::edge_lookup::{EdgeLookup, KnownEdge};
 use super::finding::{BagCheck, FindingSet};
 use super::options::BagOptions;
 use super::report::{BagReport, BagSummary};
@@ -35,7 +36,7 @@ pub(crate) struct Auditor<'o> {
     schemas: HashMap<u32, Schema>,
     channels: HashMap<u32, ChannelRole>,
     frame_index: HashMap<String, u32>,
-    edge_index: HashMap<(u32, u32, bool), usize>,
+    edge_lookup: EdgeLookup,
     edges: Vec<EdgeState>,
     /// Uses of each frame, by the frame's number in `frame_index`.
     frame_uses: Vec<NameUse>,
@@ -56,7 +57,7 @@ impl<'o> Auditor<'o> {
             schemas: HashMap::new(),
             channels: HashMap::new(),
             frame_index: HashMap::new(),
-            edge_index: HashMap::new(),
+            edge_lookup: EdgeLookup::default(),
             edges: Vec::new(),
             frame_uses: Vec::new(),
             header_uses: BTreeMap::new(),
@@ -194,20 +195,38 @@ impl<'o> Auditor<'o> {
         if !sample_checks::accept(sample, topic, log_ns, &self.options, &mut self.findings) {
             return;
         }
-        let parent = self.frame(sample.parent, log_ns, topic);
-        let child = self.frame(sample.child, log_ns, topic);
-        let index = match self.edge_index.get(&(parent, child, is_static)) {
-            Some(&index) => index,
+        // A known edge in one lookup, its frames' uses counted as `frame` counts them; a new
+        // one numbers its frames (parent first) and takes the next edge index.
+        let index = match self
+            .edge_lookup
+            .get(sample.parent, sample.child, is_static)
+        {
+            Some(known) => {
+                for id in [known.parent, known.child] {
+                    if let Some(used) = self.frame_uses.get_mut(id as usize) {
+                        used.add(log_ns, topic);
+                    }
+                }
+                known.edge
+            }
             None => {
+                let parent = self.frame(sample.parent, log_ns, topic);
+                let child = self.frame(sample.child, log_ns, topic);
                 self.edges.push(EdgeState::new(
                     sample.parent,
                     sample.child,
                     is_static,
                     topic,
                 ));
-                let index = self.edges.len() - 1;
-                self.edge_index.insert((parent, child, is_static), index);
-                index
+                let edge = self.edges.len() - 1;
+                let known = KnownEdge {
+                    edge,
+                    parent,
+                    child,
+                };
+                self.edge_lookup
+                    .insert(sample.parent, sample.child, is_static, known);
+                edge
             }
         };
         let Some(edge) = self.edges.get_mut(index) else {

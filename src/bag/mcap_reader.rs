@@ -1,8 +1,12 @@
 //! Streams an MCAP file through the auditor with the `mcap` crate's sans-IO linear reader:
 //! no summary or footer needed (a crashed recorder's file is read as far as it goes), the
-//! file read in bounded pieces. Two stages on two cores: a thread reads the file and
-//! decompresses the chunks (zstd, lz4), the caller's thread audits them in file order; a
-//! bounded channel between them keeps a few chunks in memory at most.
+//! file read in bounded pieces. Three stages: a thread reads the file and splits it into
+//! records, one decompressing thread per core decompresses the chunks (zstd, lz4), and the
+//! caller's thread audits them in file order. A bag of sensor data is mostly decompression,
+//! which then takes every core; a bag of many small `/tf` messages is mostly auditing,
+//! which the decompression keeps fed. Bounded channels between the stages keep a few chunks
+//! in memory at most, and the chunks' buffers go back to the decompressing threads to be
+//! reused, so a long bag costs no more memory than a short one.
 //!
 //! A file that ends inside a chunk (a recorder killed mid-write, a copy cut short) keeps
 //! that chunk's intact messages: the reading stage keeps the bytes of the record being read
@@ -13,6 +17,7 @@
 
 use std::io::Read;
 use std::path::Path;
+use std::sync::Mutex;
 
 use mcap::records::{ChunkHeader, Record};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
@@ -31,23 +36,81 @@ const READ_PIECE: usize = 4 << 20;
 const RECORD_LIMIT: usize = 1 << 30;
 /// What a chunk's buffer starts at; it grows from there as the data comes.
 const INITIAL_CHUNK_CAPACITY: usize = 16 << 20;
-/// Decompressed chunks (or loose records) in flight between the two stages.
+/// Decompressed chunks (or loose records) in flight between the stages.
 const IN_FLIGHT: usize = 8;
+/// Decompressing threads at most (one per core up to this).
+const MAX_DECOMPRESSORS: usize = 4;
 
 struct PendingChunk {
     header: ChunkHeader,
     compressed: Vec<u8>,
 }
 
+/// Buffers handed back by the auditing stage (decompressed chunks) and the decompressing
+/// threads (compressed ones), reused for the next chunks.
+#[derive(Default)]
+struct Spare(Mutex<Vec<Vec<u8>>>);
+
+impl Spare {
+    fn take(&self) -> Vec<u8> {
+        let mut buffer = self
+            .0
+            .lock()
+            .ok()
+            .and_then(|mut spare| spare.pop())
+            .unwrap_or_default();
+        buffer.clear();
+        buffer
+    }
+
+    /// Keeps `buffer` for reuse; at most as many as can be in flight, so memory stays
+    /// bounded by what the stages hold.
+    fn give(&self, buffer: Vec<u8>) {
+        if let Ok(mut spare) = self.0.lock()
+            && spare.len() < 2 * IN_FLIGHT
+        {
+            spare.push(buffer);
+        }
+    }
+}
+
+/// Decompresses a chunk into `out` (cleared), as [`decompress_stream`] would: a zstd chunk
+/// whose size the header gives (up to the initial capacity) is decompressed in one call
+/// into a buffer of that size, which is several times faster than the streaming decoder
+/// and allocates nothing when `out` is reused; any other outcome than exactly that size is
+/// decompressed again by the streaming decoder, whose result (and error) is the one given.
+fn decompress(
+    chunk: &PendingChunk,
+    decompressor: &mut Option<zstd::bulk::Decompressor<'static>>,
+    mut out: Vec<u8>,
+) -> Result<Vec<u8>, String> {
+    let size = usize::try_from(chunk.header.uncompressed_size).unwrap_or(usize::MAX);
+    if chunk.header.compression == "zstd" && size <= INITIAL_CHUNK_CAPACITY {
+        out.clear();
+        out.reserve(size);
+        if decompressor.is_none() {
+            *decompressor = zstd::bulk::Decompressor::new().ok();
+        }
+        if let Some(decompressor) = decompressor.as_mut()
+            && let Ok(n) = decompressor.decompress_to_buffer(&chunk.compressed, &mut out)
+            && n == size
+        {
+            return Ok(out);
+        }
+    }
+    decompress_stream(chunk, out)
+}
+
 /// Decompresses into a buffer that grows with the data actually produced (capped at what
 /// the header claims), so a corrupt header cannot make it allocate a gigabyte up front.
-fn decompress(chunk: &PendingChunk) -> Result<Vec<u8>, String> {
+fn decompress_stream(chunk: &PendingChunk, mut out: Vec<u8>) -> Result<Vec<u8>, String> {
     let size = usize::try_from(chunk.header.uncompressed_size).unwrap_or(usize::MAX);
     if size > RECORD_LIMIT {
         return Err(format!("chunk claims {size} uncompressed bytes"));
     }
     let compressed = chunk.compressed.as_slice();
-    let mut out = Vec::with_capacity(size.min(INITIAL_CHUNK_CAPACITY));
+    out.clear();
+    out.reserve(size.min(INITIAL_CHUNK_CAPACITY));
     let limit = size as u64 + 1;
     let read = match chunk.header.compression.as_str() {
         "" => {
@@ -91,6 +154,20 @@ fn dispatch(record: Record<'_>, auditor: &mut Auditor) {
     }
 }
 
+/// A message record's channel id, log time and data, laid out as MCAP gives them (u16
+/// channel id, u32 sequence, u64 log time, u64 publish time, then the data, little-endian);
+/// `None` for any other record or a body too short to be a message (which
+/// `mcap::parse_record` then refuses with its own words).
+fn message_fields(opcode: u8, body: &[u8]) -> Option<(u16, u64, &[u8])> {
+    if opcode != mcap::records::op::MESSAGE {
+        return None;
+    }
+    let channel_id = u16::from_le_bytes(body.get(0..2)?.try_into().ok()?);
+    let log_time = u64::from_le_bytes(body.get(6..14)?.try_into().ok()?);
+    let data = body.get(22..)?;
+    Some((channel_id, log_time, data))
+}
+
 /// Walks the records of a decompressed chunk (opcode, u64 length, body), handing each to
 /// the auditor. Returns how many were messages; a record that does not fit or parse ends
 /// the walk with that count (the records before it were handed on) and why.
@@ -110,11 +187,19 @@ fn read_chunk_records(data: &[u8], auditor: &mut Auditor) -> Result<u64, (u64, S
                 format!("a record of {len} bytes runs past the end of its chunk"),
             ));
         };
-        let record = mcap::parse_record(opcode, body).map_err(|e| (messages, e.to_string()))?;
-        if matches!(record, Record::Message { .. }) {
+        if let Some((channel_id, log_time, data)) = message_fields(opcode, body) {
+            // A message, read as `mcap::parse_record` reads it, without its per-field calls.
             messages += 1;
+            let log_ns = i64::try_from(log_time).unwrap_or(i64::MAX);
+            auditor.message(u32::from(channel_id), log_ns, data);
+        } else {
+            let record =
+                mcap::parse_record(opcode, body).map_err(|e| (messages, e.to_string()))?;
+            if matches!(record, Record::Message { .. }) {
+                messages += 1;
+            }
+            dispatch(record, auditor);
         }
-        dispatch(record, auditor);
         rest = rest.get(9 + len..).unwrap_or(&[]);
     }
     Ok(messages)
@@ -195,8 +280,12 @@ fn cut_chunk(offset: u64, record: &[u8]) -> Option<CutChunk> {
 
 /// What the reading stage hands the auditing stage, in file order.
 enum Piece {
-    /// The records of one decompressed chunk.
-    Chunk(Vec<u8>),
+    /// The records of one chunk, from the thread decompressing it, and where the chunk
+    /// record starts (a corrupt chunk stops the audit there).
+    Chunk {
+        records: Receiver<Result<Vec<u8>, String>>,
+        offset: u64,
+    },
     /// One record outside any chunk.
     Record { opcode: u8, body: Vec<u8> },
     /// Reading stopped: where (the start of the record that could not be read) and why.
@@ -255,9 +344,42 @@ fn cut_record(record: &[u8]) -> String {
     )
 }
 
-/// The reading stage: file -> records -> decompressed chunks, sent in order. Returns when
-/// the file ends, breaks, or the auditing stage hangs up.
-fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
+/// A chunk to decompress, and where its records go.
+struct Job {
+    chunk: PendingChunk,
+    records: SyncSender<Result<Vec<u8>, String>>,
+}
+
+/// A decompressing thread: jobs in, records out, until the reading stage is done. Its
+/// compressed buffers go back to `spare` once read.
+fn decompress_stage(jobs: &Mutex<Receiver<Job>>, spare: &Spare) {
+    let mut decompressor = None;
+    loop {
+        // The lock is held only while waiting for the next job, never while decompressing.
+        let job = match jobs.lock() {
+            Ok(jobs) => jobs.recv(),
+            Err(_) => return,
+        };
+        let Ok(Job { chunk, records }) = job else {
+            return;
+        };
+        let decompressed = decompress(&chunk, &mut decompressor, spare.take());
+        spare.give(chunk.compressed);
+        // The auditing stage may have stopped: nothing waits for these records then.
+        let _ = records.send(decompressed);
+    }
+}
+
+/// The reading stage: file -> records, chunks sent to the decompressing threads, every
+/// piece sent in file order. Returns when the file ends, breaks, or the auditing stage
+/// hangs up.
+fn read_stage(
+    path: &Path,
+    mut file: impl Read,
+    out: &SyncSender<Piece>,
+    jobs: &SyncSender<Job>,
+    spare: &Spare,
+) {
     let options = LinearReaderOptions::default()
         .with_emit_chunks(true)
         .with_skip_end_magic(false)
@@ -303,13 +425,16 @@ fn read_stage(path: &Path, mut file: impl Read, out: &SyncSender<Piece>) {
                 } else if opcode == mcap::records::op::CHUNK {
                     match mcap::parse_record(opcode, data) {
                         Ok(Record::Chunk { header, data }) => {
-                            let chunk = PendingChunk {
-                                header,
-                                compressed: data.into_owned(),
-                            };
-                            match decompress(&chunk) {
-                                Ok(records) => Piece::Chunk(records),
-                                Err(e) => stop(offset, format!("a chunk is corrupt: {e}")),
+                            let mut compressed = spare.take();
+                            compressed.extend_from_slice(&data);
+                            let chunk = PendingChunk { header, compressed };
+                            let (records, receiver) = sync_channel(1);
+                            if jobs.send(Job { chunk, records }).is_err() {
+                                return;
+                            }
+                            Piece::Chunk {
+                                records: receiver,
+                                offset,
                             }
                         }
                         Ok(_) => continue,
@@ -361,13 +486,25 @@ fn audit_stage(
     path: &Path,
     file_len: u64,
     pieces: &Receiver<Piece>,
+    spare: &Spare,
     auditor: &mut Auditor,
 ) -> Result<(), BagError> {
     for piece in pieces {
         let stopped = match piece {
-            Piece::Chunk(data) => match read_chunk_records(&data, auditor) {
-                Ok(_) => None,
-                Err((_, reason)) => Some((None, format!("a chunk is corrupt: {reason}"))),
+            Piece::Chunk { records, offset } => match records.recv() {
+                Ok(Ok(data)) => {
+                    let read = read_chunk_records(&data, auditor);
+                    spare.give(data);
+                    match read {
+                        Ok(_) => None,
+                        Err((_, reason)) => Some((None, format!("a chunk is corrupt: {reason}"))),
+                    }
+                }
+                Ok(Err(e)) => Some((Some(offset), format!("a chunk is corrupt: {e}"))),
+                Err(_) => Some((
+                    Some(offset),
+                    "a chunk is corrupt: its decompression stopped".to_owned(),
+                )),
             },
             Piece::Record { opcode, body } => match mcap::parse_record(opcode, &body) {
                 Ok(record) => {
@@ -449,9 +586,20 @@ pub(crate) fn read(
     auditor: &mut Auditor,
 ) -> Result<(), BagError> {
     let (sender, receiver) = sync_channel(IN_FLIGHT);
+    let (jobs, job_receiver) = sync_channel(IN_FLIGHT);
+    let job_receiver = Mutex::new(job_receiver);
+    let spare = Spare::default();
+    let decompressors = std::thread::available_parallelism()
+        .map_or(1, std::num::NonZero::get)
+        .clamp(1, MAX_DECOMPRESSORS);
     std::thread::scope(|scope| {
-        scope.spawn(move || read_stage(path, file, &sender));
-        let result = audit_stage(path, file_len, &receiver, auditor);
+        let (job_receiver, spare) = (&job_receiver, &spare);
+        for _ in 0..decompressors {
+            scope.spawn(move || decompress_stage(job_receiver, spare));
+        }
+        // The reading stage owns the job sender: the decompressing threads end with it.
+        scope.spawn(move || read_stage(path, file, &sender, &jobs, spare));
+        let result = audit_stage(path, file_len, &receiver, spare, auditor);
         // Hang up before the scope joins the reading stage, which may be blocked sending.
         drop(receiver);
         result

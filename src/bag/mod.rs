@@ -30,6 +30,7 @@ mod cdr;
 mod channel;
 mod directory;
 mod edge;
+mod edge_lookup;
 mod error;
 mod finding;
 mod gaps;
