@@ -7,6 +7,10 @@ of the medians. Builds nothing: give it the binaries.
     python3 benches/bag_vs_rerun.py --frame-audit /work/target-bench/release/frame-audit \\
         --rerun /work/shared/tools/rerun -n 7 /tmp/robot.mcap /tmp/fleet.mcap
 
+`--frame-audit` may be given more than once, as LABEL=PATH (`--frame-audit before=/tmp/old
+--frame-audit after=target/release/frame-audit`): every binary takes its turn in the same
+rounds, so a before/after comparison shares the machine's load.
+
 The two kinds of bag the audit is held to (3x faster than the convert on both):
   many small /tf messages: benches/make_bench_bags.py --robot /tmp/robot.mcap
   few large ones:          tests/bags/make_bags.py --fleet /tmp/fleet.mcap
@@ -52,7 +56,8 @@ def spread(times):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--frame-audit", required=True, help="the frame-audit binary (release)")
+    parser.add_argument("--frame-audit", required=True, action="append",
+                        help="a frame-audit binary (release), as PATH or LABEL=PATH; repeatable")
     parser.add_argument("--rerun", default="/work/shared/tools/rerun", help="the rerun CLI")
     parser.add_argument("--baseline", help="the chunk_decompression example binary (release)")
     parser.add_argument("--no-rerun", action="store_true", help="skip rerun (only the audit and the baseline)")
@@ -65,20 +70,27 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         rrd = os.path.join(tmp, "convert.rrd")
         for bag in args.bags:
-            programs = {"frame-audit bag": [args.frame_audit, "bag", "--json", bag]}
+            audits = {}
+            for given in args.frame_audit:
+                label, _, path = given.rpartition("=")
+                name = f"bag ({label})" if label else ("frame-audit bag" if len(args.frame_audit) == 1
+                                                       else f"bag ({path})")
+                audits[name] = [path, "bag", "--json", bag]
+            programs = dict(audits)
             if not args.no_rerun:
                 programs["rerun mcap convert"] = [args.rerun, "mcap", "convert", bag, "-o", rrd]
             if args.baseline:
                 programs["chunk decompression"] = [args.baseline, bag]
             # Warm-up: the page cache, and what the bag holds.
-            _, _, code, out = run(programs["frame-audit bag"], stdout=subprocess.PIPE)
+            first = next(iter(audits))
+            _, _, code, out = run(audits[first], stdout=subprocess.PIPE)
             try:
                 summary = json.loads(out)["bag"]
                 what = f"{summary['messages']} messages, {summary['transforms']} transforms"
             except (ValueError, KeyError):
                 what = f"(no JSON report: exit {code})"
             for name, argv in programs.items():
-                if name != "frame-audit bag":
+                if name != first:
                     run(argv)
             times = {name: [] for name in programs}
             rss = {name: 0.0 for name in programs}
@@ -94,20 +106,21 @@ def main():
             for name in programs:
                 print(f"  {name:22} {spread(times[name])}  {rss[name]:6.0f} MB resident  "
                       f"exit {sorted(codes[name])}")
-            audit = statistics.median(times["frame-audit bag"])
-            if "rerun mcap convert" in times:
-                convert = statistics.median(times["rerun mcap convert"])
-                worst = min(times["rerun mcap convert"]) / max(times["frame-audit bag"])
-                best = max(times["rerun mcap convert"]) / min(times["frame-audit bag"])
-                print(f"  audit faster than the convert: {convert / audit:.2f}x (medians; "
-                      f"{worst:.2f}x - {best:.2f}x from the extremes)")
-                results.append((bag, convert / audit))
-            if "chunk decompression" in times:
-                base = statistics.median(times["chunk decompression"])
-                print(f"  audit / chunk decompression: {audit / base:.2f}x (medians)")
+            for name in audits:
+                audit = statistics.median(times[name])
+                if "rerun mcap convert" in times:
+                    convert = statistics.median(times["rerun mcap convert"])
+                    worst = min(times["rerun mcap convert"]) / max(times[name])
+                    best = max(times["rerun mcap convert"]) / min(times[name])
+                    print(f"  {name} faster than the convert: {convert / audit:.2f}x (medians; "
+                          f"{worst:.2f}x - {best:.2f}x from the extremes)")
+                    results.append((bag, name, convert / audit))
+                if "chunk decompression" in times:
+                    base = statistics.median(times["chunk decompression"])
+                    print(f"  {name} / chunk decompression: {audit / base:.2f}x (medians)")
     print(f"\nload average after: {load()}")
-    for bag, ratio in results:
-        print(f"{ratio:5.2f}x  {bag}")
+    for bag, name, ratio in results:
+        print(f"{ratio:5.2f}x  {name} against the convert  {bag}")
 
 
 if __name__ == "__main__":

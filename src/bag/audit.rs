@@ -197,10 +197,7 @@ impl<'o> Auditor<'o> {
         }
         // A known edge in one lookup, its frames' uses counted as `frame` counts them; a new
         // one numbers its frames (parent first) and takes the next edge index.
-        let index = match self
-            .edge_lookup
-            .get(sample.parent, sample.child, is_static)
-        {
+        let index = match self.edge_lookup.get(sample.parent, sample.child, is_static) {
             Some(known) => {
                 for id in [known.parent, known.child] {
                     if let Some(used) = self.frame_uses.get_mut(id as usize) {

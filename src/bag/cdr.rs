@@ -236,16 +236,6 @@ impl<'a, const BIG: bool> DirectReader<'a, BIG> {
         })
     }
 
-    fn f64(&mut self) -> Option<f64> {
-        self.align(8)?;
-        let bytes = self.bytes::<8>()?;
-        Some(f64::from_bits(if BIG {
-            u64::from_be_bytes(bytes)
-        } else {
-            u64::from_le_bytes(bytes)
-        }))
-    }
-
     /// A string: its length (NUL included) as a u32, its bytes, the NUL dropped if present.
     fn str(&mut self) -> Option<&'a str> {
         let len = usize::try_from(self.u32()?).ok()?;
@@ -262,10 +252,41 @@ impl<'a, const BIG: bool> DirectReader<'a, BIG> {
         std::str::from_utf8(text).ok()
     }
 
+    /// `N` consecutive aligned words of `W` bytes (`W` is 4 or 8): one alignment and one
+    /// bounds check for all of them, as the first word aligns the rest.
+    fn words<const W: usize, const N: usize>(&mut self) -> Option<[[u8; W]; N]> {
+        self.align(W)?;
+        let end = self.position.checked_add(W * N)?;
+        let bytes = self.body.get(self.position..end)?;
+        self.position = end;
+        let mut words = [[0u8; W]; N];
+        for (word, chunk) in words.iter_mut().zip(bytes.chunks_exact(W)) {
+            word.copy_from_slice(chunk);
+        }
+        Some(words)
+    }
+
+    /// `builtin_interfaces/Time`: i32 seconds and u32 nanoseconds.
     fn stamp_ns(&mut self) -> Option<i64> {
-        let sec = self.u32()?.cast_signed();
-        let nanosec = self.u32()?;
+        let [sec, nanosec] = self.words::<4, 2>()?;
+        let (sec, nanosec) = if BIG {
+            (i32::from_be_bytes(sec), u32::from_be_bytes(nanosec))
+        } else {
+            (i32::from_le_bytes(sec), u32::from_le_bytes(nanosec))
+        };
         Some(stamp_ns(&Time { sec, nanosec }))
+    }
+
+    /// A transform's seven f64: translation x, y, z, then rotation x, y, z, w.
+    fn transform(&mut self) -> Option<[f64; 7]> {
+        let words = self.words::<8, 7>()?;
+        Some(words.map(|word| {
+            f64::from_bits(if BIG {
+                u64::from_be_bytes(word)
+            } else {
+                u64::from_le_bytes(word)
+            })
+        }))
     }
 }
 
@@ -288,14 +309,13 @@ fn direct_tf_message<const BIG: bool>(body: &[u8]) -> Option<Vec<TransformSample
         let stamp_ns = reader.stamp_ns()?;
         let parent = reader.str()?;
         let child = reader.str()?;
-        let translation_m = [reader.f64()?, reader.f64()?, reader.f64()?];
-        let rotation_xyzw = [reader.f64()?, reader.f64()?, reader.f64()?, reader.f64()?];
+        let [tx, ty, tz, qx, qy, qz, qw] = reader.transform()?;
         samples.push(TransformSample {
             parent,
             child,
             stamp_ns,
-            translation_m,
-            rotation_xyzw,
+            translation_m: [tx, ty, tz],
+            rotation_xyzw: [qx, qy, qz, qw],
         });
     }
     Some(samples)
@@ -345,18 +365,26 @@ mod tests {
             }
         }
         fn align(&mut self, n: usize) {
-            while (self.bytes.len() - 4) % n != 0 {
+            while !(self.bytes.len() - 4).is_multiple_of(n) {
                 self.bytes.push(0);
             }
         }
         fn u32(&mut self, v: u32) {
             self.align(4);
-            let b = if self.big { v.to_be_bytes() } else { v.to_le_bytes() };
+            let b = if self.big {
+                v.to_be_bytes()
+            } else {
+                v.to_le_bytes()
+            };
             self.bytes.extend_from_slice(&b);
         }
         fn f64(&mut self, v: f64) {
             self.align(8);
-            let b = if self.big { v.to_be_bytes() } else { v.to_le_bytes() };
+            let b = if self.big {
+                v.to_be_bytes()
+            } else {
+                v.to_le_bytes()
+            };
             self.bytes.extend_from_slice(&b);
         }
         fn str(&mut self, s: &str) {
@@ -410,7 +438,12 @@ mod tests {
 
     #[test]
     fn the_direct_reader_gives_re_cdrs_answer_on_every_prefix_and_mutation() {
-        let names = [("odom", "base_link"), ("base_link", "camera_link"), ("", "x"), ("é/a", "b")];
+        let names = [
+            ("odom", "base_link"),
+            ("base_link", "camera_link"),
+            ("", "x"),
+            ("é/a", "b"),
+        ];
         for big in [false, true] {
             let payload = message(big, &names);
             // The whole message is read directly, with re_cdr's values.

@@ -2,10 +2,12 @@
 //!
 //! A robot's bag names the same few dozen edges millions of times. Looking each name up in
 //! the frame table and then the pair in the edge table took three SipHash lookups per
-//! sample, a fifth of the audit's time; this table, keyed by both names and the static
-//! flag, answers a known edge with one short multiply-rotate hash (seeded per audit, so a
-//! crafted bag cannot aim its frame names at one bucket). It only remembers edges: it grows
-//! with the edges, not with the bag, like the rest of the audit.
+//! sample, a fifth of the audit's time. Publishers send their edges in the same order in
+//! every message, so the edge that followed this one last time is tried first (two short
+//! comparisons); otherwise one table keyed by both names and the static flag answers with
+//! one multiply-rotate hash (seeded per audit, so a crafted bag cannot aim its frame names
+//! at one bucket). It only remembers edges: it grows with the edges, not with the bag,
+//! like the rest of the audit.
 
 use std::collections::HashMap;
 use std::hash::{BuildHasher, Hasher};
@@ -18,12 +20,33 @@ pub(crate) struct KnownEdge {
     pub(crate) child: u32,
 }
 
+/// One known edge, with the names it is known by and the edge seen after it last time.
+#[derive(Debug)]
+struct Entry {
+    parent: Box<str>,
+    child: Box<str>,
+    is_static: bool,
+    known: KnownEdge,
+    /// The entry looked up right after this one, the last time.
+    next: Option<usize>,
+}
+
+impl Entry {
+    fn is(&self, parent: &str, child: &str, is_static: bool) -> bool {
+        self.is_static == is_static && *self.parent == *parent && *self.child == *child
+    }
+}
+
 /// Known edges by (parent, child, static).
 #[derive(Debug, Default)]
 pub(crate) struct EdgeLookup {
-    known: HashMap<Vec<u8>, KnownEdge, Seeded>,
+    entries: Vec<Entry>,
+    /// Entry numbers by key.
+    by_key: HashMap<Vec<u8>, usize, Seeded>,
     /// The key being looked up, kept to reuse its allocation.
     key: Vec<u8>,
+    /// The entry of the last lookup.
+    last: Option<usize>,
 }
 
 impl EdgeLookup {
@@ -37,16 +60,47 @@ impl EdgeLookup {
         self.key.push(u8::from(is_static));
     }
 
+    /// Notes that `entry` was looked up after the last one.
+    fn follow(&mut self, entry: usize) {
+        if let Some(last) = self.last.and_then(|last| self.entries.get_mut(last)) {
+            last.next = Some(entry);
+        }
+        self.last = Some(entry);
+    }
+
     /// The edge `parent -> child` (static or not), if it was seen before.
     pub(crate) fn get(&mut self, parent: &str, child: &str, is_static: bool) -> Option<KnownEdge> {
+        let predicted = self
+            .last
+            .and_then(|last| self.entries.get(last))
+            .and_then(|last| last.next);
+        if let Some(entry) = predicted.and_then(|next| self.entries.get(next))
+            && entry.is(parent, child, is_static)
+        {
+            let known = entry.known;
+            self.last = predicted;
+            return Some(known);
+        }
         self.fill_key(parent, child, is_static);
-        self.known.get(self.key.as_slice()).copied()
+        let found = self.by_key.get(self.key.as_slice()).copied()?;
+        let known = self.entries.get(found)?.known;
+        self.follow(found);
+        Some(known)
     }
 
     /// Remembers a new edge.
     pub(crate) fn insert(&mut self, parent: &str, child: &str, is_static: bool, edge: KnownEdge) {
         self.fill_key(parent, child, is_static);
-        self.known.insert(self.key.clone(), edge);
+        let entry = self.entries.len();
+        self.entries.push(Entry {
+            parent: parent.into(),
+            child: child.into(),
+            is_static,
+            known: edge,
+            next: None,
+        });
+        self.by_key.insert(self.key.clone(), entry);
+        self.follow(entry);
     }
 }
 
@@ -117,11 +171,46 @@ mod tests {
             child: 1,
         };
         lookup.insert("odom", "base_link", false, known);
-        assert_eq!(lookup.get("odom", "base_link", false).map(|k| k.edge), Some(3));
+        assert_eq!(
+            lookup.get("odom", "base_link", false).map(|k| k.edge),
+            Some(3)
+        );
         assert!(lookup.get("odom", "base_link", true).is_none());
         assert!(lookup.get("base_link", "odom", false).is_none());
         // Where one name ends and the next begins is part of the key.
         assert!(lookup.get("odo", "mbase_link", false).is_none());
         assert!(lookup.get("odombase_link", "", false).is_none());
+    }
+
+    #[test]
+    fn the_edge_that_followed_last_time_is_tried_first_and_never_taken_for_another() {
+        let mut lookup = EdgeLookup::default();
+        let names = [
+            ("map", "odom"),
+            ("odom", "base_link"),
+            ("base_link", "laser"),
+        ];
+        for (edge, (parent, child)) in names.iter().enumerate() {
+            let known = KnownEdge {
+                edge,
+                parent: 2 * edge as u32,
+                child: 2 * edge as u32 + 1,
+            };
+            lookup.insert(parent, child, false, known);
+        }
+        // The same order again, then another order and a static twin: each finds its own.
+        for _ in 0..2 {
+            for (edge, (parent, child)) in names.iter().enumerate() {
+                assert_eq!(lookup.get(parent, child, false).map(|k| k.edge), Some(edge));
+            }
+        }
+        for (edge, (parent, child)) in names.iter().enumerate().rev() {
+            assert_eq!(lookup.get(parent, child, false).map(|k| k.edge), Some(edge));
+            assert!(lookup.get(parent, child, true).is_none());
+        }
+        assert_eq!(
+            lookup.get("odom", "base_link", false).map(|k| k.child),
+            Some(3)
+        );
     }
 }

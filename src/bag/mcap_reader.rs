@@ -193,8 +193,7 @@ fn read_chunk_records(data: &[u8], auditor: &mut Auditor) -> Result<u64, (u64, S
             let log_ns = i64::try_from(log_time).unwrap_or(i64::MAX);
             auditor.message(u32::from(channel_id), log_ns, data);
         } else {
-            let record =
-                mcap::parse_record(opcode, body).map_err(|e| (messages, e.to_string()))?;
+            let record = mcap::parse_record(opcode, body).map_err(|e| (messages, e.to_string()))?;
             if matches!(record, Record::Message { .. }) {
                 messages += 1;
             }
