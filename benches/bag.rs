@@ -1,9 +1,16 @@
-//! The bag audit's throughput in transforms per second: the committed zstd bag, and, when
-//! `FRAME_AUDIT_FLEET_BAG` names one, a fleet-sized bag made by
-//! `tests/bags/make_bags.py --fleet` (2.4 M transforms; not committed).
+//! The bag audit's throughput in transforms per second: the committed zstd bag, and the big
+//! bags (not committed) that these variables name:
 //!
-//! The side-by-side figure against `rerun mcap convert` is measured with the command line
-//! (see CHANGELOG.md); this benchmark tracks the library on its own.
+//! - `FRAME_AUDIT_FLEET_BAG`: few large messages, `tests/bags/make_bags.py --fleet`
+//!   (12,000 messages of 200 transforms);
+//! - `FRAME_AUDIT_ROBOT_BAG`: many small ones, `benches/make_bench_bags.py --robot`
+//!   (336,000 messages of about 7 transforms);
+//! - `FRAME_AUDIT_SENSOR_BAG`: images and point clouds, `benches/make_bench_bags.py
+//!   --sensors` (read for their headers only).
+//!
+//! The side-by-side figures, against `rerun mcap convert` and against decompressing the
+//! chunks alone (`examples/chunk_decompression.rs`), are measured with the command line by
+//! `benches/bag_vs_rerun.py`; this benchmark tracks the library on its own.
 
 use std::path::PathBuf;
 
@@ -15,8 +22,14 @@ fn bags() -> Vec<(String, PathBuf)> {
         "clean_zstd".to_owned(),
         PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/bags/clean_zstd.mcap"),
     )];
-    if let Some(fleet) = std::env::var_os("FRAME_AUDIT_FLEET_BAG") {
-        bags.push(("fleet".to_owned(), PathBuf::from(fleet)));
+    for (name, variable) in [
+        ("fleet", "FRAME_AUDIT_FLEET_BAG"),
+        ("robot", "FRAME_AUDIT_ROBOT_BAG"),
+        ("sensors", "FRAME_AUDIT_SENSOR_BAG"),
+    ] {
+        if let Some(path) = std::env::var_os(variable) {
+            bags.push((name.to_owned(), PathBuf::from(path)));
+        }
     }
     bags
 }

@@ -10,15 +10,16 @@ package writes the file (zstd chunks). Nothing here uses frame-audit's own code.
 `--robot`: a bag like a real robot's, many small /tf messages: a mobile manipulator whose
 robot_state_publisher sends 22 joints in one message at 200 Hz, and five more publishers of
 one or two transforms each (odometry, localization, an IMU-levelled base, a gimbal, a
-spinning lidar mount), 480 s: 336,000 messages, 2.4 M transforms, noisy float64 values as
+spinning lidar mount), 480 s: 336,001 messages, 2.4 M transforms, noisy float64 values as
 real joints and filters give (they do not compress away), 768 KiB zstd chunks as
-`ros2 bag record` writes them. The fleet bag of `tests/bags/make_bags.py --fleet` is the
+`ros2 bag record` writes them: 66 MB. The fleet bag of `tests/bags/make_bags.py --fleet` is the
 other kind: 12,000 messages of 200 transforms.
 
 `--sensors`: a sensor-heavy bag: 640x480 rgb8 images and camera info at 15 Hz, 16-beam
 point clouds at 10 Hz, a laser scan at 40 Hz, an IMU at 200 Hz, and a small /tf tree,
-6 s, most of its bytes in the images and clouds (tens of MB of zstd, hundreds of MB of
-records). The audit reads only the header of a sensor message.
+6 s: 2,041 messages, 75 MB of zstd chunks holding 101 MB of records, nearly all of it
+pixels and points (noisy, as a sensor's are, so zstd gains little). The audit reads only
+the header of a sensor message, so its time is mostly the chunks' decompression.
 
 Both robots are healthy: `frame-audit bag` reports no finding on either.
 """
