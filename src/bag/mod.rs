@@ -35,6 +35,7 @@ mod chain_delay;
 mod channel;
 mod directory;
 mod edge;
+mod edge_lookup;
 mod error;
 mod finding;
 mod gaps;
