@@ -201,7 +201,7 @@ pub(crate) struct SensorRecorder {
 
 impl SensorRecorder {
     pub(crate) fn new(options: ReadinessOptions) -> SensorRecorder {
-        let start = Tf2Buffer::new(options.cache_ns);
+        let start = Tf2Buffer::new(options.cache_ns).pruning_in_batches();
         SensorRecorder {
             options,
             frames: Names::default(),
@@ -422,7 +422,7 @@ impl SensorRecorder {
         let replay = Replay {
             recorder: &self,
             target_names: &target_names,
-            buffer: self.start.clone(),
+            buffer: self.start.pruned_exactly(),
             waiters: Vec::new(),
             reads: Vec::new(),
         };

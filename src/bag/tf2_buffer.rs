@@ -67,22 +67,50 @@ pub(crate) enum Read {
     Latest,
 }
 
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 enum Cache {
     Static {
         parent: u32,
     },
-    /// `(stamp_ns, parent)`, oldest first (tf2 keeps them newest first; same set).
-    Dynamic(VecDeque<(i64, u32)>),
+    Dynamic {
+        /// `(stamp_ns, parent)`, oldest first (tf2 keeps them newest first; same set).
+        samples: VecDeque<(i64, u32)>,
+        /// The newest stamp past which the oldest sample is pruned (its stamp plus the cache
+        /// length and the buffer's slack), kept here so an insert need not read the oldest
+        /// sample, which is far from the newest in memory.
+        prune_past_ns: i64,
+        /// The newest stamp held (`i64::MIN` when none), for the same reason.
+        newest_ns: i64,
+    },
 }
 
 /// The frames of one buffer, by number.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Tf2Buffer {
     cache_ns: i64,
+    /// How much older than tf2 would keep a dynamic cache's oldest stamp may grow before it
+    /// is pruned (0: pruned on every insert, as tf2 does). A buffer nobody looks up into
+    /// yet may prune in batches, which spares a read of each cache's oldest sample per
+    /// insert; [`Tf2Buffer::pruned_exactly`] gives the state tf2 would hold.
+    prune_slack_ns: i64,
     /// Whether tf2 knows the frame (named by a transform it did not refuse outright).
     exists: Vec<bool>,
     caches: Vec<Option<Cache>>,
+}
+
+/// Drops the samples tf2 drops, those more than the cache length older than the newest,
+/// and returns the newest stamp past which the oldest left is due (`slack_ns` later).
+fn prune(samples: &mut VecDeque<(i64, u32)>, cache_ns: i64, slack_ns: i64) -> i64 {
+    let newest = samples.back().map_or(i64::MIN, |&(s, _)| s);
+    while samples
+        .front()
+        .is_some_and(|&(s, _)| s.saturating_add(cache_ns) < newest)
+    {
+        samples.pop_front();
+    }
+    samples.front().map_or(i64::MAX, |&(s, _)| {
+        s.saturating_add(cache_ns).saturating_add(slack_ns)
+    })
 }
 
 impl Tf2Buffer {
@@ -90,9 +118,36 @@ impl Tf2Buffer {
     pub(crate) fn new(cache_ns: i64) -> Tf2Buffer {
         Tf2Buffer {
             cache_ns,
+            prune_slack_ns: 0,
             exists: Vec::new(),
             caches: Vec::new(),
         }
+    }
+
+    /// This buffer, pruning its dynamic caches in batches of up to one cache length: for a
+    /// buffer that is only inserted into until [`Tf2Buffer::pruned_exactly`] hands it over.
+    /// What it refuses is unchanged (`TF_OLD_DATA` compares with the newest stamp only, and
+    /// a stamp that passes it is newer than every sample tf2 would have dropped).
+    pub(crate) fn pruning_in_batches(mut self) -> Tf2Buffer {
+        self.prune_slack_ns = self.cache_ns;
+        self
+    }
+
+    /// A copy holding exactly what tf2's buffer would, pruning on every insert from now on.
+    pub(crate) fn pruned_exactly(&self) -> Tf2Buffer {
+        let mut exact = self.clone();
+        exact.prune_slack_ns = 0;
+        for cache in exact.caches.iter_mut().flatten() {
+            if let Cache::Dynamic {
+                samples,
+                prune_past_ns,
+                ..
+            } = cache
+            {
+                *prune_past_ns = prune(samples, exact.cache_ns, 0);
+            }
+        }
+        exact
     }
 
     fn grow(&mut self, frame: u32) {
@@ -120,7 +175,7 @@ impl Tf2Buffer {
         is_static: bool,
     ) -> bool {
         self.grow(child.max(parent));
-        let (cache_ns, c) = (self.cache_ns, child as usize);
+        let (cache_ns, slack_ns, c) = (self.cache_ns, self.prune_slack_ns, child as usize);
         if let Some(slot) = self.exists.get_mut(c) {
             *slot = true;
         }
@@ -134,7 +189,11 @@ impl Tf2Buffer {
             if is_static {
                 Cache::Static { parent }
             } else {
-                Cache::Dynamic(VecDeque::new())
+                Cache::Dynamic {
+                    samples: VecDeque::new(),
+                    prune_past_ns: i64::MAX,
+                    newest_ns: i64::MIN,
+                }
             }
         });
         match cache {
@@ -142,23 +201,32 @@ impl Tf2Buffer {
                 *held = parent;
                 true
             }
-            Cache::Dynamic(samples) => {
-                if let Some(&(newest, _)) = samples.back()
-                    && newest > stamp_ns.saturating_add(cache_ns)
-                {
+            Cache::Dynamic {
+                samples,
+                prune_past_ns,
+                newest_ns,
+            } => {
+                if !samples.is_empty() && *newest_ns > stamp_ns.saturating_add(cache_ns) {
                     return false; // TF_OLD_DATA
                 }
-                let at = samples.partition_point(|&(s, _)| s < stamp_ns);
-                if samples.get(at).is_some_and(|&(s, _)| s == stamp_ns) {
-                    return false; // TF_REPEATED_DATA
+                if samples.is_empty() || *newest_ns < stamp_ns {
+                    // The common case, a stamp newer than every one held: appended, with no
+                    // search (this runs for every transform of a bag with sensor topics).
+                    samples.push_back((stamp_ns, parent));
+                    *newest_ns = stamp_ns;
+                } else {
+                    let at = samples.partition_point(|&(s, _)| s < stamp_ns);
+                    if samples.get(at).is_some_and(|&(s, _)| s == stamp_ns) {
+                        return false; // TF_REPEATED_DATA
+                    }
+                    samples.insert(at, (stamp_ns, parent));
                 }
-                samples.insert(at, (stamp_ns, parent));
-                let newest = samples.back().map_or(stamp_ns, |&(s, _)| s);
-                while samples
-                    .front()
-                    .is_some_and(|&(s, _)| s.saturating_add(cache_ns) < newest)
-                {
-                    samples.pop_front();
+                // A new oldest sample (the first, or one stamped before all) moves the
+                // prune point earlier.
+                *prune_past_ns = (*prune_past_ns)
+                    .min(stamp_ns.saturating_add(cache_ns).saturating_add(slack_ns));
+                if *newest_ns > *prune_past_ns {
+                    *prune_past_ns = prune(samples, cache_ns, slack_ns);
                 }
                 true
             }
@@ -170,7 +238,7 @@ impl Tf2Buffer {
     /// be refused.
     pub(crate) fn never_again(&self, frame: u32, time_ns: i64) -> bool {
         match self.caches.get(frame as usize) {
-            Some(Some(Cache::Dynamic(samples))) => samples
+            Some(Some(Cache::Dynamic { samples, .. })) => samples
                 .back()
                 .is_some_and(|&(newest, _)| newest > time_ns.saturating_add(self.cache_ns)),
             _ => false,
@@ -183,7 +251,7 @@ impl Tf2Buffer {
         let cache = self.caches.get(frame as usize)?.as_ref()?;
         Some(match cache {
             Cache::Static { parent } => Ok(*parent),
-            Cache::Dynamic(samples) => find_closest(samples, time_ns),
+            Cache::Dynamic { samples, .. } => find_closest(samples, time_ns),
         })
     }
 
@@ -192,7 +260,7 @@ impl Tf2Buffer {
     fn latest(&self, frame: u32) -> Option<(i64, u32)> {
         match self.caches.get(frame as usize)?.as_ref()? {
             Cache::Static { parent } => Some((0, *parent)),
-            Cache::Dynamic(samples) => samples.back().copied(),
+            Cache::Dynamic { samples, .. } => samples.back().copied(),
         }
     }
 
@@ -401,6 +469,42 @@ mod tests {
     use super::*;
 
     const S: i64 = 1_000_000_000;
+
+    #[test]
+    fn pruning_in_batches_then_exactly_holds_what_tf2_holds() {
+        // Stamps mostly in order, some late, some repeated, some far too old, on three
+        // frames at different rates: after every insert the batch-pruned buffer, pruned
+        // exactly, equals the buffer that prunes on every insert, and both refuse alike.
+        let cache_ns = 2 * S;
+        let mut exact = Tf2Buffer::new(cache_ns);
+        let mut batched = Tf2Buffer::new(cache_ns).pruning_in_batches();
+        let mut seed: u64 = 7;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            seed >> 33
+        };
+        for i in 0..5000_i64 {
+            let frame = 1 + (i % 3) as u32;
+            let jitter = match next() % 10 {
+                0 => -(3 * S),                             // older than the cache: refused
+                1 => -((next() % 500) as i64) * 1_000_000, // late, inside the cache
+                2 => 0,                                    // maybe repeated
+                _ => (next() % 3) as i64 * 1_000_000,
+            };
+            let stamp = i * 10_000_000 / (frame as i64) + jitter;
+            let a = exact.insert(frame, 0, stamp, false);
+            let b = batched.insert(frame, 0, stamp, false);
+            assert_eq!(a, b, "insert {i}: stamp {stamp} on frame {frame}");
+            if i % 97 == 0 {
+                assert_eq!(batched.pruned_exactly(), exact, "after insert {i}");
+            }
+        }
+        assert_eq!(batched.pruned_exactly(), exact);
+        // Batches keep more than tf2 would, and never more than one cache length more.
+        assert_ne!(batched, exact);
+    }
     // Frames: 0 map, 1 odom, 2 base_link, 3 camera, 4 other tree's root, 5 its child.
     const MAP: u32 = 0;
     const ODOM: u32 = 1;
