@@ -26,6 +26,7 @@
 //! | the tree | [`tree`] | the time buffer with tf2's semantics; one traced walk behind every observed lookup form |
 //! | reasoning and inputs | [`diagnose`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
 //! | Rerun | `record`, then `inspect`, then `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
+//! | comparing | [`diff`] | what changed between two trees: tree files, URDFs, bags (feature `bag`), recordings (feature `rerun`) |
 //!
 //! A `Transform` keeps the raw 3x3 linear part and the translation exactly as given, so a
 //! reflection or a scale stays detectable by the checks: a unit quaternion or an isometry
@@ -70,6 +71,7 @@ pub mod check;
 mod composition;
 pub mod convention;
 pub mod diagnose;
+pub mod diff;
 pub mod evidence;
 mod finding;
 mod frame;

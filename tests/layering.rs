@@ -21,6 +21,7 @@ const LAYERS: &[&[&str]] = &[
     &["record"],
     &["inspect"],
     &["replay"],
+    &["diff"],
 ];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
