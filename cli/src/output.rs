@@ -83,6 +83,19 @@ pub const HONOURED: &[(&str, [Support; 4])] = &[
         ],
     ),
     (
+        "diff",
+        [
+            Honoured,
+            Honoured,
+            Refused(
+                "it writes its recording to a file only; give --rrd PATH and open it with `rerun PATH`",
+            ),
+            Refused(
+                "a diff makes no lookups, so it has no evidence record; its differences are in --json",
+            ),
+        ],
+    ),
+    (
         "inspect",
         [
             Honoured,

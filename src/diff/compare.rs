@@ -261,13 +261,18 @@ fn compare_pair(
             let mut d = Difference::new(kind, &l.parent, &l.child);
             d.translation_mm = Some(mm);
             d.rotation_deg = Some(deg);
-            d.rotation_axis = Some(axis);
+            // A rotation of zero has no axis.
+            d.rotation_axis = (axis != [0.0; 3]).then_some(axis);
             d.left = Some(edge_value(l, a));
             d.right = Some(edge_value(r, b));
             let [x, y, z] = axis;
-            d.message = format!(
-                "{edge}: moved {mm:.2} mm, turned {deg:.3} deg about [{x:.3}, {y:.3}, {z:.3}]"
-            );
+            d.message = if d.rotation_axis.is_some() {
+                format!(
+                    "{edge}: moved {mm:.2} mm, turned {deg:.3} deg about [{x:.3}, {y:.3}, {z:.3}]"
+                )
+            } else {
+                format!("{edge}: moved {mm:.2} mm, not turned")
+            };
             out.push(d);
         }
     }

@@ -8,6 +8,9 @@ mod bag;
 mod check;
 mod compare;
 mod diagnose;
+mod diff;
+#[cfg(feature = "rerun")]
+mod diff_view;
 mod evidence_file;
 #[cfg(feature = "rerun")]
 mod inspect;
@@ -40,6 +43,10 @@ pub enum Command {
     /// What a recording (.rrd) holds: frames, edges, lookups, findings grouped by check and
     /// edge, the first faulty hop of each failing lookup. Exit 0 when clean, 1 on a
     /// warning or an error, 2 on a file that is not a frame-audit recording or is truncated.
+    /// What changed between two robots' trees (tree files, URDFs, bags, recordings), one
+    /// line per difference with its numbers, most consequential first. Exit 0 when equal
+    /// within the tolerances, 1 when they differ, 2 on bad input.
+    Diff(diff::Args),
     #[cfg(feature = "rerun")]
     Inspect(inspect::Args),
     /// Whether two runs (evidence JSON or recordings) were made on the same inputs and
@@ -62,6 +69,7 @@ impl Command {
             Command::Tree(args) => args.run(out),
             Command::Bag(args) => args.run(out),
             Command::Diagnose(args) => args.run(out),
+            Command::Diff(args) => args.run(out),
             #[cfg(feature = "rerun")]
             Command::Inspect(args) => args.run(out),
             Command::Compare(args) => args.run(out),

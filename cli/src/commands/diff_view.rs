@@ -1,0 +1,149 @@
+//! `diff --rrd PATH`: both trees in one 3D view (the left side grey, the right coloured,
+//! each changed edge red and labelled with its difference) and the difference list as log
+//! lines, most consequential first.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use frame_audit::check::Severity;
+use frame_audit::diff::{Difference, TreeSide};
+use frame_audit::tree::Pose;
+
+/// Where each frame's origin is in its root's frame: the edges' values composed from the
+/// root down (an edge with no value, a dynamic one with no time asked, counts as the
+/// identity, so its child sits on its parent).
+fn origins(side: &TreeSide) -> BTreeMap<String, [f64; 3]> {
+    let mut placed: BTreeMap<String, Pose> = BTreeMap::new();
+    for frame in side.frames() {
+        let mut chain = Vec::new();
+        let mut at = frame.clone();
+        // Walk up to a root (or a frame already placed); a cycle stops at its length.
+        while let Some(edge) = side.edges.get(&at) {
+            if placed.contains_key(&at) || chain.len() > side.edges.len() {
+                break;
+            }
+            chain.push(edge);
+            at = edge.parent.clone();
+        }
+        let mut root_from = placed.get(&at).copied().unwrap_or(Pose::IDENTITY);
+        placed.entry(at).or_insert(root_from);
+        for edge in chain.iter().rev() {
+            root_from = root_from.compose(&edge.value.unwrap_or(Pose::IDENTITY));
+            placed.entry(edge.child.clone()).or_insert(root_from);
+        }
+    }
+    placed
+        .into_iter()
+        .map(|(frame, pose)| (frame, pose.translation_m))
+        .collect()
+}
+
+fn f32s(p: [f64; 3]) -> [f32; 3] {
+    [p[0] as f32, p[1] as f32, p[2] as f32]
+}
+
+const GREY: [u8; 4] = [150, 150, 150, 255];
+const BLUE: [u8; 4] = [40, 130, 230, 255];
+const RED: [u8; 4] = [230, 40, 40, 255];
+
+fn log_side(
+    rec: &rerun::RecordingStream,
+    entity: &str,
+    side: &TreeSide,
+    colour: [u8; 4],
+) -> anyhow::Result<BTreeMap<String, [f64; 3]>> {
+    let at = origins(side);
+    let names: Vec<&String> = at.keys().collect();
+    rec.log_static(
+        format!("{entity}/frames"),
+        &rerun::Points3D::new(at.values().map(|p| f32s(*p)))
+            .with_labels(names.iter().map(|n| n.as_str()))
+            .with_colors([rerun::Color::from_unmultiplied_rgba(
+                colour[0], colour[1], colour[2], colour[3],
+            )])
+            .with_radii([rerun::Radius::new_ui_points(4.0)]),
+    )?;
+    let strips: Vec<[[f32; 3]; 2]> = side
+        .edges
+        .values()
+        .filter_map(|e| Some([f32s(*at.get(&e.parent)?), f32s(*at.get(&e.child)?)]))
+        .collect();
+    rec.log_static(
+        format!("{entity}/edges"),
+        &rerun::LineStrips3D::new(strips).with_colors([rerun::Color::from_unmultiplied_rgba(
+            colour[0], colour[1], colour[2], colour[3],
+        )]),
+    )?;
+    Ok(at)
+}
+
+/// Writes the recording of a diff to `path`.
+pub fn record(
+    path: &Path,
+    left: (&Path, &TreeSide),
+    right: (&Path, &TreeSide),
+    differences: &[Difference],
+) -> anyhow::Result<()> {
+    let rec = rerun::RecordingStreamBuilder::new("frame-audit-diff").save(path)?;
+    rec.log_static("/", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
+    let left_at = log_side(&rec, "diff/left", left.1, GREY)?;
+    let right_at = log_side(&rec, "diff/right", right.1, BLUE)?;
+    // Each changed edge in red where the side that has it draws it (the right's, when
+    // both do), labelled with its difference.
+    let mut strips = Vec::new();
+    let mut labels = Vec::new();
+    for d in differences.iter().filter(|d| d.severity >= Severity::Warn) {
+        let on = |at: &BTreeMap<String, [f64; 3]>, side: &TreeSide| {
+            let edge = side.edges.get(&d.child)?;
+            Some([f32s(*at.get(&edge.parent)?), f32s(*at.get(&edge.child)?)])
+        };
+        let Some(strip) = on(&right_at, right.1).or_else(|| on(&left_at, left.1)) else {
+            continue;
+        };
+        strips.push(strip);
+        labels.push(format!("{}: {}", d.kind, d.message));
+    }
+    if !strips.is_empty() {
+        rec.log_static(
+            "diff/changed",
+            &rerun::LineStrips3D::new(strips)
+                .with_colors([rerun::Color::from_unmultiplied_rgba(
+                    RED[0], RED[1], RED[2], RED[3],
+                )])
+                .with_radii([rerun::Radius::new_ui_points(3.0)])
+                .with_labels(labels),
+        )?;
+    }
+    rec.log_static(
+        "diff/sides",
+        &rerun::TextDocument::new(format!(
+            "left (grey): {} ({})\nright (blue): {} ({})\nchanged edges: red",
+            left.0.display(),
+            left.1.kind.name(),
+            right.0.display(),
+            right.1.kind.name()
+        )),
+    )?;
+    if differences.is_empty() {
+        rec.log_static(
+            "diff/differences",
+            &rerun::TextLog::new("equal within the tolerances")
+                .with_level(rerun::TextLogLevel::INFO),
+        )?;
+    }
+    for (i, d) in differences.iter().enumerate() {
+        rec.set_time_sequence("difference", i as i64);
+        let level = match d.severity {
+            Severity::Error => rerun::TextLogLevel::ERROR,
+            Severity::Warn => rerun::TextLogLevel::WARN,
+            Severity::Info => rerun::TextLogLevel::INFO,
+        };
+        rec.log(
+            "diff/differences",
+            &rerun::TextLog::new(format!("{} {}: {}", d.severity, d.kind, d.message))
+                .with_level(level),
+        )?;
+    }
+    rec.flush_blocking()?;
+    Ok(())
+}
