@@ -6,7 +6,7 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 use frame_audit::check::Severity;
-use frame_audit::diff::{Difference, TreeSide};
+use frame_audit::diff::{Difference, SideValue, TreeSide};
 use frame_audit::tree::Pose;
 
 /// Where each frame's origin is in its root's frame: the edges' values composed from the
@@ -88,20 +88,31 @@ pub fn record(
     rec.log_static("/", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
     let left_at = log_side(&rec, "diff/left", left.1, GREY)?;
     let right_at = log_side(&rec, "diff/right", right.1, BLUE)?;
-    // Each changed edge in red where the side that has it draws it (the right's, when
-    // both do), labelled with its difference.
+    // Each changed edge in red on each side that has it (a reparented child's old and new
+    // edge), labelled with its difference once, on the right side's edge when it has one.
     let mut strips = Vec::new();
     let mut labels = Vec::new();
     for d in differences.iter().filter(|d| d.severity >= Severity::Warn) {
-        let on = |at: &BTreeMap<String, [f64; 3]>, side: &TreeSide| {
-            let edge = side.edges.get(&d.child)?;
+        let on = |at: &BTreeMap<String, [f64; 3]>, side: &TreeSide, child: &str| {
+            let edge = side.edges.get(child)?;
             Some([f32s(*at.get(&edge.parent)?), f32s(*at.get(&edge.child)?)])
         };
-        let Some(strip) = on(&right_at, right.1).or_else(|| on(&left_at, left.1)) else {
-            continue;
+        // A renamed child has its new name on the right.
+        let right_child = match (&d.kind, &d.right) {
+            (frame_audit::diff::DifferenceKind::Renamed, Some(SideValue::Text(name))) => {
+                name.as_str()
+            }
+            _ => d.child.as_str(),
         };
-        strips.push(strip);
-        labels.push(format!("{}: {}", d.kind, d.message));
+        let label = format!("{}: {}", d.kind, d.message);
+        let drawn = [
+            on(&right_at, right.1, right_child),
+            on(&left_at, left.1, &d.child),
+        ];
+        for (i, strip) in drawn.into_iter().flatten().enumerate() {
+            strips.push(strip);
+            labels.push(if i == 0 { label.clone() } else { String::new() });
+        }
     }
     if !strips.is_empty() {
         rec.log_static(
