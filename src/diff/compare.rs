@@ -232,49 +232,46 @@ fn compare_pair(
         out.push(d);
         return;
     }
-    if let (Some(a), Some(b)) = (l.unit, r.unit) {
-        if a != b {
-            let mut d = Difference::new(DifferenceKind::UnitChanged, &l.parent, &l.child);
-            d.left = text(a.symbol());
-            d.right = text(b.symbol());
-            d.message = format!("{edge}: declared in {a} -> {b}");
-            out.push(d);
-        }
+    if let (Some(a), Some(b)) = (l.unit, r.unit)
+        && a != b
+    {
+        let mut d = Difference::new(DifferenceKind::UnitChanged, &l.parent, &l.child);
+        d.left = text(a.symbol());
+        d.right = text(b.symbol());
+        d.message = format!("{edge}: declared in {a} -> {b}");
+        out.push(d);
     }
-    if kinds.authorities_comparable() {
-        if let (Some(a), Some(b)) = (&l.authority, &r.authority) {
-            if a != b {
-                let mut d = Difference::new(DifferenceKind::AuthorityChanged, &l.parent, &l.child);
-                d.left = text(a);
-                d.right = text(b);
-                d.message = format!("{edge}: published by {a} -> {b}");
-                out.push(d);
-            }
-        }
+    if kinds.authorities_comparable()
+        && let (Some(a), Some(b)) = (&l.authority, &r.authority)
+        && a != b
+    {
+        let mut d = Difference::new(DifferenceKind::AuthorityChanged, &l.parent, &l.child);
+        d.left = text(a);
+        d.right = text(b);
+        d.message = format!("{edge}: published by {a} -> {b}");
+        out.push(d);
     }
-    if let (Some(a), Some(b)) = (&l.value, &r.value) {
-        if let Some((mm, deg, axis)) = beyond(a, b, options) {
-            let kind = match l.kind {
-                EdgeKind::Static => DifferenceKind::StaticChanged,
-                EdgeKind::Dynamic => DifferenceKind::ValueChanged,
-            };
-            let mut d = Difference::new(kind, &l.parent, &l.child);
-            d.translation_mm = Some(mm);
-            d.rotation_deg = Some(deg);
-            // A rotation of zero has no axis.
-            d.rotation_axis = (axis != [0.0; 3]).then_some(axis);
-            d.left = Some(edge_value(l, a));
-            d.right = Some(edge_value(r, b));
-            let [x, y, z] = axis;
-            d.message = if d.rotation_axis.is_some() {
-                format!(
-                    "{edge}: moved {mm:.2} mm, turned {deg:.3} deg about [{x:.3}, {y:.3}, {z:.3}]"
-                )
-            } else {
-                format!("{edge}: moved {mm:.2} mm, not turned")
-            };
-            out.push(d);
-        }
+    if let (Some(a), Some(b)) = (&l.value, &r.value)
+        && let Some((mm, deg, axis)) = beyond(a, b, options)
+    {
+        let kind = match l.kind {
+            EdgeKind::Static => DifferenceKind::StaticChanged,
+            EdgeKind::Dynamic => DifferenceKind::ValueChanged,
+        };
+        let mut d = Difference::new(kind, &l.parent, &l.child);
+        d.translation_mm = Some(mm);
+        d.rotation_deg = Some(deg);
+        // A rotation of zero has no axis.
+        d.rotation_axis = (axis != [0.0; 3]).then_some(axis);
+        d.left = Some(edge_value(l, a));
+        d.right = Some(edge_value(r, b));
+        let [x, y, z] = axis;
+        d.message = if d.rotation_axis.is_some() {
+            format!("{edge}: moved {mm:.2} mm, turned {deg:.3} deg about [{x:.3}, {y:.3}, {z:.3}]")
+        } else {
+            format!("{edge}: moved {mm:.2} mm, not turned")
+        };
+        out.push(d);
     }
     if l.kind == EdgeKind::Dynamic {
         timing(l, r, options, out);

@@ -33,10 +33,10 @@ impl TreeSide {
             };
             edge.authority = row.authority.clone();
             edge.samples = row.inserts as u64;
-            if edge.kind == EdgeKind::Dynamic {
-                if let (Some(first), Some(last)) = (row.first_stamp_ns, row.last_stamp_ns) {
-                    edge.rate_hz = rate_over(row.inserts, first, last);
-                }
+            if edge.kind == EdgeKind::Dynamic
+                && let (Some(first), Some(last)) = (row.first_stamp_ns, row.last_stamp_ns)
+            {
+                edge.rate_hz = rate_over(row.inserts, first, last);
             }
             side.push(edge);
         }
@@ -50,10 +50,11 @@ impl TreeSide {
         if let Some(record) = evidence {
             for lookup in &record.lookups {
                 for used in lookup.edges.iter().filter(|e| e.is_static) {
-                    if let Some(edge) = side.edges.get_mut(&used.child) {
-                        if edge.parent == used.parent && edge.kind == EdgeKind::Static {
-                            edge.value = Some(Pose::from(used.parent_from_child));
-                        }
+                    if let Some(edge) = side.edges.get_mut(&used.child)
+                        && edge.parent == used.parent
+                        && edge.kind == EdgeKind::Static
+                    {
+                        edge.value = Some(Pose::from(used.parent_from_child));
                     }
                 }
             }
