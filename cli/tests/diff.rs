@@ -369,3 +369,62 @@ fn per_side_joints_move_the_movable_joint() {
         "{d}"
     );
 }
+
+#[test]
+fn a_recording_holds_the_static_values_its_evidence_holds() {
+    // The robot's camera mount 5 mm further forward, looked up into a recording: the
+    // recording's evidence carries the moved value, and the diff reads it back.
+    let dir = tempfile::tempdir().unwrap();
+    let original = data("robot.yaml");
+    let text = std::fs::read_to_string(&original).unwrap();
+    let moved_text = text.replace(
+        "translation: [120.75, 0.0, 310.0]",
+        "translation: [125.75, 0.0, 310.0]",
+    );
+    assert_ne!(text, moved_text);
+    let moved = dir.path().join("moved.yaml");
+    std::fs::write(&moved, moved_text).unwrap();
+    let rrd = dir.path().join("moved.rrd");
+    let (moved, rrd) = (moved.to_str().unwrap(), rrd.to_str().unwrap());
+    let looked = run(&[
+        "lookup",
+        moved,
+        "--target",
+        "map",
+        "--source",
+        "camera_optical_frame",
+        "--at",
+        "1.1",
+        "--rrd",
+        rrd,
+    ]);
+    assert_eq!(looked.status, 0, "{}", looked.stderr);
+    let (status, answer) = diff_json(&[moved, rrd]);
+    assert_eq!(status, 0, "{answer}");
+    let (status, answer) = diff_json(&[&original, rrd]);
+    assert_eq!(status, 1);
+    assert_eq!(
+        kinds(&answer),
+        [("static_changed".into(), "camera_link".into())]
+    );
+    let d = &answer["differences"][0];
+    assert!(close(&d["translation_mm"], &Value::from(5.0), 1e-6), "{d}");
+    assert!(d["rotation_deg"].as_f64().unwrap() < 1e-6, "{d}");
+    assert_eq!(d["rotation_axis"], Value::Null);
+    assert_eq!(d["left"]["unit"], "mm");
+}
+
+#[test]
+fn a_child_with_two_parents_in_a_bag_is_named_on_stderr() {
+    let clean = data("bags/clean.mcap");
+    let out = run(&["diff", &clean, &data("bags/fault_two_parents.mcap")]);
+    assert!(
+        out.stderr
+            .contains("is published under a second parent or kind too"),
+        "{}",
+        out.stderr
+    );
+    let out = run(&["diff", &clean, &clean]);
+    assert_eq!(out.status, 0);
+    assert!(out.stderr.is_empty(), "{}", out.stderr);
+}

@@ -12,6 +12,9 @@ use super::rank;
 use super::side::{EdgeKind, SideEdge, SideKind, TreeSide};
 use crate::tree::Pose;
 
+/// Below this a turn is no turn (its axis is noise), degrees.
+const NO_TURN_DEG: f64 = 1e-6;
+
 /// Left frame names to the right side's names, for the frames renamed.
 pub(super) type Renames = BTreeMap<String, String>;
 
@@ -261,8 +264,9 @@ fn compare_pair(
         let mut d = Difference::new(kind, &l.parent, &l.child);
         d.translation_mm = Some(mm);
         d.rotation_deg = Some(deg);
-        // A rotation of zero has no axis.
-        d.rotation_axis = (axis != [0.0; 3]).then_some(axis);
+        // A rotation of (numerically) zero has no axis: the noise of a round trip through
+        // roll-pitch-yaw would point it anywhere.
+        d.rotation_axis = (deg > NO_TURN_DEG).then_some(axis);
         d.left = Some(edge_value(l, a));
         d.right = Some(edge_value(r, b));
         let [x, y, z] = axis;

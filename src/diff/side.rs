@@ -140,6 +140,9 @@ pub struct TreeSide {
     pub edges: BTreeMap<String, SideEdge>,
     /// Frames the side names that no edge joins (a tree file's frame listed alone).
     pub lone_frames: BTreeSet<String>,
+    /// Edges dropped because their child already had one (a bag that gives a child two
+    /// parents, or publishes it both static and dynamic): the diff does not see them.
+    pub dropped: Vec<SideEdge>,
 }
 
 impl TreeSide {
@@ -149,11 +152,12 @@ impl TreeSide {
             kind,
             edges: BTreeMap::new(),
             lone_frames: BTreeSet::new(),
+            dropped: Vec::new(),
         }
     }
 
-    /// Adds an edge; a second edge for the same child is dropped (and logged), as the
-    /// tree would refuse its second parent.
+    /// Adds an edge; a second edge for the same child is kept in [`TreeSide::dropped`]
+    /// instead, as the tree would refuse its second parent.
     pub fn push(&mut self, edge: SideEdge) {
         if let Some(first) = self.edges.get(&edge.child) {
             log::debug!(
@@ -164,6 +168,7 @@ impl TreeSide {
                 first.parent,
                 first.child
             );
+            self.dropped.push(edge);
             return;
         }
         self.edges.insert(edge.child.clone(), edge);

@@ -256,6 +256,24 @@ impl Args {
         let (left, mut warnings) = self.load(&left_args)?;
         let (right, right_warnings) = self.load(&right_args)?;
         warnings.extend(right_warnings);
+        for (path, side) in [(&self.left, &left), (&self.right, &right)] {
+            for dropped in &side.dropped {
+                let kept = side
+                    .edges
+                    .get(&dropped.child)
+                    .map_or("", |e| e.parent.as_str());
+                warnings.push(format!(
+                    "{}: {} is published under a second parent or kind too ({} -> {}, {}); \
+                     compared as {kept} -> {} only (see `frame-audit bag`)",
+                    path.display(),
+                    dropped.child,
+                    dropped.parent,
+                    dropped.child,
+                    dropped.kind.name(),
+                    dropped.child
+                ));
+            }
+        }
         let differences = diff::trees(&left, &right, &options);
         let equal = !differences
             .iter()
