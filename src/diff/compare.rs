@@ -6,7 +6,7 @@ use std::collections::{BTreeMap, BTreeSet};
 use nalgebra::{Quaternion, UnitQuaternion};
 
 use super::difference::{Difference, DifferenceKind, EdgeValue, SideValue};
-use super::names::rename_distance;
+use super::names::{rename_distance, without_slash};
 use super::options::DiffOptions;
 use super::rank;
 use super::side::{EdgeKind, SideEdge, SideKind, TreeSide};
@@ -217,6 +217,11 @@ fn compare_pair(
         d.left = text(&l.parent);
         d.right = text(&r.parent);
         d.message = format!("{}: parent {} -> {}", l.child, l.parent, r.parent);
+        if without_slash(&l.parent) == without_slash(&r.parent) {
+            // Both sides name the bare frame too, so this is no rename: tf2 strips one
+            // leading `/` on insert, and ROS 2 code that compares names does not.
+            d.message.push_str(" (the same name up to a leading `/`)");
+        }
         out.push(d);
         return;
     }
