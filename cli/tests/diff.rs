@@ -428,3 +428,74 @@ fn a_child_with_two_parents_in_a_bag_is_named_on_stderr() {
     assert_eq!(out.status, 0);
     assert!(out.stderr.is_empty(), "{}", out.stderr);
 }
+
+/// The text of `component` in each chunk of the recording at `path`, by entity.
+fn recorded_strings(path: &std::path::Path, component: &str) -> Vec<(String, String)> {
+    use rerun::external::re_log_encoding::DecoderApp;
+    use rerun::external::re_log_types::LogMsg;
+    use rerun::log::Chunk;
+    let bytes = std::fs::read(path).unwrap();
+    let mut found = Vec::new();
+    for message in DecoderApp::decode_lazy(bytes.as_slice()) {
+        let LogMsg::ArrowMsg(store, arrow) = message.unwrap() else {
+            continue;
+        };
+        if store.is_blueprint() {
+            continue;
+        }
+        let chunk = Chunk::from_arrow_msg(&arrow).unwrap();
+        let Some(descriptor) = chunk
+            .component_descriptors()
+            .find(|d| d.component.as_str() == component)
+        else {
+            continue;
+        };
+        let entity = chunk.entity_path().to_string();
+        for batch in chunk.iter_slices::<String>(descriptor.component) {
+            for text in batch {
+                found.push((entity.clone(), text.to_string()));
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn the_recording_draws_both_trees_and_logs_the_differences() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("diff.rrd");
+    let (a, b) = pair("robot_recalibrated.urdf", "robot_reparented.urdf");
+    let out = run(&["diff", &a, &b, "--rrd", rrd.to_str().unwrap()]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    // Each side's frames, labelled.
+    let frames = recorded_strings(&rrd, "Points3D:labels");
+    for side in ["/diff/left/frames", "/diff/right/frames"] {
+        let on_side: Vec<&str> = frames
+            .iter()
+            .filter(|(e, _)| e == side)
+            .map(|(_, t)| t.as_str())
+            .collect();
+        assert!(
+            on_side.contains(&"laser") && on_side.contains(&"camera_link"),
+            "{side}: {frames:?}"
+        );
+    }
+    // The changed edges, labelled with their difference: the laser's new edge (its old one
+    // drawn unlabelled) and the camera's.
+    let labels: Vec<String> = recorded_strings(&rrd, "LineStrips3D:labels")
+        .into_iter()
+        .filter(|(e, _)| e == "/diff/changed")
+        .map(|(_, t)| t)
+        .collect();
+    assert_eq!(labels.len(), 4, "{labels:?}");
+    assert!(labels[0].starts_with("reparented: laser: parent base_link -> camera_link"));
+    assert!(labels[2].starts_with("static_changed: base_link -> camera_link: moved 3.00 mm"));
+    // The difference list as log lines, most consequential first.
+    let lines: Vec<String> = recorded_strings(&rrd, "TextLog:text")
+        .into_iter()
+        .map(|(_, t)| t)
+        .collect();
+    assert_eq!(lines.len(), 2, "{lines:?}");
+    assert!(lines[0].starts_with("error reparented: laser"));
+    assert!(lines[1].starts_with("warn static_changed: base_link -> camera_link"));
+}
