@@ -19,7 +19,11 @@ use rerun::{EntityPath, RecordingStream, TimeColumn};
 use thiserror::Error;
 
 use super::layout::bag::{DELAY, RATE, SEGMENTS, SENSOR_FAILURES, SENSOR_WAIT, STATIC_EDGE};
-use super::layout::{FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE};
+use super::layout::placement::{ALWAYS_NS, PlacedEdge, frame_origins_m, placeable_since_ns};
+use super::layout::{
+    FINDINGS, FRAMES, SCENE, TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP, TREE, ViewEye,
+    send_blueprint_with_eye,
+};
 use crate::bag::{
     BagCheck, BagError, BagFinding, BagOptions, BagReport, MessageOutcome, Outcome, SampleObserver,
     TransformSample, audit_bag_observed,
@@ -30,6 +34,10 @@ use crate::check::Severity;
 const FLUSH_ROWS: usize = 32_768;
 /// Width of the rate and delay buckets, nanoseconds of log time.
 const BUCKET_NS: i64 = 1_000_000_000;
+/// The timelines a frame's placement is logged on, in [`PlacedEdge::since_ns`]'s order.
+const PLACEMENT_TIMELINES: [&str; 2] = [TIMELINE_BAG_LOG_TIME, TIMELINE_STAMP];
+/// The recording's application id; its blueprint must carry the same.
+const APPLICATION_ID: &str = "frame_audit_bag";
 
 /// Why a bag recording could not be written.
 #[derive(Debug, Error)]
@@ -66,9 +74,18 @@ struct EdgeRows {
     series_rate_hz: Vec<f64>,
     series_delay_s: Vec<f64>,
     /// The segment from the parent's origin to the child's, once per bucket: the tree
-    /// drawn as lines, not only as axes that a person must connect in their head.
+    /// drawn as lines, not only as axes that a person must connect in their head. Kept
+    /// to the end (a row per second of log time): the rows from before the view can
+    /// place the parent are left out then.
     segment_time_ns: Vec<i64>,
     segment_end_m: Vec<[f32; 3]>,
+    /// The first sample's log time and the smallest stamp (a dynamic edge): from when
+    /// the edge holds on each timeline.
+    first_log_ns: Option<i64>,
+    min_stamp_ns: Option<i64>,
+    /// `parent_from_child` of the first sample (a static edge: the latest), translation
+    /// in metres and rotation `xyzw`: where the eye looks.
+    pose: Option<([f64; 3], [f64; 4])>,
 }
 
 /// The wait series of one sensor topic against one target.
@@ -81,8 +98,9 @@ struct SensorRows {
 struct BagRecorder {
     rec: RecordingStream,
     edges: Vec<EdgeRows>,
-    frames: HashSet<String>,
     error: Option<String>,
+    /// The earliest log time of a sample or a sensor message.
+    earliest_log_ns: Option<i64>,
     /// The sensor audit's wait, nanoseconds: a message later than it is a warning line
     /// when the user gave one, advice at the default 0.
     wait_ns: i64,
@@ -104,43 +122,6 @@ fn part(name: &str) -> rerun::EntityPathPart {
 }
 
 impl BagRecorder {
-    /// Names a frame's axes once. A frame first met on a moving edge is named from that
-    /// edge's first sample on (`since`: its log time and stamp), not before it: until the
-    /// edge arrives the viewer has no path to the frame and would put an error badge on
-    /// the 3D view instead of drawing the tree it can place.
-    fn note_frame(&mut self, frame: &str, since: Option<(i64, i64)>) {
-        if self.frames.contains(frame) {
-            return;
-        }
-        self.frames.insert(frame.to_owned());
-        let entity = EntityPath::from(vec![part(FRAMES), part(frame)]);
-        let axes: [&dyn rerun::AsComponents; 2] = [
-            &rerun::CoordinateFrame::new(frame),
-            &rerun::TransformAxes3D::new(0.1_f32).with_show_frame(true),
-        ];
-        let result = self.log_since(entity, &axes, since);
-        self.keep(result);
-    }
-
-    /// Logs static rows, or from `since` (log time, stamp) on both timelines.
-    fn log_since(
-        &self,
-        entity: EntityPath,
-        rows: &[&dyn rerun::AsComponents; 2],
-        since: Option<(i64, i64)>,
-    ) -> rerun::RecordingStreamResult<()> {
-        let Some((log_ns, stamp_ns)) = since else {
-            return self.rec.log_static(entity, rows);
-        };
-        self.rec
-            .set_timestamp_nanos_since_epoch(TIMELINE_BAG_LOG_TIME, log_ns);
-        self.rec
-            .set_timestamp_nanos_since_epoch(TIMELINE_STAMP, stamp_ns);
-        let result = self.rec.log(entity, rows);
-        self.rec.reset_time();
-        result
-    }
-
     fn keep<T, E: std::fmt::Display>(&mut self, result: Result<T, E>) {
         if let Err(e) = result
             && self.error.is_none()
@@ -180,29 +161,6 @@ impl BagRecorder {
                     .send_columns(entity, times, c)
                     .map_err(|e| e.to_string())
             }));
-        }
-        if !edge.segment_time_ns.is_empty() {
-            let segment = segment_path(&edge.label, false);
-            let times = [TimeColumn::new_timestamp_nanos_since_epoch(
-                TIMELINE_BAG_LOG_TIME,
-                std::mem::take(&mut edge.segment_time_ns),
-            )];
-            let ends = std::mem::take(&mut edge.segment_end_m);
-            let n = ends.len();
-            let strips = ends
-                .into_iter()
-                .map(|end| rerun::LineStrip3D::from_iter([[0.0_f32; 3], end]));
-            // One strip per row.
-            let result = rerun::LineStrips3D::update_fields()
-                .with_strips(strips)
-                .columns(std::iter::repeat_n(1, n))
-                .map_err(|e| e.to_string())
-                .and_then(|c| {
-                    self.rec
-                        .send_columns(segment, times, c)
-                        .map_err(|e| e.to_string())
-                });
-            results.push(result);
         }
         if !edge.series_time_ns.is_empty() {
             let time = std::mem::take(&mut edge.series_time_ns);
@@ -270,9 +228,211 @@ impl BagRecorder {
     }
 }
 
+/// Where a frame's entities are in the 3D view: in the frame from `since_ns` on each
+/// timeline (the first instant the view can place it), before it in `root`'s frame,
+/// drawing nothing.
+struct Placement<'a> {
+    root: &'a str,
+    /// The first instant of each timeline ([`PLACEMENT_TIMELINES`]), where the viewer opens.
+    open_ns: [i64; 2],
+}
+
+impl Placement<'_> {
+    /// Whether a path holding from `since_ns` holds at every instant of both timelines.
+    fn from_the_start(&self, since_ns: [i64; 2]) -> bool {
+        since_ns.iter().zip(self.open_ns).all(|(s, o)| *s <= o)
+    }
+}
+
+impl BagRecorder {
+    fn note_log_time(&mut self, log_ns: i64) {
+        self.earliest_log_ns = Some(self.earliest_log_ns.map_or(log_ns, |e| e.min(log_ns)));
+    }
+
+    /// The edges seen, as the 3D view places them.
+    fn placed_edges(&self) -> Vec<PlacedEdge> {
+        self.edges
+            .iter()
+            .filter(|e| e.entity.is_some())
+            .map(|e| {
+                let (translation_m, rotation_xyzw) =
+                    e.pose.unwrap_or(([0.0; 3], [0.0, 0.0, 0.0, 1.0]));
+                PlacedEdge {
+                    parent: e.parent.clone(),
+                    child: e.child.clone(),
+                    since_ns: match (e.is_static, e.first_log_ns, e.min_stamp_ns) {
+                        (false, Some(log_ns), Some(stamp_ns)) => [log_ns, stamp_ns],
+                        _ => [ALWAYS_NS; 2],
+                    },
+                    translation_m,
+                    rotation_xyzw,
+                }
+            })
+            .collect()
+    }
+
+    /// Logs `named` on `entity` from `since_ns` on (static when that is the start of both
+    /// timelines), and `parked` before it.
+    fn log_placed<N: rerun::AsComponents + ?Sized, P: rerun::AsComponents + ?Sized>(
+        &mut self,
+        entity: &EntityPath,
+        named: &N,
+        parked: &P,
+        since_ns: [i64; 2],
+        placement: &Placement<'_>,
+    ) {
+        if placement.from_the_start(since_ns) {
+            let result = self.rec.log_static(entity.clone(), named);
+            self.keep(result);
+            return;
+        }
+        // One row per timeline: a row on both would sit at a time of the other on each.
+        for ((timeline, since_ns), open_ns) in PLACEMENT_TIMELINES
+            .iter()
+            .zip(since_ns)
+            .zip(placement.open_ns)
+        {
+            if since_ns > open_ns {
+                self.rec.set_timestamp_nanos_since_epoch(*timeline, open_ns);
+                let result = self.rec.log(entity.clone(), parked);
+                self.rec.reset_time();
+                self.keep(result);
+            }
+            self.rec
+                .set_timestamp_nanos_since_epoch(*timeline, since_ns.max(open_ns));
+            let result = self.rec.log(entity.clone(), named);
+            self.rec.reset_time();
+            self.keep(result);
+        }
+    }
+
+    /// Names every frame's axes and puts every segment in its parent's frame, from the
+    /// first instant the 3D view can place that frame (before it, they wait in the root's
+    /// frame and draw nothing: an entity the viewer cannot place at the time cursor puts
+    /// an error badge on the view). Frames of another tree are named at once: the view
+    /// leaves them out. Returns each placeable frame's origin in the root's frame.
+    fn place(&mut self, placement: &Placement<'_>) -> Vec<(String, [f64; 3])> {
+        let edges = self.placed_edges();
+        let since = placeable_since_ns(&edges, placement.root);
+        let mut frames: Vec<&str> = edges
+            .iter()
+            .flat_map(|e| [e.parent.as_str(), e.child.as_str()])
+            .collect();
+        frames.sort_unstable();
+        frames.dedup();
+        let root_frame = rerun::CoordinateFrame::new(placement.root);
+        let hidden_axes = rerun::TransformAxes3D::new(0.0_f32);
+        for frame in frames {
+            let entity = EntityPath::from(vec![part(FRAMES), part(frame)]);
+            let own_frame = rerun::CoordinateFrame::new(frame);
+            let axes = rerun::TransformAxes3D::new(0.1_f32).with_show_frame(true);
+            let named: [&dyn rerun::AsComponents; 2] = [&own_frame, &axes];
+            let parked: [&dyn rerun::AsComponents; 2] = [&root_frame, &hidden_axes];
+            let since_ns = since.get(frame).copied().unwrap_or([ALWAYS_NS; 2]);
+            self.log_placed(&entity, &named, &parked, since_ns, placement);
+        }
+        for index in 0..self.edges.len() {
+            self.place_segment(index, &since, placement);
+        }
+        frame_origins_m(&edges, placement.root)
+    }
+
+    /// One edge's segment: in its parent's frame from when the view can place it, its
+    /// strips from then on (a static edge's one strip, a dynamic edge's one per second).
+    fn place_segment(
+        &mut self,
+        index: usize,
+        since: &std::collections::HashMap<String, [i64; 2]>,
+        placement: &Placement<'_>,
+    ) {
+        let Some(edge) = self.edges.get_mut(index) else {
+            return;
+        };
+        if edge.entity.is_none() {
+            return;
+        }
+        let segment = segment_path(&edge.label, edge.is_static);
+        let since_ns = since.get(&edge.parent).copied().unwrap_or([ALWAYS_NS; 2]);
+        let parent = rerun::CoordinateFrame::new(edge.parent.as_str());
+        let mut times = std::mem::take(&mut edge.segment_time_ns);
+        let mut ends = std::mem::take(&mut edge.segment_end_m);
+        let is_static = edge.is_static;
+        let static_end = edge.pose.map(|(t, _)| t.map(|v| v as f32));
+        let root_frame = rerun::CoordinateFrame::new(placement.root);
+        self.log_placed(&segment, &parent, &root_frame, since_ns, placement);
+        if is_static {
+            let Some(end) = static_end else {
+                return;
+            };
+            let strip = rerun::LineStrips3D::update_fields().with_strips([[[0.0_f32; 3], end]]);
+            if placement.from_the_start(since_ns) {
+                let result = self.rec.log_static(segment, &strip);
+                self.keep(result);
+            } else {
+                for ((timeline, since_ns), open_ns) in PLACEMENT_TIMELINES
+                    .iter()
+                    .zip(since_ns)
+                    .zip(placement.open_ns)
+                {
+                    self.rec
+                        .set_timestamp_nanos_since_epoch(*timeline, since_ns.max(open_ns));
+                }
+                let result = self.rec.log(segment, &strip);
+                self.rec.reset_time();
+                self.keep(result);
+            }
+            return;
+        }
+        // A strip from before the parent can be placed would be drawn in the root's frame:
+        // the latest of them moves to that instant instead.
+        let placeable_ns = since_ns[0];
+        let mut latest_before: Option<(i64, [f32; 3])> = None;
+        let mut kept_ns = Vec::with_capacity(times.len());
+        let mut kept_ends = Vec::with_capacity(ends.len());
+        for (time_ns, end) in times.drain(..).zip(ends.drain(..)) {
+            if time_ns >= placeable_ns {
+                kept_ns.push(time_ns);
+                kept_ends.push(end);
+            } else if latest_before.is_none_or(|(latest_ns, _)| time_ns >= latest_ns) {
+                latest_before = Some((time_ns, end));
+            }
+        }
+        if let Some((_, end)) = latest_before
+            && !kept_ns.contains(&placeable_ns)
+        {
+            kept_ns.insert(0, placeable_ns);
+            kept_ends.insert(0, end);
+        }
+        let (times, ends) = (kept_ns, kept_ends);
+        if times.is_empty() {
+            return;
+        }
+        let n = ends.len();
+        let column = [TimeColumn::new_timestamp_nanos_since_epoch(
+            TIMELINE_BAG_LOG_TIME,
+            times,
+        )];
+        let strips = ends
+            .into_iter()
+            .map(|end| rerun::LineStrip3D::from_iter([[0.0_f32; 3], end]));
+        // One strip per row.
+        let result = rerun::LineStrips3D::update_fields()
+            .with_strips(strips)
+            .columns(std::iter::repeat_n(1, n))
+            .map_err(|e| e.to_string())
+            .and_then(|c| {
+                self.rec
+                    .send_columns(segment, column, c)
+                    .map_err(|e| e.to_string())
+            });
+        self.keep(result);
+    }
+}
+
 impl SampleObserver for BagRecorder {
     fn sensor(&mut self, o: &MessageOutcome<'_>) {
         self.sensor_messages += 1;
+        self.note_log_time(o.log_ns);
         let label = sensor_label(o.topic, o.target);
         let index = match self.sensors.iter().position(|(l, _)| *l == label) {
             Some(index) => index,
@@ -338,11 +498,7 @@ impl SampleObserver for BagRecorder {
             self.edges.resize_with(index + 1, EdgeRows::default);
         }
         let fresh = self.edges.get(index).is_some_and(|e| e.entity.is_none());
-        let since = (!is_static).then_some((log_ns, sample.stamp_ns));
-        if fresh {
-            self.note_frame(sample.parent, since);
-            self.note_frame(sample.child, since);
-        }
+        self.note_log_time(log_ns);
         let Some(edge) = self.edges.get_mut(index) else {
             return;
         };
@@ -359,16 +515,15 @@ impl SampleObserver for BagRecorder {
             edge.child = sample.child.to_owned();
             edge.label = edge_label(sample.parent, sample.child);
             edge.is_static = is_static;
-            // The segment is drawn in the parent's frame: from its origin to the child's.
+            // The segment is drawn in the parent's frame, from its origin to the child's
+            // ([`BagRecorder::place`] says which frame when).
             let segment = segment_path(&edge.label, is_static);
             let style = rerun::LineStrips3D::update_fields()
                 .with_colors([rerun::Color::from_rgb(150, 150, 150)])
                 .with_radii([rerun::Radius::new_ui_points(1.5)])
                 .with_labels([edge.label.clone()])
                 .with_show_labels(false);
-            let frame = rerun::CoordinateFrame::new(sample.parent);
-            let rows: [&dyn rerun::AsComponents; 2] = [&frame, &style];
-            let result = self.log_since(segment, &rows, since);
+            let result = self.rec.log_static(segment, &style);
             self.keep(result);
         }
         let Some(edge) = self.edges.get_mut(index) else {
@@ -379,6 +534,9 @@ impl SampleObserver for BagRecorder {
         let quaternion = rerun::Quaternion::from_xyzw(
             [x / norm, y / norm, z / norm, w / norm].map(|v| v as f32),
         );
+        if is_static || edge.pose.is_none() {
+            edge.pose = Some((sample.translation_m, sample.rotation_xyzw));
+        }
         if is_static {
             // Static edges hold at every time; like tf2, the latest value wins.
             let Some(entity) = edge.entity.clone() else {
@@ -388,15 +546,15 @@ impl SampleObserver for BagRecorder {
                 .with_quaternion(quaternion)
                 .with_parent_frame(sample.parent)
                 .with_child_frame(sample.child);
-            let segment = segment_path(&edge.label, true);
-            let strip = rerun::LineStrips3D::update_fields()
-                .with_strips([[[0.0_f32; 3], sample.translation_m.map(|v| v as f32)]]);
             let result = self.rec.log_static(entity, &row);
-            self.keep(result);
-            let result = self.rec.log_static(segment, &strip);
             self.keep(result);
             return;
         }
+        edge.first_log_ns.get_or_insert(log_ns);
+        edge.min_stamp_ns = Some(
+            edge.min_stamp_ns
+                .map_or(sample.stamp_ns, |s| s.min(sample.stamp_ns)),
+        );
         edge.log_ns.push(log_ns);
         edge.stamp_ns.push(sample.stamp_ns);
         edge.translation
@@ -432,15 +590,16 @@ fn blueprint(
     other_clock: &[EntityPath],
     apart: &Apart,
     sensors: &SensorViews,
-) -> Blueprint {
+) -> (Blueprint, Option<EntityPath>) {
     let findings = TextLogView::new("findings (most severe first in the report)")
         .with_origin(format!("/{FINDINGS}"));
     if apart.no_edges {
         // A bag without a transform: the tree and the plots would stay empty.
-        return Blueprint::new(findings)
+        let blueprint = Blueprint::new(findings)
             .with_time_panel(time_panel(worst))
             .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
             .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));
+        return (blueprint, None);
     }
     let title = match apart.frames {
         0 => "the tree over time".to_owned(),
@@ -460,6 +619,11 @@ fn blueprint(
             .into_iter()
             .chain(apart.entities.iter().map(|e| format!("- {e}"))),
         );
+    let tree: ContainerLike = tree.into();
+    let tree_path = match &tree {
+        ContainerLike::View(view) => Some(view.blueprint_path()),
+        _ => None,
+    };
     let rate = TimeSeriesView::new("rate per edge [Hz]").with_origin(format!("/{RATE}"));
     let delay = TimeSeriesView::new("stamp-to-log delay per edge [s]")
         .with_origin(format!("/{DELAY}"))
@@ -477,7 +641,7 @@ fn blueprint(
         );
         shares.push(0.6);
     }
-    left.push(tree.into());
+    left.push(tree);
     shares.push(1.2);
     let left = Vertical::new(left).with_row_shares(shares);
     let mut plots: Vec<ContainerLike> = vec![rate.into(), delay.into()];
@@ -497,12 +661,13 @@ fn blueprint(
         );
     }
     let right = Vertical::new(plots);
-    Blueprint::new(
+    let blueprint = Blueprint::new(
         Horizontal::new([left.into(), right.into()]).with_column_shares(vec![1.4_f32, 1.0]),
     )
     .with_time_panel(time_panel(worst))
     .with_blueprint_panel(BlueprintPanel::from_state(PanelState::Collapsed))
-    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed))
+    .with_selection_panel(SelectionPanel::from_state(PanelState::Collapsed));
+    (blueprint, tree_path)
 }
 
 /// An edge as the bag recording names it, in entity paths (`segments/`, `delay_s/`), the
@@ -616,6 +781,28 @@ fn static_root(report: &BagReport) -> Option<&str> {
         seen.len()
     };
     roots.into_iter().max_by_key(|r| size(r))
+}
+
+/// The first instant of each placement timeline ([`PLACEMENT_TIMELINES`]), where the
+/// viewer opens: on the log time, the earliest row (a sample, a sensor message, a finding,
+/// or the start of the first rate bucket); on the stamps, the smallest stamp.
+fn opening_ns(recorder: &BagRecorder, report: &BagReport) -> [i64; 2] {
+    let earliest_log_ns = report
+        .findings
+        .iter()
+        .map(|f| f.first_log_time_ns)
+        .chain(recorder.earliest_log_ns)
+        .fold(report.bag.first_log_time_ns, i64::min);
+    let earliest_stamp_ns = recorder
+        .edges
+        .iter()
+        .filter_map(|e| e.min_stamp_ns)
+        .min()
+        .unwrap_or(ALWAYS_NS);
+    [
+        earliest_log_ns.div_euclid(BUCKET_NS) * BUCKET_NS,
+        earliest_stamp_ns,
+    ]
 }
 
 /// The `delay_s/<edge>` entities of the edges the audit found stamped on another clock.
@@ -739,25 +926,18 @@ pub fn record_bag(
         path: out.display().to_string(),
         reason,
     };
-    let rec = rerun::RecordingStreamBuilder::new("frame_audit_bag")
+    let rec = rerun::RecordingStreamBuilder::new(APPLICATION_ID)
         .save(out)
         .map_err(|e| rerun_error(e.to_string()))?;
     // Sent first too, so a viewer opening a large file shows the layout while it loads;
     // the one sent last adds the worst finding's time range.
-    blueprint(None, &[], &Apart::default(), &SensorViews::default())
-        .send(
-            &rec,
-            rerun::blueprint::BlueprintActivation {
-                make_active: true,
-                make_default: true,
-            },
-        )
-        .map_err(|e| rerun_error(e.to_string()))?;
+    let (first, _) = blueprint(None, &[], &Apart::default(), &SensorViews::default());
+    send_blueprint_with_eye(&rec, APPLICATION_ID, first, None, None).map_err(rerun_error)?;
     let mut recorder = BagRecorder {
         rec: rec.clone(),
         edges: Vec::new(),
-        frames: HashSet::new(),
         error: None,
+        earliest_log_ns: None,
         wait_ns: options.wait_ns,
         sensors: Vec::new(),
         sensor_failures: 0,
@@ -794,14 +974,11 @@ pub fn record_bag(
         rec.reset_time();
         recorder.keep(result);
     }
-    if let Some(reason) = recorder.error.take() {
-        return Err(rerun_error(reason));
-    }
     // The view renders in the root of the largest tree of static edges, else in the first
     // edge's root. Static rows hold at every time, so that tree is placeable from the
     // first instant and the moving frames join it as they arrive; a root reached only
-    // through a moving edge first sent after the bag's start (map -> odom 7 ms in) leaves
-    // the view empty, with an error badge, on the screen the viewer opens on.
+    // through a moving edge first sent after the bag's start (map -> odom 7 ms in) would
+    // leave the view empty on the screen the viewer opens on.
     let has_parent: HashSet<&str> = report.edges.iter().map(|e| e.child.as_str()).collect();
     let root = static_root(&report).or_else(|| {
         report
@@ -817,6 +994,20 @@ pub fn record_bag(
         },
         |root| apart_from(&report, root),
     );
+    let mut view_eye = None;
+    if let Some(root) = root {
+        let placement = Placement {
+            root,
+            open_ns: opening_ns(&recorder, &report),
+        };
+        let origins = recorder.place(&placement);
+        let positions: Vec<[f64; 3]> = origins.iter().map(|(_, p)| *p).collect();
+        // Where the other commands look: the frames within the robot's extent.
+        view_eye = ViewEye::around_robot(&positions, options.tolerances.robot_extent_m);
+    }
+    if let Some(reason) = recorder.error.take() {
+        return Err(rerun_error(reason));
+    }
     if let Some(root) = root {
         rec.log_static(
             SCENE,
@@ -828,21 +1019,15 @@ pub fn record_bag(
         .map_err(|e| rerun_error(e.to_string()))?;
     }
     log_findings(&rec, &report).map_err(rerun_error)?;
-    // Sent last: the time selection needs the findings.
-    blueprint(
+    // Sent last: the time selection needs the findings, the eye the whole tree.
+    let (last, tree_view) = blueprint(
         report.findings.first(),
         &other_clock_delays(&report),
         &apart,
         &sensor_views,
-    )
-    .send(
-        &rec,
-        rerun::blueprint::BlueprintActivation {
-            make_active: true,
-            make_default: true,
-        },
-    )
-    .map_err(|e| rerun_error(e.to_string()))?;
+    );
+    send_blueprint_with_eye(&rec, APPLICATION_ID, last, tree_view, view_eye)
+        .map_err(rerun_error)?;
     rec.flush_blocking()
         .map_err(|e| rerun_error(e.to_string()))?;
     Ok(report)

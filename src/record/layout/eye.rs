@@ -113,11 +113,6 @@ pub(crate) fn send_blueprint(
     has_reference: bool,
     layout: super::RecordingLayout,
 ) -> Result<(), String> {
-    // Rerun's blueprint sender panics when RERUN=off disables its inner stream.
-    if !rec.is_enabled() || !rerun::decide_logging_enabled(true) {
-        return Ok(());
-    }
-    let app = rerun::ApplicationId::new_or_unknown(application_id.to_owned());
     let (blueprint, spatial_path) = match layout {
         super::RecordingLayout::Lookups => blueprint_and_3d_view(has_reference),
         // The diagnosis's scene is drawn around its points: the viewer's own eye fits it.
@@ -126,6 +121,23 @@ pub(crate) fn send_blueprint(
             None,
         ),
     };
+    send_blueprint_with_eye(rec, application_id, blueprint, spatial_path, eye)
+}
+
+/// Sends `blueprint` (active and default), with `eye` on its 3D view at `spatial_path`
+/// when both are given.
+pub(crate) fn send_blueprint_with_eye(
+    rec: &rerun::RecordingStream,
+    application_id: &str,
+    blueprint: rerun::blueprint::Blueprint,
+    spatial_path: Option<EntityPath>,
+    eye: Option<ViewEye>,
+) -> Result<(), String> {
+    // Rerun's blueprint sender panics when RERUN=off disables its inner stream.
+    if !rec.is_enabled() || !rerun::decide_logging_enabled(true) {
+        return Ok(());
+    }
+    let app = rerun::ApplicationId::new_or_unknown(application_id.to_owned());
     let (scratch, storage) = rerun::RecordingStreamBuilder::new(app.clone())
         .memory()
         .map_err(|e| e.to_string())?;
