@@ -402,7 +402,7 @@ fn string_rows(screen: &Screen, timeline: &str, component: &str) -> Vec<Row<Stri
 
 /// The latest row of each entity at `time`, as the viewer's latest-at query picks it: a
 /// static row wins over every temporal one.
-fn latest_at<'a, T>(rows: &'a [Row<T>], time: i64) -> HashMap<&'a str, &'a T> {
+fn latest_at<T>(rows: &[Row<T>], time: i64) -> HashMap<&str, &T> {
     let mut best: HashMap<&str, (bool, i64, rerun::log::RowId, &T)> = HashMap::new();
     for r in rows {
         let key = match r.time {

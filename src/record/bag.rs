@@ -5,7 +5,10 @@
 //!
 //! Written straight to a [`rerun::RecordingStream`] while the audit streams the bag:
 //! samples are buffered per edge and sent as columns, so memory stays at a few thousand
-//! rows per edge whatever the bag's length.
+//! rows per edge whatever the bag's length (and one segment row per edge and second of
+//! log time, kept to the end). At the end each frame's axes and each segment are put in
+//! their frame from the first instant the 3D view can place it, and the view's eye on the
+//! robot ([`super::layout::placement`]).
 
 use std::collections::HashSet;
 use std::path::Path;
@@ -239,7 +242,7 @@ struct Placement<'a> {
 
 impl Placement<'_> {
     /// Whether a path holding from `since_ns` holds at every instant of both timelines.
-    fn from_the_start(&self, since_ns: [i64; 2]) -> bool {
+    fn holds_from_the_start(&self, since_ns: [i64; 2]) -> bool {
         since_ns.iter().zip(self.open_ns).all(|(s, o)| *s <= o)
     }
 }
@@ -281,7 +284,7 @@ impl BagRecorder {
         since_ns: [i64; 2],
         placement: &Placement<'_>,
     ) {
-        if placement.from_the_start(since_ns) {
+        if placement.holds_from_the_start(since_ns) {
             let result = self.rec.log_static(entity.clone(), named);
             self.keep(result);
             return;
@@ -365,7 +368,7 @@ impl BagRecorder {
                 return;
             };
             let strip = rerun::LineStrips3D::update_fields().with_strips([[[0.0_f32; 3], end]]);
-            if placement.from_the_start(since_ns) {
+            if placement.holds_from_the_start(since_ns) {
                 let result = self.rec.log_static(segment, &strip);
                 self.keep(result);
             } else {

@@ -148,7 +148,8 @@ mod tests {
         assert_eq!(since["odom"], [0, -2]);
         // Through odom on the log timeline (7 < 9), through beacon on the stamps (3 < 5).
         assert_eq!(since["map"], [7, 3]);
-        assert_eq!(since["beacon"], [9, 1]);
+        // On the log time beacon is reached through map (7) before its own edge holds (9).
+        assert_eq!(since["beacon"], [7, 1]);
         assert!(!since.contains_key("tool0"), "another tree has no path");
     }
 
