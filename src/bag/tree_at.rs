@@ -1,28 +1,7 @@
 //! The tree a bag holds at one time, with tf2's semantics, for a diagnosis from a bag
 //! (`frame-audit diagnose BAG`).
 //!
-//! The bag is streamed once through the bag audit's own reader (MCAP, `.db3`, a rosbag2
-//! directory); its [`SampleObserver`] hook sees every `/tf` and `/tf_static` sample the
-//! audit accepts (tf2 refuses the rest: NaN, a zero quaternion, an empty frame id, a
-//! frame that is its own parent). A time given for the bag is read on one of its two
-//! clocks ([`BagClock`]):
-//!
-//! - **a header stamp** ([`BagClock::Stamp`]), when it lies inside the range of the bag's
-//!   `/tf` stamps: the tree holds, per dynamic edge, the samples stamped within the cache
-//!   window before that time and the first sample after it (what a tf2 buffer that has
-//!   received the data around the time holds), and every static edge whenever it was sent
-//!   (an edge sent with several values takes the last one logged by that time, or its
-//!   first); the chain is looked up at that stamp;
-//! - **a log time** ([`BagClock::Log`]), when it lies outside the stamp range but inside
-//!   the range of the samples' log times: the tree is what a tf2 buffer that had been
-//!   listening would hold at that moment (every sample logged up to it, each dynamic edge
-//!   pruned to the cache window behind its newest stamp, the statics logged up to it), and
-//!   the chain is looked up at the latest common time, tf2's `Time(0)`;
-//! - `latest`: the tree at the end of the bag, looked up at the latest common time.
-//!
-//! Anything else is [`TreeAtError::OutsideBag`], naming both ranges. Bags are in metres
-//! and follow REP 103 (`x` forward, `y` left, `z` up; `*_optical_frame` `z` forward), so
-//! every edge is declared in metres.
+//! How a time is read and which samples are kept is on [`tree_at`], where users see it.
 
 use std::path::{Path, PathBuf};
 
@@ -376,8 +355,30 @@ fn samples_for(edge: &EdgeKept, clock: BagClock, at_ns: Option<i64>, window_ns: 
     samples
 }
 
-/// The tree the bag at `path` holds at `at` (see the [module docs](self) for how the time
-/// is read and which samples are kept).
+/// The tree the bag at `path` holds at `at`.
+///
+/// The bag is streamed once through the bag audit's own reader (MCAP, `.db3`, a rosbag2
+/// directory); its observer hook sees every `/tf` and `/tf_static` sample the
+/// audit accepts (tf2 refuses the rest: NaN, a zero quaternion, an empty frame id, a
+/// frame that is its own parent). A time given for the bag is read on one of its two
+/// clocks ([`BagClock`]):
+///
+/// - **a header stamp** ([`BagClock::Stamp`]), when it lies inside the range of the bag's
+///   `/tf` stamps: the tree holds, per dynamic edge, the samples stamped within the cache
+///   window before that time and the first sample after it (what a tf2 buffer that has
+///   received the data around the time holds), and every static edge whenever it was sent
+///   (an edge sent with several values takes the last one logged by that time, or its
+///   first); the chain is looked up at that stamp;
+/// - **a log time** ([`BagClock::Log`]), when it lies outside the stamp range but inside
+///   the range of the samples' log times: the tree is what a tf2 buffer that had been
+///   listening would hold at that moment (every sample logged up to it, each dynamic edge
+///   pruned to the cache window behind its newest stamp, the statics logged up to it), and
+///   the chain is looked up at the latest common time, tf2's `Time(0)`;
+/// - `latest`: the tree at the end of the bag, looked up at the latest common time.
+///
+/// Anything else is [`TreeAtError::OutsideBag`], naming both ranges. Bags are in metres
+/// and follow REP 103 (`x` forward, `y` left, `z` up; `*_optical_frame` `z` forward), so
+/// every edge is declared in metres.
 ///
 /// # Errors
 ///
