@@ -62,8 +62,8 @@ use rayon::prelude::*;
 
 pub use cdr::{CdrError, TransformSample, decode_header, decode_tf_message};
 pub use chain_delay::{ChainEdge, ChainReport};
-// What the bag's recording (`crate::record`, above) hears while the audit streams a bag.
-#[cfg(feature = "rerun")]
+// What the bag's recording (`crate::record`, above) and a diff's bag side
+// (`crate::diff::read_bag`) hear while the audit streams a bag.
 pub(crate) use audit::SampleObserver;
 pub use directory::expand_bag_paths;
 pub use edge::EdgeReport;

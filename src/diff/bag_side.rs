@@ -2,16 +2,11 @@
 //! audit streams the bag, each static edge's last value and its changes, each dynamic
 //! edge's translation range and its value at the time asked for.
 
-#[cfg(feature = "rerun")]
 use std::collections::HashMap;
-#[cfg(feature = "rerun")]
 use std::path::Path;
 
 use super::side::{EdgeKind, SideEdge, SideKind, TreeSide};
-use crate::bag::BagReport;
-#[cfg(feature = "rerun")]
-use crate::bag::{BagError, BagOptions};
-#[cfg(feature = "rerun")]
+use crate::bag::{BagError, BagOptions, BagReport};
 use crate::tree::{LookupTime, Pose};
 
 impl TreeSide {
@@ -41,7 +36,6 @@ impl TreeSide {
     }
 }
 
-#[cfg(feature = "rerun")]
 /// What is kept of one edge's samples while the bag streams: constant memory per edge.
 #[derive(Default)]
 struct Values {
@@ -54,14 +48,12 @@ struct Values {
     after: Option<(i64, Pose)>,
 }
 
-#[cfg(feature = "rerun")]
 /// Collects values per (parent, child, static) as the audit hears each accepted sample.
 struct Collector {
     at: Option<LookupTime>,
     edges: HashMap<(String, String, bool), Values>,
 }
 
-#[cfg(feature = "rerun")]
 fn pose_of(sample: &crate::bag::TransformSample<'_>) -> Pose {
     let [x, y, z, w] = sample.rotation_xyzw;
     // Accepted samples are within tf2's norm tolerance; the tree normalises them too.
@@ -72,7 +64,6 @@ fn pose_of(sample: &crate::bag::TransformSample<'_>) -> Pose {
     }
 }
 
-#[cfg(feature = "rerun")]
 impl crate::bag::SampleObserver for Collector {
     fn sample(
         &mut self,
@@ -108,7 +99,6 @@ impl crate::bag::SampleObserver for Collector {
     }
 }
 
-#[cfg(feature = "rerun")]
 impl Values {
     fn value_at(&self, at: LookupTime) -> Option<Pose> {
         if self.count == 1 {
@@ -132,7 +122,6 @@ impl Values {
     }
 }
 
-#[cfg(feature = "rerun")]
 /// Audits the bag at `path` and gives its side: [`TreeSide::from_bag_report`] with, for
 /// each static edge, its last value and how often it changed; for each dynamic edge, its
 /// translation range and, with `at`, its value then (interpolated between the samples

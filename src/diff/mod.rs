@@ -38,7 +38,7 @@ mod side;
 #[cfg(test)]
 mod tests;
 
-#[cfg(all(feature = "bag", feature = "rerun"))]
+#[cfg(feature = "bag")]
 pub use bag_side::read_bag;
 pub use difference::{Difference, DifferenceKind, EdgeValue, SideValue};
 pub use options::{DiffError, DiffOptions};

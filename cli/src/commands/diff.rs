@@ -174,7 +174,6 @@ impl Args {
         }
     }
 
-    #[cfg(feature = "rerun")]
     fn load_bag(&self, side: &SideArgs<'_>) -> anyhow::Result<(TreeSide, Vec<String>)> {
         let mut options = frame_audit::bag::BagOptions::default();
         options.extra_topics = self.topics.clone();
@@ -183,18 +182,6 @@ impl Args {
             anyhow::bail!("{}: the bag holds no transform", side.path.display());
         }
         Ok((tree, Vec::new()))
-    }
-
-    #[cfg(not(feature = "rerun"))]
-    fn load_bag(&self, side: &SideArgs<'_>) -> anyhow::Result<(TreeSide, Vec<String>)> {
-        let mut options = frame_audit::bag::BagOptions::default();
-        options.extra_topics = self.topics.clone();
-        let report = frame_audit::bag::audit_bag(side.path, &options)?;
-        let note = format!(
-            "{}: built without the `rerun` feature, a bag's static values are not compared",
-            side.path.display()
-        );
-        Ok((TreeSide::from_bag_report(&report), vec![note]))
     }
 }
 
