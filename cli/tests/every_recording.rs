@@ -1,8 +1,8 @@
 //! Every recording any command writes reads back: `inspect` accepts each and shows what
 //! it holds (a bag audit's findings, a diagnosis's edge and mistake), exiting as the
 //! command did for findings vs clean; `replay` and `compare` accept those that carry an
-//! evidence record and refuse a bag audit's with exit 2 and a sentence that says what the
-//! file is. And one numbering: `inspect` and `replay` name a lookup by the same number,
+//! evidence record and refuse a bag audit's and a diff's with exit 2 and a sentence that
+//! says what the file is. And one numbering: `inspect` and `replay` name a lookup by the same number,
 //! its place in the evidence record.
 #![cfg(feature = "rerun")]
 
@@ -18,7 +18,7 @@ struct Case {
     /// The command and its arguments (the recording is given with the global `--rrd`,
     /// or with `--out` for the demo).
     args: Vec<String>,
-    /// `recorder`, `bag_audit` or `diagnosis`.
+    /// `recorder`, `bag_audit`, `diagnosis` or `diff`.
     kind: &'static str,
     /// How `inspect` exits on it: as the command did, where the command's exit says
     /// findings vs clean.
@@ -199,6 +199,28 @@ fn cases() -> Vec<Case> {
             kind: "bag_audit",
             inspect_status: 1,
         },
+        // A tree file against the bag it was published into: equal, exit 0.
+        Case {
+            name: "diff_equal",
+            args: s(&[
+                "diff",
+                &data("diff/robot_published.json"),
+                &data("diff/robot.mcap"),
+            ]),
+            kind: "diff",
+            inspect_status: 0,
+        },
+        // A recalibrated camera: a static change, exit 1.
+        Case {
+            name: "diff_recalibrated",
+            args: s(&[
+                "diff",
+                &data("diff/robot.urdf"),
+                &data("diff/robot_recalibrated.urdf"),
+            ]),
+            kind: "diff",
+            inspect_status: 1,
+        },
     ]
 }
 
@@ -223,21 +245,22 @@ fn demo(dir: &Path, mistake: &str) -> PathBuf {
     path
 }
 
-/// `replay` and `compare` on `rrd` of `kind`: refused with a sentence for a bag audit's,
-/// accepted otherwise (a recording with lookups reproduces and equals itself).
+/// `replay` and `compare` on `rrd` of `kind`: refused with a sentence for a bag audit's
+/// and a diff's, accepted otherwise (a recording with lookups reproduces and equals
+/// itself).
 fn replay_and_compare(name: &str, rrd: &Path, kind: &str, lookups: u64) {
     let file = rrd.to_str().unwrap();
     let replayed = run(&["replay", file]);
     let compared = run(&["compare", file, file]);
-    if kind == "bag_audit" {
+    let refused_as = match kind {
+        "bag_audit" => Some("a bag audit's recording"),
+        "diff" => Some("a diff's recording"),
+        _ => None,
+    };
+    if let Some(what) = refused_as {
         for (command, out) in [("replay", &replayed), ("compare", &compared)] {
             assert_eq!(out.status, 2, "{name} {command}: {}", out.stderr);
-            for words in [
-                file,
-                "a bag audit's recording",
-                "no evidence record",
-                "inspect",
-            ] {
+            for words in [file, what, "no evidence record", "inspect"] {
                 assert!(
                     out.stderr.contains(words),
                     "{name} {command}: {words}: {}",
@@ -297,11 +320,14 @@ fn inspect_reads_every_commands_recording_and_exits_as_the_command_did() {
             "{}: no frames",
             case.name
         );
-        assert!(
-            !doc["edges"].as_array().unwrap().is_empty(),
-            "{}: no edges",
+        // A diff's recording draws its two trees; it holds no tree rows of edges.
+        assert_eq!(
+            doc["edges"].as_array().unwrap().is_empty(),
+            case.kind == "diff",
+            "{}: edges",
             case.name
         );
+        assert_eq!(doc["diff"].is_null(), case.kind != "diff", "{}", case.name);
         let lookups = doc["lookups"].as_u64().unwrap();
         // `diagnose` records the lookup it diagnoses, so its hops are on the first screen.
         let expect_lookups = matches!(case.name, "lookup" | "trace")
@@ -666,4 +692,80 @@ fn a_file_whose_only_fault_is_an_angle_in_degrees_inspects_as_check_exited() {
     let out = run(&["inspect", "--json", &rrd.display().to_string()]);
     assert_eq!(out.status, 1, "{}", out.stdout);
     assert!(out.stdout.contains("degrees_as_radians"), "{}", out.stdout);
+}
+
+#[test]
+fn a_diff_recording_shows_its_sides_and_the_lines_diff_printed() {
+    let dir = tempfile::tempdir().unwrap();
+    let (left, right) = (
+        data("diff/robot_recalibrated.urdf"),
+        data("diff/robot_reparented.urdf"),
+    );
+    let rrd = dir.path().join("diff.rrd");
+    let file = rrd.to_str().unwrap();
+    let made = run(&["--json", "--rrd", file, "diff", &left, &right]);
+    assert_eq!(made.status, 1, "{}", made.stderr);
+    let answer = json(&made);
+    let out = run(&["inspect", "--json", file]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    let doc = json(&out);
+    assert_eq!(doc["kind"], "diff");
+    let diff = &doc["diff"];
+    for side in ["left", "right"] {
+        assert_eq!(diff[side]["path"], answer[side]["path"], "{diff}");
+        assert_eq!(diff[side]["kind"], "urdf", "{diff}");
+        let frames = diff[side]["frames"].as_array().unwrap();
+        assert!(frames.contains(&"laser".into()), "{side}: {frames:?}");
+    }
+    // The lines are the differences diff gave, in its order, with its words.
+    let fields = |list: &serde_json::Value| -> Vec<(String, String, String)> {
+        list.as_array()
+            .unwrap()
+            .iter()
+            .map(|d| {
+                let text = |k: &str| d[k].as_str().unwrap().to_owned();
+                (text("severity"), text("kind"), text("message"))
+            })
+            .collect()
+    };
+    let lines = fields(&diff["differences"]);
+    assert_eq!(lines, fields(&answer["differences"]));
+    assert_eq!(lines[0].1, "reparented", "{lines:?}");
+    // A person sees the sides and the lines.
+    let text = run(&["inspect", file]);
+    assert_eq!(text.status, 1);
+    for words in [
+        left.as_str(),
+        right.as_str(),
+        "differences: 2",
+        "reparented",
+        "static_changed",
+        &lines[1].2,
+    ] {
+        assert!(text.stdout.contains(words), "{words}: {}", text.stdout);
+    }
+    // An equal pair's recording: no line, exit 0.
+    let same = dir.path().join("same.rrd");
+    let made = run(&["--rrd", same.to_str().unwrap(), "diff", &left, &left]);
+    assert_eq!(made.status, 0, "{}", made.stderr);
+    let out = run(&["inspect", "--json", same.to_str().unwrap()]);
+    assert_eq!(out.status, 0, "{}", out.stdout);
+    assert_eq!(json(&out)["diff"]["differences"], serde_json::json!([]));
+}
+
+#[test]
+fn a_recording_of_rerun_entities_only_says_so() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("empty.rrd");
+    {
+        let rec = rerun::RecordingStreamBuilder::new("some_other_app")
+            .save(&path)
+            .unwrap();
+        rec.flush_blocking().unwrap();
+    }
+    let out = run(&["inspect", path.to_str().unwrap()]);
+    assert_eq!(out.status, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("not one frame-audit made"), "{}", out.stderr);
+    assert!(!out.stderr.contains("for example"), "{}", out.stderr);
+    assert!(out.stderr.contains("only Rerun's own"), "{}", out.stderr);
 }

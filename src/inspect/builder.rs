@@ -5,6 +5,7 @@ use std::collections::BTreeSet;
 
 use super::columns::Table;
 use super::diagnosis::{self, DiagnosisRow};
+use super::diff_lines::{DIFF_LEFT_FRAMES, DIFF_LINES, DIFF_RIGHT_FRAMES, DIFF_SIDES, DiffRow};
 use super::edges::Edges;
 use super::hops::fill_unchanged_hops;
 use super::logged::{self, LoggedFinding, ProgramLine};
@@ -49,6 +50,8 @@ pub(crate) struct Builder {
     /// A bag audit's recording (by its application id): its rows are read as the bag
     /// recorder writes them.
     bag: bool,
+    /// A diff's recording (by its application id): its sides and difference lines.
+    diff: Option<DiffRow>,
     /// Chunks under the diagnosis's scene were seen.
     diagnosis_seen: bool,
     diagnosis: DiagnosisRow,
@@ -69,6 +72,7 @@ impl Builder {
     pub(crate) fn new(application_id: Option<&str>) -> Builder {
         Builder {
             bag: application_id == Some(super::BAG_APPLICATION_ID),
+            diff: (application_id == Some(super::DIFF_APPLICATION_ID)).then(DiffRow::default),
             ..Builder::default()
         }
     }
@@ -79,6 +83,21 @@ impl Builder {
         self.entities.insert(entity.clone());
         if self.bag && is_bag_entity(&entity) {
             self.add_bag(&entity, &table);
+            return;
+        }
+        if let Some(diff) = &mut self.diff
+            && is_under(&entity, "diff")
+        {
+            // The two trees' points and strips are the view's; the sides and the lines
+            // are what the diff found.
+            self.frame_audit_chunks += 1;
+            if entity == DIFF_SIDES {
+                diff.add_sides(&table);
+            } else if entity == DIFF_LINES {
+                diff.add_lines(&table);
+            } else if entity == DIFF_LEFT_FRAMES || entity == DIFF_RIGHT_FRAMES {
+                diff.add_frames(entity == DIFF_LEFT_FRAMES, &table);
+            }
             return;
         }
         if is_frame_audit_entity(&entity, &table) {
@@ -168,9 +187,17 @@ impl Builder {
             hops.sort_by_key(|h| (h.lookup, h.hop));
         }
         findings.sort_by_key(|f| f.lookup);
-        let (frames, edges) = self.edges.finish(&hops);
+        let (mut frames, edges) = self.edges.finish(&hops);
+        if let Some(diff) = &self.diff {
+            // A diff's recording has no tree rows: its frames are those both sides name.
+            frames.extend(diff.left.frames.iter().chain(&diff.right.frames).cloned());
+            frames.sort();
+            frames.dedup();
+        }
         let kind = if self.bag {
             RecordingKind::BagAudit
+        } else if self.diff.is_some() {
+            RecordingKind::Diff
         } else if self.diagnosis_seen {
             RecordingKind::Diagnosis
         } else {
@@ -194,6 +221,7 @@ impl Builder {
             bag_findings: self.bag_findings,
             program_lines: self.program_lines,
             diagnosis,
+            diff: self.diff,
             record,
         }
     }

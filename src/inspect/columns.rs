@@ -58,6 +58,20 @@ impl<'a> Table<'a> {
             .map(|strings| strings.value(0).to_owned())
     }
 
+    /// Every string of the cell (a batch of labels), nulls left out.
+    pub(crate) fn texts(&self, component: &'static str, row: usize) -> Vec<String> {
+        let Some(cell) = self.cell(component, row) else {
+            return Vec::new();
+        };
+        if let Some(strings) = cell.as_any().downcast_ref::<StringArray>() {
+            return strings.iter().flatten().map(str::to_owned).collect();
+        }
+        cell.as_any()
+            .downcast_ref::<LargeStringArray>()
+            .map(|strings| strings.iter().flatten().map(str::to_owned).collect())
+            .unwrap_or_default()
+    }
+
     pub(crate) fn f64(&self, component: &'static str, row: usize) -> Option<f64> {
         let cell = self.cell(component, row)?;
         let values = cell.as_any().downcast_ref::<Float64Array>()?;

@@ -36,7 +36,7 @@ pub enum InspectError {
          none of its {entities} entities is frame-audit's{example}",
         path.display(),
         application = application_id.as_deref().unwrap_or("unknown"),
-        example = example_entity.as_deref().map(|e| format!(" (for example {e})")).unwrap_or_default()
+        example = example_of(example_entity.as_deref(), *entities)
     )]
     NotFrameAudit {
         /// The file.
@@ -45,7 +45,8 @@ pub enum InspectError {
         application_id: Option<String>,
         /// How many entities it holds.
         entities: usize,
-        /// One of them, to show what it is.
+        /// One of them besides Rerun's own `__` ones, to show what it is; `None` when it
+        /// holds no other.
         example_entity: Option<String>,
     },
     /// A Rerun recording cut short before any frame-audit row could be read.
@@ -103,4 +104,36 @@ pub enum InspectError {
         #[source]
         source: crate::evidence::EvidenceError,
     },
+}
+
+/// The end of [`InspectError::NotFrameAudit`]'s message: an entity of the recording, or
+/// that it holds only Rerun's own.
+fn example_of(example_entity: Option<&str>, entities: usize) -> String {
+    match example_entity {
+        Some(entity) => format!(" (for example {entity})"),
+        None if entities > 0 => " (it holds only Rerun's own `__` entities)".to_owned(),
+        None => String::new(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_recording_of_rerun_entities_only_is_named_so() {
+        let error = |example: Option<&str>, entities| InspectError::NotFrameAudit {
+            path: PathBuf::from("other.rrd"),
+            application_id: None,
+            entities,
+            example_entity: example.map(str::to_owned),
+        };
+        let only_rerun = error(None, 1).to_string();
+        assert!(only_rerun.ends_with("(it holds only Rerun's own `__` entities)"), "{only_rerun}");
+        assert!(!only_rerun.contains("for example"), "{only_rerun}");
+        let named = error(Some("/points"), 2).to_string();
+        assert!(named.ends_with("(for example /points)"), "{named}");
+        let empty = error(None, 0).to_string();
+        assert!(empty.ends_with("is frame-audit's"), "{empty}");
+    }
 }

@@ -1,11 +1,14 @@
 //! Which of frame-audit's recordings a file is: a recorder's (lookups, checks, the demo),
-//! a bag audit's, or a diagnosis. Each holds different rows, and only a recorder's holds
-//! lookups that `replay` and `compare` can work from.
+//! a bag audit's, a diagnosis, or a diff's. Each holds different rows, and only a
+//! recorder's holds lookups that `replay` and `compare` can work from.
 
 use serde::Serialize;
 
 /// The application id `record::record_bag` gives a bag audit's recording (`bag --rrd`).
 pub const BAG_APPLICATION_ID: &str = "frame_audit_bag";
+
+/// The application id a diff's recording (`diff --rrd`) is written with.
+pub const DIFF_APPLICATION_ID: &str = "frame_audit_diff";
 
 /// What wrote a recording.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -24,6 +27,9 @@ pub enum RecordingKind {
     /// corrected, the ranked hypotheses and the findings line naming the edge and the
     /// mistake, beside the recorder's rows of the tree it was run on.
     Diagnosis,
+    /// A diff's (`diff --rrd`): both trees in one view, the changed edges labelled, and
+    /// the difference lines. No lookups, no evidence record.
+    Diff,
 }
 
 impl RecordingKind {
@@ -38,6 +44,10 @@ impl RecordingKind {
             RecordingKind::Diagnosis => {
                 "a diagnosis recording (`diagnose --rrd`: the known points, the hypotheses \
                  and the findings line)"
+            }
+            RecordingKind::Diff => {
+                "a diff's recording (`diff --rrd`: both trees in one view and the \
+                 difference lines)"
             }
         }
     }

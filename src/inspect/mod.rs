@@ -41,6 +41,7 @@ mod arrow_guard;
 mod builder;
 mod columns;
 mod diagnosis;
+mod diff_lines;
 mod edges;
 mod error;
 mod evidence;
@@ -57,12 +58,16 @@ mod summary;
 use std::path::Path;
 
 pub use diagnosis::{DiagnosisRow, HypothesisRow};
+pub use diff_lines::{
+    DIFF_LEFT_FRAMES, DIFF_LINES, DIFF_RIGHT_FRAMES, DIFF_SIDES, DIFF_TIMELINE, DiffLine, DiffRow,
+    DiffSideRow,
+};
 pub use edges::EdgeRow;
 pub use error::InspectError;
 pub use evidence::{EvidenceRow, read_evidence};
 pub use findings::FindingRow;
 pub use hops::HopRow;
-pub use kind::{BAG_APPLICATION_ID, RecordingKind};
+pub use kind::{BAG_APPLICATION_ID, DIFF_APPLICATION_ID, RecordingKind};
 pub use logged::{LoggedFinding, ProgramLine};
 pub use lookups::LookupRow;
 pub use recording::{Recording, Truncation};
@@ -152,13 +157,17 @@ pub fn read_recording_bytes(path: &Path, bytes: &[u8]) -> Result<Recording, Insp
             path: path.to_owned(),
             application_id: decoded.application_id.clone(),
             entities: builder.entities.len(),
-            // Rerun's own `__properties` says least about what the recording is.
-            example_entity: builder
-                .entities
-                .iter()
-                .find(|e| !e.starts_with("__"))
-                .or(builder.entities.iter().next())
-                .cloned(),
+            // Rerun's own `__properties` says nothing about what the recording is, the
+            // root (read as "") little: another entity if there is one.
+            example_entity: {
+                let own = |e: &&String| !e.starts_with("__");
+                let mut named = builder.entities.iter().filter(own);
+                let first = named.next();
+                named
+                    .find(|e| !e.is_empty())
+                    .or(first)
+                    .map(|e| format!("/{e}"))
+            },
         });
     }
     Ok(builder.finish(total_bytes, truncation, &decoded))

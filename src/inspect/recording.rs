@@ -3,7 +3,7 @@
 use serde::Serialize;
 
 use super::{
-    DiagnosisRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine,
+    DiagnosisRow, DiffRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine,
     RecordingKind,
 };
 
@@ -57,6 +57,8 @@ pub struct Recording {
     pub program_lines: Vec<ProgramLine>,
     /// The diagnosis of a diagnosis recording.
     pub diagnosis: Option<DiagnosisRow>,
+    /// The sides and difference lines of a diff's recording.
+    pub diff: Option<DiffRow>,
     /// The evidence record assembled from `evidence` while reading (the numbering needs
     /// it), kept so [`Recording::evidence_record`] does not assemble it again.
     #[serde(skip)]

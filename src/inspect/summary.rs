@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::{
-    DiagnosisRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine, Recording,
+    DiagnosisRow, DiffRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine, Recording,
     RecordingKind, Truncation,
 };
 
@@ -112,7 +112,7 @@ pub struct FailingLookup {
 /// What `frame-audit inspect` prints.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
-    /// What wrote the recording: `recorder`, `bag_audit` or `diagnosis`.
+    /// What wrote the recording: `recorder`, `bag_audit`, `diagnosis` or `diff`.
     pub kind: RecordingKind,
     /// The file's length, bytes.
     pub total_bytes: u64,
@@ -147,6 +147,8 @@ pub struct Report {
     /// A diagnosis recording's diagnosis: the findings line naming the edge and the
     /// mistake, and the ranked hypotheses.
     pub diagnosis: Option<DiagnosisRow>,
+    /// A diff's recording's sides and difference lines (`diff --rrd`).
+    pub diff: Option<DiffRow>,
 }
 
 impl Report {
@@ -162,6 +164,7 @@ impl Report {
                 .diagnosis
                 .as_ref()
                 .is_some_and(DiagnosisRow::is_problem)
+            || self.diff.as_ref().is_some_and(DiffRow::is_problem)
     }
 }
 
@@ -356,6 +359,7 @@ impl Recording {
             bag_findings,
             program_lines: self.program_lines.clone(),
             diagnosis: self.diagnosis.clone(),
+            diff: self.diff.clone(),
         }
     }
 }

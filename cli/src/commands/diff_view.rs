@@ -1,12 +1,18 @@
 //! `diff --rrd PATH`: both trees in one 3D view (the left side grey, the right coloured,
 //! each changed edge red and labelled with its difference) and the difference list as log
-//! lines, most consequential first.
+//! lines, most consequential first. `inspect` reads it back by its application id: the
+//! sides from `DIFF_SIDES`, the lines from `DIFF_LINES` (keep their wording in step with
+//! `frame_audit::inspect`'s reading of them).
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use frame_audit::check::Severity;
 use frame_audit::diff::{Difference, SideValue, TreeSide};
+use frame_audit::inspect::{
+    DIFF_APPLICATION_ID, DIFF_LEFT_FRAMES, DIFF_LINES, DIFF_RIGHT_FRAMES, DIFF_SIDES,
+    DIFF_TIMELINE,
+};
 use frame_audit::tree::Pose;
 
 /// Where each frame's origin is in its root's frame: the edges' values composed from the
@@ -46,16 +52,18 @@ const GREY: [u8; 4] = [150, 150, 150, 255];
 const BLUE: [u8; 4] = [40, 130, 230, 255];
 const RED: [u8; 4] = [230, 40, 40, 255];
 
+/// Logs one side: its frames (labelled points) at `frames_entity`, which `inspect` reads
+/// back, and its edges beside them.
 fn log_side(
     rec: &rerun::RecordingStream,
-    entity: &str,
+    frames_entity: &str,
     side: &TreeSide,
     colour: [u8; 4],
 ) -> anyhow::Result<BTreeMap<String, [f64; 3]>> {
     let at = origins(side);
     let names: Vec<&String> = at.keys().collect();
     rec.log_static(
-        format!("{entity}/frames"),
+        frames_entity,
         &rerun::Points3D::new(at.values().map(|p| f32s(*p)))
             .with_labels(names.iter().map(|n| n.as_str()))
             .with_colors([rerun::Color::from_unmultiplied_rgba(
@@ -69,7 +77,7 @@ fn log_side(
         .filter_map(|e| Some([f32s(*at.get(&e.parent)?), f32s(*at.get(&e.child)?)]))
         .collect();
     rec.log_static(
-        format!("{entity}/edges"),
+        frames_entity.replace("/frames", "/edges"),
         &rerun::LineStrips3D::new(strips).with_colors([rerun::Color::from_unmultiplied_rgba(
             colour[0], colour[1], colour[2], colour[3],
         )]),
@@ -84,10 +92,10 @@ pub fn record(
     right: (&Path, &TreeSide),
     differences: &[Difference],
 ) -> anyhow::Result<()> {
-    let rec = rerun::RecordingStreamBuilder::new("frame-audit-diff").save(path)?;
+    let rec = rerun::RecordingStreamBuilder::new(DIFF_APPLICATION_ID).save(path)?;
     rec.log_static("/", &rerun::ViewCoordinates::RIGHT_HAND_Z_UP())?;
-    let left_at = log_side(&rec, "diff/left", left.1, GREY)?;
-    let right_at = log_side(&rec, "diff/right", right.1, BLUE)?;
+    let left_at = log_side(&rec, DIFF_LEFT_FRAMES, left.1, GREY)?;
+    let right_at = log_side(&rec, DIFF_RIGHT_FRAMES, right.1, BLUE)?;
     // Each changed edge in red on each side that has it (a reparented child's old and new
     // edge), labelled with its difference once, on the right side's edge when it has one.
     let mut strips = Vec::new();
@@ -126,7 +134,7 @@ pub fn record(
         )?;
     }
     rec.log_static(
-        "diff/sides",
+        DIFF_SIDES,
         &rerun::TextDocument::new(format!(
             "left (grey): {} ({})\nright (blue): {} ({})\nchanged edges: red",
             left.0.display(),
@@ -137,20 +145,20 @@ pub fn record(
     )?;
     if differences.is_empty() {
         rec.log_static(
-            "diff/differences",
+            DIFF_LINES,
             &rerun::TextLog::new("equal within the tolerances")
                 .with_level(rerun::TextLogLevel::INFO),
         )?;
     }
     for (i, d) in differences.iter().enumerate() {
-        rec.set_time_sequence("difference", i as i64);
+        rec.set_time_sequence(DIFF_TIMELINE, i as i64);
         let level = match d.severity {
             Severity::Error => rerun::TextLogLevel::ERROR,
             Severity::Warn => rerun::TextLogLevel::WARN,
             Severity::Info => rerun::TextLogLevel::INFO,
         };
         rec.log(
-            "diff/differences",
+            DIFF_LINES,
             &rerun::TextLog::new(format!("{} {}: {}", d.severity, d.kind, d.message))
                 .with_level(level),
         )?;

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use frame_audit::check::Severity;
 use frame_audit::inspect::{
-    self, DiagnosisRow, FailingLookup, FaultBasis, InspectError, LoggedFinding, RecordingKind,
+    self, DiagnosisRow, DiffRow, FailingLookup, FaultBasis, InspectError, LoggedFinding, RecordingKind,
     Report,
 };
 use serde::Serialize;
@@ -21,11 +21,13 @@ grouped by check and edge (a count and the first and last time, never one line p
 repeat) and, for the failing lookups, the first hop where the residual appears. Every \
 command's recording reads back: a bag audit's (`bag --rrd`) shows the bag's edges and \
 the audit's findings with their log times, a diagnosis (`diagnose --rrd`) the edge and \
-the mistake it names and the ranked hypotheses. Lookups are numbered #1, #2, ... by \
+the mistake it names and the ranked hypotheses, a diff (`diff --rrd`) its two sides and \
+its difference lines. Lookups are numbered #1, #2, ... by \
 their place in the recording's evidence record, as `replay` and `compare` number them.
 
 Exit status: 0 when the recording holds no warning or error, 1 when it does (a diagnosis \
-counts), 2 when the \
+counts, and a diff's recording exits as `diff` did: 1 when a difference is a warning or an \
+error), 2 when the \
 file cannot be used: not a Rerun recording, a recording another program made, unreadable, \
 truncated or damaged. A truncated file (or one with damaged messages) still gets the \
 summary of what could be read (stdout, with `truncation` or `skipped_messages` set in the \
@@ -137,6 +139,10 @@ fn print_text(out: &Output, file: &str, report: &Report) {
             t.reason, t.read_bytes, t.total_bytes
         );
     }
+    if let Some(diff) = &report.diff {
+        print_diff(out, diff);
+        return;
+    }
     println!(
         "frames ({}): {}",
         report.frames.len(),
@@ -229,6 +235,27 @@ fn print_bag_findings(out: &Output, findings: &[LoggedFinding]) {
             f.count,
         );
         println!("           {}", f.message);
+    }
+}
+
+/// A diff's recording: its two sides and its difference lines, most consequential first.
+fn print_diff(out: &Output, diff: &DiffRow) {
+    println!(
+        "a diff's recording: {} ({}) -> {} ({})",
+        diff.left.path, diff.left.kind, diff.right.path, diff.right.kind
+    );
+    if diff.differences.is_empty() {
+        println!("differences: none (equal within the tolerances)");
+        return;
+    }
+    println!("differences: {}", diff.differences.len());
+    for d in &diff.differences {
+        println!(
+            "  {} {}: {}",
+            out.severity(severity(&d.severity), &format!("{:<8}", d.severity)),
+            out.bold(&d.kind),
+            d.message
+        );
     }
 }
 
