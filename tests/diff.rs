@@ -101,3 +101,45 @@ fn every_real_robot_equals_itself() {
     }
     assert!(read >= 5);
 }
+
+#[test]
+fn a_static_edge_republished_twice_keeps_both_changes_with_their_log_times() {
+    let bag = bag_side("diff/robot_laser_republished.mcap");
+    let laser = &bag.edges["laser"];
+    assert_eq!(laser.kind, EdgeKind::Static);
+    assert_eq!(laser.static_changes, 2);
+    assert_eq!(laser.static_history_dropped, 0);
+    // The first value and the two changes, as the script published them.
+    let want = expected()["laser_republished"].as_array().unwrap().clone();
+    assert_eq!(laser.static_history.len(), want.len());
+    for (kept, want) in laser.static_history.iter().zip(&want) {
+        assert_eq!(
+            kept.log_time_ns,
+            want["log_time_ns"].as_i64().unwrap(),
+            "{kept:?}"
+        );
+        for axis in 0..3 {
+            let w = want["translation_m"][axis].as_f64().unwrap();
+            assert!((kept.value.translation_m[axis] - w).abs() < 1e-12, "{kept:?}");
+        }
+    }
+    assert_eq!(laser.value, Some(laser.static_history[2].value));
+    // The bag it was copied from never changed its laser: no history.
+    let nominal = bag_side("diff/robot.mcap");
+    assert!(nominal.edges["laser"].static_history.is_empty());
+    // Against it, the last value is 10 mm off, and the right side's value carries the
+    // history into the difference (and so into the JSON).
+    let differences = diff::trees(&nominal, &bag, &DiffOptions::default());
+    assert_eq!(differences.len(), 1, "{differences:#?}");
+    let moved = &differences[0];
+    assert_eq!(moved.kind, DifferenceKind::StaticChanged);
+    assert!((moved.translation_mm.unwrap() - 10.0).abs() < 1e-6);
+    match (&moved.left, &moved.right) {
+        (Some(diff::SideValue::Edge(left)), Some(diff::SideValue::Edge(right))) => {
+            assert!(left.static_history.is_empty());
+            assert_eq!(right.static_history, laser.static_history);
+            assert_eq!(right.static_changes, 2);
+        }
+        other => panic!("{other:?}"),
+    }
+}

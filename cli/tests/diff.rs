@@ -499,3 +499,58 @@ fn the_recording_draws_both_trees_and_logs_the_differences() {
     assert!(lines[0].starts_with("error reparented: laser"));
     assert!(lines[1].starts_with("warn static_changed: base_link -> camera_link"));
 }
+
+#[test]
+fn a_republished_static_edge_shows_its_changes_under_its_line() {
+    let (a, b) = pair("robot.mcap", "robot_laser_republished.mcap");
+    let out = run(&["diff", &a, &b]);
+    assert_eq!(out.status, 1, "{}", out.stderr);
+    let lines: Vec<&str> = out.stdout.lines().collect();
+    let at = lines
+        .iter()
+        .position(|l| l.contains("static_changed") && l.contains("laser"))
+        .unwrap_or_else(|| panic!("{}", out.stdout));
+    assert!(
+        lines[at + 1].contains("right: base_link -> laser changed 2 times while published"),
+        "{}",
+        out.stdout
+    );
+    // The first value and each change, with their exact log times.
+    let want = expected()["laser_republished"].as_array().unwrap().clone();
+    for (i, value) in want.iter().enumerate() {
+        let ns = value["log_time_ns"].as_i64().unwrap();
+        let time = format!("{}.{:09} s", ns / 1_000_000_000, ns % 1_000_000_000);
+        let y = value["translation_m"][1].as_f64().unwrap();
+        let line = lines[at + 2 + i];
+        assert!(line.contains(&time), "{time}: {line}");
+        assert!(line.contains(&format!("{y:.4}")), "{y}: {line}");
+    }
+    // The left side never changed its laser: nothing under it for the left.
+    assert!(!out.stdout.contains("left: base_link -> laser"), "{}", out.stdout);
+    let (status, answer) = diff_json(&[&a, &b]);
+    assert_eq!(status, 1);
+    let right = &answer["differences"][0]["right"];
+    assert_eq!(right["static_changes"], 2);
+    assert_eq!(right["static_history_dropped"], 0);
+    let history = right["static_history"].as_array().unwrap();
+    assert_eq!(history.len(), want.len(), "{right}");
+    for (got, want) in history.iter().zip(&want) {
+        assert_eq!(got["log_time_ns"], want["log_time_ns"]);
+        assert_eq!(got["translation_m"], want["translation_m"]);
+    }
+    assert_eq!(answer["differences"][0]["left"]["static_history"], serde_json::json!([]));
+}
+
+#[test]
+fn a_diffs_own_recording_is_no_side() {
+    let dir = tempfile::tempdir().unwrap();
+    let rrd = dir.path().join("diff.rrd");
+    let rrd = rrd.to_str().unwrap();
+    let (a, b) = pair("robot.urdf", "robot_recalibrated.urdf");
+    assert_eq!(run(&["--rrd", rrd, "diff", &a, &b]).status, 1);
+    let out = run(&["diff", &a, rrd]);
+    assert_eq!(out.status, 2, "{}{}", out.stdout, out.stderr);
+    for words in [rrd, "a diff's recording", "no tree of its own"] {
+        assert!(out.stderr.contains(words), "{words}: {}", out.stderr);
+    }
+}

@@ -1,11 +1,12 @@
 //! A bag's side: the audit's edges (topic, rate, delay, longest gap) and, read while the
-//! audit streams the bag, each static edge's last value and its changes, each dynamic
-//! edge's translation range and its value at the time asked for.
+//! audit streams the bag, each static edge's last value and its changes (with their log
+//! times, the first [`STATIC_HISTORY_KEPT`]), each dynamic edge's translation range and
+//! its value at the time asked for.
 
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::side::{EdgeKind, SideEdge, SideKind, TreeSide};
+use super::side::{EdgeKind, PublishedValue, STATIC_HISTORY_KEPT, SideEdge, SideKind, TreeSide};
 use crate::bag::{BagError, BagOptions, BagReport};
 use crate::tree::{LookupTime, Pose};
 
@@ -36,12 +37,18 @@ impl TreeSide {
     }
 }
 
-/// What is kept of one edge's samples while the bag streams: constant memory per edge.
+/// What is kept of one edge's samples while the bag streams: bounded memory per edge.
 #[derive(Default)]
 struct Values {
     count: u64,
     last: Option<(i64, Pose)>,
     changes: usize,
+    /// A static edge's first value, the start of its history once it changes.
+    first: Option<PublishedValue>,
+    /// A static edge's first value and its changes, the first `STATIC_HISTORY_KEPT`.
+    history: Vec<PublishedValue>,
+    /// Its changes after those.
+    history_dropped: usize,
     range: Option<[[f64; 3]; 2]>,
     /// The latest sample at or before the time asked for, and the earliest after it.
     before: Option<(i64, Pose)>,
@@ -70,15 +77,25 @@ impl crate::bag::SampleObserver for Collector {
         _edge: usize,
         is_static: bool,
         sample: &crate::bag::TransformSample<'_>,
-        _log_ns: i64,
+        log_ns: i64,
     ) {
         let key = (sample.parent.to_owned(), sample.child.to_owned(), is_static);
         let values = self.edges.entry(key).or_default();
         let pose = pose_of(sample);
         let stamp = sample.stamp_ns;
         values.count += 1;
+        let published = PublishedValue {
+            log_time_ns: log_ns,
+            value: pose,
+        };
+        if is_static && values.first.is_none() {
+            values.first = Some(published);
+        }
         if values.last.is_some_and(|(_, p)| p != pose) {
             values.changes += 1;
+            if is_static {
+                values.add_change(published);
+            }
         }
         values.last = Some((stamp, pose));
         let t = pose.translation_m;
@@ -100,6 +117,20 @@ impl crate::bag::SampleObserver for Collector {
 }
 
 impl Values {
+    /// One more change of a static edge: kept while fewer than `STATIC_HISTORY_KEPT` are,
+    /// counted after.
+    fn add_change(&mut self, changed: PublishedValue) {
+        if self.history.is_empty() {
+            self.history.extend(self.first);
+        }
+        // The history holds the first value besides the changes.
+        if self.history.len() <= STATIC_HISTORY_KEPT {
+            self.history.push(changed);
+        } else {
+            self.history_dropped += 1;
+        }
+    }
+
     fn value_at(&self, at: LookupTime) -> Option<Pose> {
         if self.count == 1 {
             return self.last.map(|(_, p)| p);
@@ -123,7 +154,9 @@ impl Values {
 }
 
 /// Audits the bag at `path` and gives its side: [`TreeSide::from_bag_report`] with, for
-/// each static edge, its last value and how often it changed; for each dynamic edge, its
+/// each static edge, its last value, how often it changed and, when it did, its first
+/// value and each change with their log times (the first 100 changes, the rest counted
+/// in [`SideEdge::static_history_dropped`]); for each dynamic edge, its
 /// translation range and, with `at`, its value then (interpolated between the samples
 /// around it by stamp; none outside them). Also gives the audit's report.
 ///
@@ -167,6 +200,8 @@ pub fn read_bag(
             EdgeKind::Static => {
                 edge.value = values.last.map(|(_, p)| p);
                 edge.static_changes = values.changes;
+                edge.static_history.clone_from(&values.history);
+                edge.static_history_dropped = values.history_dropped;
             }
             EdgeKind::Dynamic => {
                 edge.translation_range_m = values.range;
@@ -175,4 +210,48 @@ pub fn read_bag(
         }
     }
     Ok((side, report))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bag::{SampleObserver, TransformSample};
+
+    fn laser_at(x_m: f64) -> TransformSample<'static> {
+        TransformSample {
+            parent: "base_link",
+            child: "laser",
+            stamp_ns: 0,
+            translation_m: [x_m, 0.0, 0.15],
+            rotation_xyzw: [0.0, 0.0, 0.0, 1.0],
+        }
+    }
+
+    #[test]
+    fn a_static_edge_keeps_its_first_changes_and_counts_the_rest() {
+        let mut collector = Collector {
+            at: None,
+            edges: HashMap::new(),
+        };
+        // 1 + 150 values, each republished once unchanged (no change then).
+        for i in 0..=150_u32 {
+            let sample = laser_at(0.2 + f64::from(i) * 1e-3);
+            collector.sample(0, true, &sample, i64::from(i) * 10);
+            collector.sample(0, true, &sample, i64::from(i) * 10 + 5);
+        }
+        let values = &collector.edges[&("base_link".into(), "laser".into(), true)];
+        assert_eq!(values.changes, 150);
+        assert_eq!(values.history.len(), 1 + STATIC_HISTORY_KEPT);
+        assert_eq!(values.history_dropped, 150 - STATIC_HISTORY_KEPT);
+        assert_eq!(values.history[0].log_time_ns, 0);
+        assert_eq!(values.history[1].log_time_ns, 10);
+        let last_kept = &values.history[STATIC_HISTORY_KEPT];
+        assert_eq!(last_kept.log_time_ns, 1000);
+        assert!((last_kept.value.translation_m[0] - 0.3).abs() < 1e-12);
+        // A dynamic edge keeps no history.
+        collector.sample(1, false, &laser_at(0.0), 0);
+        collector.sample(1, false, &laser_at(1.0), 1);
+        let moving = &collector.edges[&("base_link".into(), "laser".into(), false)];
+        assert!(moving.history.is_empty() && moving.first.is_none());
+    }
 }

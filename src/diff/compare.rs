@@ -114,6 +114,8 @@ fn edge_value(edge: &SideEdge, pose: &Pose) -> SideValue {
         unit: edge.unit.map(|u| u.symbol().to_owned()),
         authority: edge.authority.clone(),
         static_changes: edge.static_changes,
+        static_history: edge.static_history.clone(),
+        static_history_dropped: edge.static_history_dropped,
     })
 }
 

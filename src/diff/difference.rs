@@ -4,6 +4,7 @@ use std::fmt;
 
 use serde::Serialize;
 
+use super::side::PublishedValue;
 use crate::check::Severity;
 
 /// What changed. The names are the JSON's `kind`.
@@ -100,6 +101,11 @@ pub struct EdgeValue {
     pub authority: Option<String>,
     /// How often a static edge's value changed on that side after its first one.
     pub static_changes: usize,
+    /// A bag's static edge that changed: its first value and each change, with their log
+    /// times (the first 100 changes; see [`super::SideEdge::static_history`]).
+    pub static_history: Vec<PublishedValue>,
+    /// The changes after the first 100, counted only.
+    pub static_history_dropped: usize,
 }
 
 /// What one side holds of a difference: a frame name, a number (with the difference's

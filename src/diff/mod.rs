@@ -2,8 +2,8 @@
 //! URDF and its calibration, a tree file and the bag it was published into.
 //!
 //! A side ([`TreeSide`]) is the tree a tree file, a URDF, a bag or a recording holds:
-//! every edge with its kind, unit and authority, a static edge's value (and how often it
-//! changed), a dynamic edge's rate, delay, longest gap and range, and its value at a time
+//! every edge with its kind, unit and authority, a static edge's value (and, from a bag,
+//! every change of it with its log time), a dynamic edge's rate, delay, longest gap and range, and its value at a time
 //! when one is asked for. [`trees`] pairs the two sides' edges by child frame and names
 //! every [`Difference`] beyond the [`DiffOptions`]' tolerances, most consequential first.
 //! Nothing inside the tolerances is a difference.
@@ -42,7 +42,7 @@ mod tests;
 pub use bag_side::read_bag;
 pub use difference::{Difference, DifferenceKind, EdgeValue, SideValue};
 pub use options::{DiffError, DiffOptions};
-pub use side::{EdgeKind, SideEdge, SideKind, TreeSide};
+pub use side::{EdgeKind, PublishedValue, SideEdge, SideKind, TreeSide};
 
 /// Every difference between `left` and `right` beyond the tolerances, most consequential
 /// first: a structural change on a path between two frames both sides name, before a

@@ -64,6 +64,21 @@ impl EdgeKind {
     }
 }
 
+/// How many changes of a static edge a side keeps, with their log times and values (the
+/// first ones); later changes are only counted, so a bag that republishes `/tf_static`
+/// with a new value at every message costs a bounded memory per edge.
+pub(crate) const STATIC_HISTORY_KEPT: usize = 100;
+
+/// One value a static edge was published with, and when: a bag's log time.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PublishedValue {
+    /// The bag's log time of the message that carried it, ns.
+    pub log_time_ns: i64,
+    /// `parent_from_child` as published (normalised).
+    #[serde(flatten)]
+    pub value: Pose,
+}
+
 /// One edge `parent_from_child` of a side, with what its container knows of it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SideEdge {
@@ -84,6 +99,12 @@ pub struct SideEdge {
     /// How many times a static edge's value changed after its first one (a bag that
     /// republished `/tf_static` with another value).
     pub static_changes: usize,
+    /// A bag's static edge that changed: the values it was published with, in log-time
+    /// order: its first value, then each change, up to the first 100 changes. Empty when
+    /// it never changed, and for the other containers (they hold no log time).
+    pub static_history: Vec<PublishedValue>,
+    /// The changes after the first 100, counted but not kept in `static_history`.
+    pub static_history_dropped: usize,
     /// Samples the container holds for the edge.
     pub samples: u64,
     /// A dynamic edge's rate, samples per second (log time for a bag, stamps elsewhere).
@@ -120,6 +141,8 @@ impl SideEdge {
             authority: None,
             value: None,
             static_changes: 0,
+            static_history: Vec::new(),
+            static_history_dropped: 0,
             samples: 0,
             rate_hz: None,
             delay_mean_s: None,

@@ -236,6 +236,25 @@ def main():
     write_bag(out / "robot_pan_static.mcap", publications(nominal_robot, NOMINAL, 50, "static"))
     write_bag(out / "robot_pan_absent.mcap", publications(nominal_robot, NOMINAL, 50, "absent"))
     (out / "robot_published.json").write_text(tree_file(events))
+    # A laser driver that republished /tf_static twice, with the laser moved each time: 5 mm
+    # left (robot_laser_off's joint) at 0.5 s, then 10 mm left at 1.0 s.
+    laser_10mm = variant(laser_joint=(
+        "fixed", "base_link", "laser", (0.2, 0.01, 0.15), (0.0, 0.0, 0.0)))
+    republished = [(START, NOMINAL, nominal_robot)]
+    for at_s, (robot, joints) in [(0.5, robots["robot_laser_off"]),
+                                  (1.0, (yourdfpy.URDF.load(io.StringIO(
+                                      urdf_text("laser_10mm", laser_10mm))), laser_10mm))]:
+        republished.append((START + round(at_s * 1e9), joints, robot))
+    laser_events = list(events)
+    laser_history = []
+    for log_ns, joints, robot in republished:
+        parent, child, xyz, q, _ = edge_poses(robot, joints)["laser_joint"]
+        laser_history.append({"log_time_ns": log_ns, "translation_m": list(xyz),
+                              "rotation_xyzw": list(q)})
+        if log_ns != START:
+            laser_events.append((log_ns, "/tf_static", [tf(parent, child, log_ns, xyz, q)]))
+    laser_events.sort(key=lambda e: e[0])
+    write_bag(out / "robot_laser_republished.mcap", laser_events)
 
     def pose(name, joint):
         robot, joints = robots[name]
@@ -259,6 +278,9 @@ def main():
                       "translation_mm": laser_mm, "rotation_deg": laser_deg},
         # What the drivers publish that the URDF lacks.
         "driver_frames": ["map", "odom"],
+        # The laser's /tf_static values in robot_laser_republished.mcap: the first and the
+        # two changes, in log-time order.
+        "laser_republished": laser_history,
     }
     (out / "expected.json").write_text(json.dumps(expected, indent=2) + "\n")
 

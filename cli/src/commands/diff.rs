@@ -4,7 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::Context as _;
-use frame_audit::diff::{self, DiffOptions, Difference, SideKind, TreeSide};
+use frame_audit::diff::{
+    self, DiffOptions, Difference, DifferenceKind, SideEdge, SideKind, SideValue, TreeSide,
+};
 use frame_audit::tree::LookupTime;
 use serde::Serialize;
 
@@ -17,7 +19,8 @@ use crate::output::{Outcome, Output, Status};
 #[command(after_help = "\
 Each side is a tree file (.yaml, .yml, .json), a URDF (.urdf), a ROS 2 bag (.mcap, .db3 or a \
 rosbag2 directory) or a frame-audit recording (.rrd). A bag's side is its tree: static edges \
-as published (the last value, and how often it changed), dynamic edges with their rate, mean \
+as published (the last value, and every change with its log time, shown under a difference's \
+line on that edge), dynamic edges with their rate, mean \
 delay, longest gap and translation range; with --at (or --left-at, --right-at) also the \
 dynamic edges' values at that stamp. A recording's side is the tree it shows, with the static \
 values its evidence record holds.
@@ -188,6 +191,14 @@ impl Args {
 #[cfg(feature = "rerun")]
 fn load_recording(side: &SideArgs<'_>) -> anyhow::Result<(TreeSide, Vec<String>)> {
     let recording = super::inspect::read_recording_quietly(side.path)?;
+    if recording.kind == frame_audit::inspect::RecordingKind::Diff {
+        // It draws two trees and holds no edge rows: as a side it would be an empty tree.
+        anyhow::bail!(
+            "{}: {}, which holds no tree of its own: diff the inputs it was made from",
+            side.path.display(),
+            recording.kind.describe()
+        );
+    }
     let mut warnings = Vec::new();
     if let Some(t) = &recording.truncation {
         warnings.push(format!(
@@ -351,8 +362,66 @@ fn print_text(
         );
         return;
     }
+    // Each side's edge once, under the first line about it.
+    let mut shown = std::collections::BTreeSet::new();
     for d in differences {
         let severity = out.severity(d.severity, &d.severity.to_string());
         println!("{severity} {}: {}", out.bold(d.kind.name()), d.message);
+        // A renamed child has its new name on the right.
+        let right_child = match (&d.kind, &d.right) {
+            (DifferenceKind::Renamed, Some(SideValue::Text(name))) => name.as_str(),
+            _ => d.child.as_str(),
+        };
+        for (name, side, child) in [
+            ("left", left.1, d.child.as_str()),
+            ("right", right.1, right_child),
+        ] {
+            if let Some(edge) = side.edges.get(child)
+                && !edge.static_history.is_empty()
+                && shown.insert((name, child))
+            {
+                print_static_history(name, edge);
+            }
+        }
+    }
+}
+
+/// A bag's log time, exactly: seconds and nanoseconds.
+fn log_time(ns: i64) -> String {
+    format!(
+        "{}.{:09} s",
+        ns.div_euclid(1_000_000_000),
+        ns.rem_euclid(1_000_000_000)
+    )
+}
+
+/// A static edge that changed while the bag published it: its first value and each
+/// change, with their log times.
+fn print_static_history(side: &str, edge: &SideEdge) {
+    println!(
+        "    {side}: {} -> {} changed {} times while published{}:",
+        edge.parent,
+        edge.child,
+        edge.static_changes,
+        edge.authority
+            .as_deref()
+            .map(|a| format!(" on {a}"))
+            .unwrap_or_default()
+    );
+    for (i, published) in edge.static_history.iter().enumerate() {
+        let [x, y, z] = published.value.translation_m;
+        let [qx, qy, qz, qw] = published.value.rotation_xyzw;
+        println!(
+            "      {:<5} log time {}: [{x:.4}, {y:.4}, {z:.4}] m, xyzw [{qx:.5}, {qy:.5}, {qz:.5}, \
+             {qw:.5}]",
+            if i == 0 { "first" } else { "then" },
+            log_time(published.log_time_ns)
+        );
+    }
+    if edge.static_history_dropped > 0 {
+        println!(
+            "      and {} more changes (counted, not kept)",
+            edge.static_history_dropped
+        );
     }
 }
