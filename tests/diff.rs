@@ -120,7 +120,10 @@ fn a_static_edge_republished_twice_keeps_both_changes_with_their_log_times() {
         );
         for axis in 0..3 {
             let w = want["translation_m"][axis].as_f64().unwrap();
-            assert!((kept.value.translation_m[axis] - w).abs() < 1e-12, "{kept:?}");
+            assert!(
+                (kept.value.translation_m[axis] - w).abs() < 1e-12,
+                "{kept:?}"
+            );
         }
     }
     assert_eq!(laser.value, Some(laser.static_history[2].value));

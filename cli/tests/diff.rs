@@ -526,7 +526,11 @@ fn a_republished_static_edge_shows_its_changes_under_its_line() {
         assert!(line.contains(&format!("{y:.4}")), "{y}: {line}");
     }
     // The left side never changed its laser: nothing under it for the left.
-    assert!(!out.stdout.contains("left: base_link -> laser"), "{}", out.stdout);
+    assert!(
+        !out.stdout.contains("left: base_link -> laser"),
+        "{}",
+        out.stdout
+    );
     let (status, answer) = diff_json(&[&a, &b]);
     assert_eq!(status, 1);
     let right = &answer["differences"][0]["right"];
@@ -538,7 +542,10 @@ fn a_republished_static_edge_shows_its_changes_under_its_line() {
         assert_eq!(got["log_time_ns"], want["log_time_ns"]);
         assert_eq!(got["translation_m"], want["translation_m"]);
     }
-    assert_eq!(answer["differences"][0]["left"]["static_history"], serde_json::json!([]));
+    assert_eq!(
+        answer["differences"][0]["left"]["static_history"],
+        serde_json::json!([])
+    );
 }
 
 #[test]

@@ -765,7 +765,11 @@ fn a_recording_of_rerun_entities_only_says_so() {
     }
     let out = run(&["inspect", path.to_str().unwrap()]);
     assert_eq!(out.status, 2, "{}", out.stderr);
-    assert!(out.stderr.contains("not one frame-audit made"), "{}", out.stderr);
+    assert!(
+        out.stderr.contains("not one frame-audit made"),
+        "{}",
+        out.stderr
+    );
     assert!(!out.stderr.contains("for example"), "{}", out.stderr);
     assert!(out.stderr.contains("only Rerun's own"), "{}", out.stderr);
 }

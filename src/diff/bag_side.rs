@@ -6,7 +6,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use super::side::{EdgeKind, PublishedValue, STATIC_HISTORY_KEPT, SideEdge, SideKind, TreeSide};
+use super::side::{EdgeKind, PublishedValue, SideEdge, SideKind, TreeSide};
 use crate::bag::{BagError, BagOptions, BagReport};
 use crate::tree::{LookupTime, Pose};
 
@@ -36,6 +36,11 @@ impl TreeSide {
         side
     }
 }
+
+/// How many changes of a static edge a bag's side keeps, with their log times and values
+/// (the first ones); later changes are only counted, so a bag that republishes
+/// `/tf_static` with a new value at every message costs a bounded memory per edge.
+const STATIC_HISTORY_KEPT: usize = 100;
 
 /// What is kept of one edge's samples while the bag streams: bounded memory per edge.
 #[derive(Default)]

@@ -64,11 +64,6 @@ impl EdgeKind {
     }
 }
 
-/// How many changes of a static edge a side keeps, with their log times and values (the
-/// first ones); later changes are only counted, so a bag that republishes `/tf_static`
-/// with a new value at every message costs a bounded memory per edge.
-pub(crate) const STATIC_HISTORY_KEPT: usize = 100;
-
 /// One value a static edge was published with, and when: a bag's log time.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PublishedValue {

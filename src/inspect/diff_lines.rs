@@ -94,7 +94,11 @@ impl DiffRow {
 
     /// One side's frames from one chunk of its labelled points.
     pub(super) fn add_frames(&mut self, left: bool, t: &Table<'_>) {
-        let side = if left { &mut self.left } else { &mut self.right };
+        let side = if left {
+            &mut self.left
+        } else {
+            &mut self.right
+        };
         for row in 0..t.rows() {
             side.frames.extend(t.texts("Points3D:labels", row));
         }

@@ -129,7 +129,10 @@ mod tests {
             example_entity: example.map(str::to_owned),
         };
         let only_rerun = error(None, 1).to_string();
-        assert!(only_rerun.ends_with("(it holds only Rerun's own `__` entities)"), "{only_rerun}");
+        assert!(
+            only_rerun.ends_with("(it holds only Rerun's own `__` entities)"),
+            "{only_rerun}"
+        );
         assert!(!only_rerun.contains("for example"), "{only_rerun}");
         let named = error(Some("/points"), 2).to_string();
         assert!(named.ends_with("(for example /points)"), "{named}");

@@ -3,8 +3,8 @@
 use serde::Serialize;
 
 use super::{
-    DiagnosisRow, DiffRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine,
-    RecordingKind,
+    DiagnosisRow, DiffRow, EdgeRow, EvidenceRow, FindingRow, HopRow, LoggedFinding, LookupRow,
+    ProgramLine, RecordingKind,
 };
 
 /// A stream cut short: how far it could be read.

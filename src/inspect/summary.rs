@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use serde::Serialize;
 
 use super::{
-    DiagnosisRow, DiffRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine, Recording,
-    RecordingKind, Truncation,
+    DiagnosisRow, DiffRow, EdgeRow, FindingRow, HopRow, LoggedFinding, LookupRow, ProgramLine,
+    Recording, RecordingKind, Truncation,
 };
 
 /// A residual above this many metres counts as the chain diverging from its reference.

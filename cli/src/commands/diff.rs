@@ -399,10 +399,14 @@ fn log_time(ns: i64) -> String {
 /// change, with their log times.
 fn print_static_history(side: &str, edge: &SideEdge) {
     println!(
-        "    {side}: {} -> {} changed {} times while published{}:",
+        "    {side}: {} -> {} changed {} while published{}:",
         edge.parent,
         edge.child,
-        edge.static_changes,
+        if edge.static_changes == 1 {
+            "once".to_owned()
+        } else {
+            format!("{} times", edge.static_changes)
+        },
         edge.authority
             .as_deref()
             .map(|a| format!(" on {a}"))

@@ -10,8 +10,7 @@ use std::path::Path;
 use frame_audit::check::Severity;
 use frame_audit::diff::{Difference, SideValue, TreeSide};
 use frame_audit::inspect::{
-    DIFF_APPLICATION_ID, DIFF_LEFT_FRAMES, DIFF_LINES, DIFF_RIGHT_FRAMES, DIFF_SIDES,
-    DIFF_TIMELINE,
+    DIFF_APPLICATION_ID, DIFF_LEFT_FRAMES, DIFF_LINES, DIFF_RIGHT_FRAMES, DIFF_SIDES, DIFF_TIMELINE,
 };
 use frame_audit::tree::Pose;
 

@@ -6,8 +6,8 @@ use std::path::PathBuf;
 
 use frame_audit::check::Severity;
 use frame_audit::inspect::{
-    self, DiagnosisRow, DiffRow, FailingLookup, FaultBasis, InspectError, LoggedFinding, RecordingKind,
-    Report,
+    self, DiagnosisRow, DiffRow, FailingLookup, FaultBasis, InspectError, LoggedFinding,
+    RecordingKind, Report,
 };
 use serde::Serialize;
 
