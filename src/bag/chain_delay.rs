@@ -15,12 +15,12 @@
 
 use std::collections::HashMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::edge::EdgeReport;
 
 /// One edge of a chain, source side first.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChainEdge {
     /// Parent frame, as published.
     pub parent: String,
@@ -36,7 +36,7 @@ pub struct ChainEdge {
 }
 
 /// A chain's net delay (`--chain SOURCE TARGET`), as `tf2_monitor SOURCE TARGET` gives it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ChainReport {
     /// The frame the chain starts at.
     pub source: String,

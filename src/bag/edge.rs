@@ -1,6 +1,6 @@
 //! Per-edge state and statistics: counts, stamps, gaps, delays. Constant memory per edge.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::authority_checks::PublisherTrack;
 use super::gaps::GapHistogram;
@@ -155,7 +155,7 @@ impl EdgeState {
 }
 
 /// One edge of the bag's tree, as the JSON report gives it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EdgeReport {
     /// Parent frame, as published.
     pub parent: String,

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::fmt;
 
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::check::{CheckKind, Severity};
 
@@ -128,8 +128,56 @@ impl Serialize for BagCheck {
     }
 }
 
+/// Every check but the geometry ones, whose names are [`CheckKind`]'s.
+const NON_GEOMETRY: [BagCheck; 29] = [
+    BagCheck::NonFinite,
+    BagCheck::QuaternionInvalid,
+    BagCheck::QuaternionUntrusted,
+    BagCheck::EmptyFrame,
+    BagCheck::SelfParent,
+    BagCheck::TwoParents,
+    BagCheck::Cycle,
+    BagCheck::Disconnected,
+    BagCheck::LeadingSlash,
+    BagCheck::FrameNotInTree,
+    BagCheck::Stall,
+    BagCheck::StampBackwards,
+    BagCheck::RepeatedStamp,
+    BagCheck::StampAheadOfLog,
+    BagCheck::Delay,
+    BagCheck::ClockDomain,
+    BagCheck::StaticChanged,
+    BagCheck::StaticLate,
+    BagCheck::StaticAndDynamic,
+    BagCheck::UnknownSchema,
+    BagCheck::Undecodable,
+    BagCheck::NoTransforms,
+    BagCheck::Truncated,
+    BagCheck::StaticNotInLaterFile,
+    BagCheck::TwoPublishers,
+    BagCheck::OpticalNotJudged,
+    BagCheck::SensorUnknownFrame,
+    BagCheck::SensorNotTransformable,
+    BagCheck::SensorLate,
+];
+
+/// From its JSON name, so a report read back (a fleet's workers send theirs as JSON) is
+/// the report that was written. `clock_domain` is both a bag check and a geometry check's
+/// name: the bag's own check, the one a bag report holds.
+impl<'de> Deserialize<'de> for BagCheck {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(deserializer)?;
+        if let Some(check) = NON_GEOMETRY.iter().find(|c| c.name() == name) {
+            return Ok(*check);
+        }
+        CheckKind::deserialize(serde::de::value::StrDeserializer::<D::Error>::new(&name))
+            .map(BagCheck::Geometry)
+            .map_err(|_| serde::de::Error::unknown_variant(&name, &["a bag check's name"]))
+    }
+}
+
 /// One grouped finding: every occurrence of one check on one edge.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BagFinding {
     /// The check.
     pub check: BagCheck,

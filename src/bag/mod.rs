@@ -249,45 +249,16 @@ pub fn audit_mcap_bytes(
     require_chain(auditor.finish(name, "mcap"), path, options)
 }
 
-/// Audits many bags in parallel and combines them: each bag's report, the bags that
-/// could not be read, and every finding with its bag, most severe first.
+/// Audits many bags in parallel and combines them ([`FleetReport::from_results`]): each
+/// bag's report, the bags that could not be read, and every finding with its bag, most
+/// severe first.
 pub fn audit_bags(paths: &[std::path::PathBuf], options: &BagOptions) -> FleetReport {
-    let results: Vec<(String, Result<BagReport, BagError>)> = paths
+    let results: Vec<(String, Result<BagReport, String>)> = paths
         .par_iter()
-        .map(|p| (p.display().to_string(), audit_bag(p, options)))
+        .map(|p| {
+            let report = audit_bag(p, options).map_err(|e| e.to_string());
+            (p.display().to_string(), report)
+        })
         .collect();
-    let mut fleet = FleetReport {
-        bags: Vec::new(),
-        errors: Vec::new(),
-        findings: Vec::new(),
-    };
-    for (bag, result) in results {
-        match result {
-            Ok(report) => {
-                fleet
-                    .findings
-                    .extend(report.findings.iter().map(|f| FleetFinding {
-                        bag: bag.clone(),
-                        finding: f.clone(),
-                    }));
-                fleet.bags.push(report);
-            }
-            Err(error) => fleet.errors.push(FleetError {
-                bag,
-                error: error.to_string(),
-            }),
-        }
-    }
-    fleet.findings.sort_by(|a, b| {
-        b.finding
-            .severity
-            .cmp(&a.finding.severity)
-            .then(a.bag.cmp(&b.bag))
-            .then(
-                a.finding
-                    .first_log_time_ns
-                    .cmp(&b.finding.first_log_time_ns),
-            )
-    });
-    fleet
+    FleetReport::from_results(results)
 }

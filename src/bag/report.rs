@@ -4,7 +4,7 @@
 use std::collections::{BTreeMap, HashSet};
 use std::fmt;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chain_delay::ChainReport;
 use super::edge::EdgeReport;
@@ -13,7 +13,7 @@ use super::sensor_summary::SensorReport;
 use crate::check::Severity;
 
 /// What was read.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BagSummary {
     /// The bag's path as given.
     pub path: String,
@@ -25,13 +25,14 @@ pub struct BagSummary {
     pub messages: u64,
     /// Transforms read (every `TransformStamped`, refused ones included).
     pub transforms: u64,
-    /// Log time of the first message, nanoseconds (the human report's time origin).
+    /// Log time of the first message, nanoseconds (the human report's time origin; not in
+    /// the JSON, so 0 in a report read back from it).
     #[serde(skip)]
     pub first_log_time_ns: i64,
 }
 
 /// The audit of one bag.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BagReport {
     /// What was read.
     pub bag: BagSummary,
@@ -249,7 +250,7 @@ impl fmt::Display for BagReport {
 }
 
 /// One finding of a fleet report, with the bag it came from.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FleetFinding {
     /// The bag's path.
     pub bag: String,
@@ -259,7 +260,7 @@ pub struct FleetFinding {
 }
 
 /// A bag that could not be read, in a fleet report.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FleetError {
     /// The bag's path.
     pub bag: String,
@@ -269,7 +270,7 @@ pub struct FleetError {
 
 /// The audit of many bags: each bag's own report, the bags that could not be read, and
 /// every finding with its bag, most severe first.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FleetReport {
     /// Each readable bag's report, in the order given.
     pub bags: Vec<BagReport>,
@@ -277,6 +278,50 @@ pub struct FleetReport {
     pub errors: Vec<FleetError>,
     /// Every finding of every bag, most severe first.
     pub findings: Vec<FleetFinding>,
+}
+
+impl FleetReport {
+    /// Combines the audits of many bags, in the order given: each readable bag's report,
+    /// each unreadable bag with why, and every finding with its bag, most severe first
+    /// (then by bag, then by first log time). The one combining of the crate: [`super::audit_bags`]
+    /// uses it on the bags it audited, and a distributed audit (the Python package's
+    /// fleet) on reports its workers sent back.
+    pub fn from_results(
+        results: impl IntoIterator<Item = (String, Result<BagReport, String>)>,
+    ) -> FleetReport {
+        let mut fleet = FleetReport {
+            bags: Vec::new(),
+            errors: Vec::new(),
+            findings: Vec::new(),
+        };
+        for (bag, result) in results {
+            match result {
+                Ok(report) => {
+                    fleet
+                        .findings
+                        .extend(report.findings.iter().map(|f| FleetFinding {
+                            bag: bag.clone(),
+                            finding: f.clone(),
+                        }));
+                    fleet.bags.push(report);
+                }
+                Err(error) => fleet.errors.push(FleetError { bag, error }),
+            }
+        }
+        // Stable: findings of one bag keep their report's order where these tie.
+        fleet.findings.sort_by(|a, b| {
+            b.finding
+                .severity
+                .cmp(&a.finding.severity)
+                .then(a.bag.cmp(&b.bag))
+                .then(
+                    a.finding
+                        .first_log_time_ns
+                        .cmp(&b.finding.first_log_time_ns),
+                )
+        });
+        fleet
+    }
 }
 
 impl fmt::Display for FleetReport {
@@ -298,5 +343,64 @@ impl fmt::Display for FleetReport {
             writeln!(f, "  {}: {}", finding.bag, finding.finding)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bag::{BagOptions, audit_bag, audit_bags, expand_bag_paths};
+
+    /// The combined report built from reports sent as JSON (a distributed audit's
+    /// workers) is the one `audit_bags` builds from the reports themselves: every field of
+    /// every check's report survives the round trip, unreadable bags included.
+    #[test]
+    fn from_results_on_reports_read_back_from_json_is_audit_bags() {
+        let folder = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/bags");
+        let paths = expand_bag_paths(&folder).expect("the test bags");
+        let options = BagOptions::default();
+        let direct = audit_bags(&paths, &options);
+        assert!(!direct.errors.is_empty(), "the folder has unreadable bags");
+        let sent: Vec<(String, Result<BagReport, String>)> = paths
+            .iter()
+            .map(|p| {
+                let result = audit_bag(p, &options)
+                    .map(|report| {
+                        let text = serde_json::to_string(&report).expect("serialise");
+                        serde_json::from_str::<BagReport>(&text).expect("read back")
+                    })
+                    .map_err(|e| e.to_string());
+                (p.display().to_string(), result)
+            })
+            .collect();
+        let rebuilt = FleetReport::from_results(sent);
+        assert_eq!(
+            serde_json::to_value(&rebuilt).expect("json"),
+            serde_json::to_value(&direct).expect("json")
+        );
+        assert!(
+            rebuilt.findings.len() > 20,
+            "every fault bag's findings are there"
+        );
+    }
+
+    #[test]
+    fn every_check_name_reads_back_as_its_check() {
+        let finding_of = |name: &str| {
+            format!(
+                r#"{{"check":"{name}","severity":"warn","parent":"a","child":"b","count":1,"first_log_time_ns":0,"last_log_time_ns":0,"message":""}}"#
+            )
+        };
+        for name in [
+            "stall",
+            "determinant",
+            "clock_domain",
+            "sensor_late",
+            "unit_plausibility",
+        ] {
+            let finding: BagFinding = serde_json::from_str(&finding_of(name)).expect(name);
+            assert_eq!(finding.check.name(), name);
+        }
+        assert!(serde_json::from_str::<BagFinding>(&finding_of("no_such_check")).is_err());
     }
 }

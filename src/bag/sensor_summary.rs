@@ -5,14 +5,14 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::finding::{BagCheck, FindingSet};
 use super::sensor_readiness::{MessageOutcome, NeverReason, Outcome};
 use crate::check::Severity;
 
 /// Percentiles of the waits, milliseconds.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WaitPercentiles {
     /// Median, by nearest rank.
     pub p50: f64,
@@ -23,7 +23,7 @@ pub struct WaitPercentiles {
 }
 
 /// Would tf2 have transformed the messages of one topic into one target frame?
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SensorReport {
     /// The topic.
     pub topic: String,
