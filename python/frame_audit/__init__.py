@@ -10,6 +10,7 @@ lengths carry a unit, metres inside; times are int nanoseconds or float seconds,
 function says; quaternion order is in the keyword (``quat_xyzw=``, ``quat_wxyz=``).
 """
 
+from . import _native
 from ._native import (
     BagError,
     DiagnoseError,
@@ -21,9 +22,23 @@ from ._native import (
     TransformError,
     TreeError,
 )
-from . import bag
+from ._native import FrameTree, Transform
+from . import bag, check, spec
+from ._diagnose import diagnose
+
+#: Whether this build has the Rerun recorder (the package's default ``rerun`` feature).
+HAS_RECORDER: bool = _native.HAS_RECORDER
+if HAS_RECORDER:
+    from ._native import Recorder
 
 __all__ = [
+    "FrameTree",
+    "HAS_RECORDER",
+    "Recorder",
+    "Transform",
+    "check",
+    "diagnose",
+    "spec",
     "BagError",
     "DiagnoseError",
     "FrameAuditError",

@@ -9,36 +9,12 @@ from __future__ import annotations
 
 import json
 import os
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 
 from . import _native
+from ._options import PathLike, Tolerances, names as _names, pair, tolerance_kwargs
 
 __all__ = ["audit", "expand_paths", "fleet_report"]
-
-PathLike = Union[str, "os.PathLike[str]"]
-
-
-def _tolerances_args(tolerances: Union[None, PathLike, Mapping[str, Any]]) -> Tuple[Optional[str], Optional[str]]:
-    """A tolerances file path, or a dict of tolerance fields (sent as JSON)."""
-    if tolerances is None:
-        return None, None
-    if isinstance(tolerances, Mapping):
-        return None, json.dumps(dict(tolerances))
-    return os.fspath(tolerances), None
-
-
-def _names(value: Union[None, str, Iterable[str]], name: str) -> List[str]:
-    if value is None:
-        return []
-    if isinstance(value, str):
-        # One name given where a list is expected: the caller meant a list of one.
-        return [value]
-    names = list(value)
-    for item in names:
-        if not isinstance(item, str):
-            raise TypeError(f"{name}: expected names (str), got {type(item).__name__}")
-    return names
-
 
 def audit(
     path: PathLike,
@@ -51,7 +27,7 @@ def audit(
     chain: Optional[Tuple[str, str]] = None,
     robot_extent_m: Optional[float] = None,
     world_frames: Union[None, str, Iterable[str]] = None,
-    tolerances: Union[None, PathLike, Mapping[str, Any]] = None,
+    tolerances: Tolerances = None,
 ) -> Dict[str, Any]:
     """Audit one bag (an ``.mcap`` or ``.db3`` file, or a rosbag2 directory).
 
@@ -69,10 +45,7 @@ def audit(
     released while the bag is read, so threads audit bags in parallel.
     """
     if chain is not None:
-        chain = tuple(chain)  # type: ignore[assignment]
-        if len(chain) != 2 or not all(isinstance(c, str) for c in chain):
-            raise TypeError("chain: expected (source, target), two frame names")
-    tolerances_file, tolerances_json = _tolerances_args(tolerances)
+        chain = pair(chain, "chain")
     text = _native.bag_audit_json(
         os.fspath(path),
         topics=_names(topics, "topics"),
@@ -81,10 +54,7 @@ def audit(
         wait_ms=None if wait_ms is None else float(wait_ms),
         sensor_topics=_names(sensor_topics, "sensor_topics"),
         chain=chain,
-        robot_extent_m=None if robot_extent_m is None else float(robot_extent_m),
-        world_frames=_names(world_frames, "world_frames"),
-        tolerances_file=tolerances_file,
-        tolerances_json=tolerances_json,
+        **tolerance_kwargs(tolerances, robot_extent_m, world_frames),
     )
     return json.loads(text)
 

@@ -4,8 +4,15 @@
 //! releases the GIL while the library works.
 
 mod bag;
+mod check;
+mod convert;
 mod errors;
+#[cfg(feature = "rerun")]
+mod recorder;
+mod spec;
 mod tolerances;
+mod transform;
+mod tree;
 
 use pyo3::prelude::*;
 
@@ -15,5 +22,15 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(bag::bag_audit_json, module)?)?;
     module.add_function(wrap_pyfunction!(bag::expand_bag_paths, module)?)?;
     module.add_function(wrap_pyfunction!(bag::fleet_report_json, module)?)?;
+    module.add_class::<transform::PyTransform>()?;
+    module.add_class::<tree::PyFrameTree>()?;
+    module.add_function(wrap_pyfunction!(check::audit_transform_json, module)?)?;
+    module.add_function(wrap_pyfunction!(check::audit_chain_json, module)?)?;
+    module.add_function(wrap_pyfunction!(check::diagnose_json, module)?)?;
+    module.add_function(wrap_pyfunction!(spec::spec_read, module)?)?;
+    #[cfg(feature = "rerun")]
+    module.add_class::<recorder::PyRecorder>()?;
+    // Whether this build has the recorder (the package's `rerun` feature).
+    module.add("HAS_RECORDER", cfg!(feature = "rerun"))?;
     Ok(())
 }
