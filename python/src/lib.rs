@@ -28,6 +28,7 @@ fn _native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_function(wrap_pyfunction!(check::audit_chain_json, module)?)?;
     module.add_function(wrap_pyfunction!(check::diagnose_json, module)?)?;
     module.add_function(wrap_pyfunction!(spec::spec_read, module)?)?;
+    module.add_function(wrap_pyfunction!(tree::time_rust_lookups, module)?)?;
     #[cfg(feature = "rerun")]
     module.add_class::<recorder::PyRecorder>()?;
     // Whether this build has the recorder (the package's `rerun` feature).

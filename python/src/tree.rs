@@ -180,3 +180,32 @@ impl PyFrameTree {
         format!("FrameTree({} frames)", self.inner.frames().len())
     }
 }
+
+/// Seconds the Rust `FrameTree::lookup` takes for `iterations` lookups of
+/// `target_from_source` cycling through `times_ns`, timed in Rust on the GIL-free side:
+/// the baseline `python/benches/lookup.py` prints next to the lookup from Python.
+#[pyfunction]
+pub(crate) fn time_rust_lookups(
+    py: Python<'_>,
+    tree: PyRef<'_, PyFrameTree>,
+    target: String,
+    source: String,
+    times_ns: Vec<i64>,
+    iterations: usize,
+) -> PyResult<f64> {
+    if times_ns.is_empty() {
+        return Err(pyo3::exceptions::PyValueError::new_err(
+            "times_ns: give at least one time",
+        ));
+    }
+    let tree = tree.inner.clone();
+    let result = py.detach(|| {
+        let start = std::time::Instant::now();
+        for i in 0..iterations {
+            let at = LookupTime::At(Stamp::from_nanos(times_ns[i % times_ns.len()]));
+            std::hint::black_box(tree.lookup(target.as_str(), source.as_str(), at)?);
+        }
+        Ok::<_, frame_audit::tree::TreeError>(start.elapsed().as_secs_f64())
+    });
+    result.map_err(|e| tree_error(py, &e))
+}
