@@ -18,7 +18,18 @@ pytestmark = pytest.mark.skipif(
     not frame_audit.HAS_RECORDER, reason="built without the package's rerun feature"
 )
 
-RERUN = os.environ.get("RERUN_CLI", "/work/shared/tools/rerun")
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _rerun_cli():
+    """The official Rerun CLI, found as the Rust tests find it: FRAME_AUDIT_RERUN_CLI, else
+    the project's shared copy beside the repository, else one on PATH."""
+    candidates = [os.environ.get("FRAME_AUDIT_RERUN_CLI"), REPO.parent / "shared" / "tools" / "rerun",
+                  "/work/shared/tools/rerun", shutil.which("rerun")]
+    return next((str(c) for c in candidates if c and Path(c).is_file()), None)
+
+
+RERUN = _rerun_cli()
 
 
 def record_a_program(path: Path, evidence: Path) -> None:
@@ -54,9 +65,9 @@ def test_lookups_are_recorded_and_read_back(cli, tmp_path):
 
 
 def test_the_rerun_cli_verifies_the_recording(tmp_path):
-    if not Path(RERUN).exists() and shutil.which("rerun") is None:
-        pytest.skip("the Rerun CLI is not installed")
-    rerun = RERUN if Path(RERUN).exists() else "rerun"
+    if not RERUN:
+        pytest.skip("the Rerun CLI is not installed: set FRAME_AUDIT_RERUN_CLI")
+    rerun = RERUN
     rrd = tmp_path / "program.rrd"
     record_a_program(rrd, tmp_path / "evidence.json")
     done = subprocess.run([rerun, "rrd", "verify", str(rrd)], capture_output=True, text=True, timeout=300)
