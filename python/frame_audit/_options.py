@@ -45,7 +45,8 @@ def tolerance_kwargs(
 
 
 def pair(value: Any, name: str) -> Tuple[str, str]:
-    pair = tuple(value)
-    if len(pair) != 2 or not all(isinstance(c, str) for c in pair):
+    """Two frame names, `(source, target)`."""
+    frames = tuple(value)
+    if len(frames) != 2 or not all(isinstance(c, str) for c in frames):
         raise TypeError(f"{name}: expected (source, target), two frame names")
-    return pair  # type: ignore[return-value]
+    return frames  # type: ignore[return-value]
