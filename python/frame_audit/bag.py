@@ -79,6 +79,10 @@ def fleet_report(results: Iterable[Tuple[str, ReportOrError]]) -> Dict[str, Any]
     ``result`` is a bag's report (the dict :func:`audit` returned) or, for a bag that could
     not be read, its error message (a str, or the :class:`frame_audit.BagError` itself). The
     combining is the Rust library's own (``FleetReport::from_results``), the one the CLI uses.
+
+    To match the CLI on arguments that hold no bag at all (:func:`expand_paths` raised
+    :class:`frame_audit.BagError` for them), give those ``(path, error)`` pairs last, after
+    the bags: the CLI lists them after the bags it audited.
     """
     triples: List[Tuple[str, Optional[str], Optional[str]]] = []
     for bag, result in results:
