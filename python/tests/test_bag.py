@@ -157,3 +157,46 @@ def test_the_gil_is_released_during_an_audit():
         sys.setswitchinterval(interval)
     inside = [t for t in ticks if window["start"] < t < window["end"]]
     assert len(inside) > 50, (len(inside), window["end"] - window["start"])
+
+
+SENSOR_CASES = [
+    ("lidar_jump.mcap", {"wait_ms": 50, "cache_s": 2, "target_frames": ["odom"]}),
+    ("two_trees.mcap", {"target_frames": ["map", "arm_base_link"]}),
+    ("camera_ahead.mcap", {"wait_ms": 20}),
+    ("stale.mcap", {"cache_s": 1.5}),
+]
+
+
+def _flags(options):
+    flags = []
+    for frame in options.get("target_frames", []):
+        flags += ["--target-frame", frame]
+    if "wait_ms" in options:
+        flags += ["--wait", str(options["wait_ms"])]
+    if "cache_s" in options:
+        flags += ["--cache", str(options["cache_s"])]
+    return flags
+
+
+def _reference_key(name, options):
+    query = f"wait_ms={options.get('wait_ms', 0)}&cache_s={options.get('cache_s', 10)}"
+    for frame in options.get("target_frames", []):
+        query += f"&target={frame}"
+    return f"{name}?{query}"
+
+
+@pytest.mark.parametrize("name,options", SENSOR_CASES, ids=[c[0] for c in SENSOR_CASES])
+def test_sensor_options_are_the_cli_flags_and_tf2s_answer(cli, name, options):
+    """The sensor audit's options give the CLI's report, and its counts are ROS tf2's."""
+    import json
+
+    path = str(BAGS / "sensors" / name)
+    report = bag.audit(path, **options)
+    _, expected = cli("bag", path, *_flags(options), "--json")
+    assert report == expected
+    reference = json.loads((BAGS / "sensors" / "expected.json").read_text())["bags"]
+    tf2 = reference[_reference_key(name, options)]["sensors"]
+    counts = lambda entries: [
+        (s["topic"], s["target"], s["messages"], s["ready"], s["late"], s["never"]) for s in entries
+    ]
+    assert counts(report["sensors"]) == counts(tf2)
