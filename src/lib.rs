@@ -27,6 +27,7 @@
 //! | reasoning and inputs | [`diagnose`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
 //! | Rerun | `record`, then `inspect`, then `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
 //! | comparing | [`diff`] | what changed between two trees: tree files, URDFs, bags (feature `bag`), recordings (feature `rerun`) |
+//! | handing the case on | [`export`] | a recorded case as a tf2/SciPy script and as a ROS 2 MCAP bag (feature `bag`) |
 //!
 //! A `Transform` keeps the raw 3x3 linear part and the translation exactly as given, so a
 //! reflection or a scale stays detectable by the checks: a unit quaternion or an isometry
@@ -73,6 +74,7 @@ pub mod convention;
 pub mod diagnose;
 pub mod diff;
 pub mod evidence;
+pub mod export;
 mod finding;
 mod frame;
 #[cfg(feature = "rerun")]

@@ -22,6 +22,7 @@ const LAYERS: &[&[&str]] = &[
     &["inspect"],
     &["replay"],
     &["diff"],
+    &["export"],
 ];
 
 fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {

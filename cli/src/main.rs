@@ -5,7 +5,8 @@
 //! tree, and writes a Rerun recording that shows at which hop the mistake appears.
 //! `check`, `lookup`, `trace`, `tree`, `bag` and `diagnose` audit the user's own robot
 //! from a tree file, a URDF or a bag; `inspect` and `compare` read recordings and
-//! evidence records back (one file per command under `commands/`).
+//! evidence records back, `export` hands them to tf2 and `ros2 bag play` (one file per
+//! command under `commands/`).
 
 use std::process::ExitCode;
 

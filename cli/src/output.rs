@@ -124,6 +124,15 @@ pub const HONOURED: &[(&str, [Support; 4])] = &[
             Honoured,
         ],
     ),
+    (
+        "export",
+        [
+            Honoured,
+            Refused("it writes a tf2 script (--tf2) and a bag (--mcap), not a recording"),
+            Refused("it writes a tf2 script (--tf2) and a bag (--mcap), not a recording"),
+            Refused("it reads evidence and writes none"),
+        ],
+    ),
 ];
 
 /// The first global option given to `command` that it cannot honour, as the sentence to

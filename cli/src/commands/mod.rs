@@ -12,6 +12,7 @@ mod diff;
 #[cfg(feature = "rerun")]
 mod diff_view;
 mod evidence_file;
+mod export;
 #[cfg(feature = "rerun")]
 mod inspect;
 mod lookup;
@@ -58,6 +59,10 @@ pub enum Command {
     /// new recording. Exit 0 when it reproduces, 1 when it differs, 2 on bad input.
     #[cfg(feature = "rerun")]
     Replay(replay::Args),
+    /// Hands the case of an evidence record (.json) or recording (.rrd) to tf2 and SciPy
+    /// (`--tf2 case.py`, a script comparing one point and one direction per lookup) and to
+    /// `ros2 bag play` (`--mcap case.mcap`). Exit 0 when written, 2 on bad input.
+    Export(export::Args),
 }
 
 impl Command {
@@ -75,6 +80,7 @@ impl Command {
             Command::Compare(args) => args.run(out),
             #[cfg(feature = "rerun")]
             Command::Replay(args) => args.run(out),
+            Command::Export(args) => args.run(out),
         }
     }
 }
