@@ -107,6 +107,8 @@ mod docs_doctests {
     mod conventions {}
     #[doc = include_str!("../docs/diagnosis.md")]
     mod diagnosis {}
+    #[doc = include_str!("../docs/export.md")]
+    mod export {}
     #[doc = include_str!("../docs/instrumenting.md")]
     mod instrumenting {}
     #[doc = include_str!("../docs/json.md")]

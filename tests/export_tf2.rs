@@ -102,8 +102,14 @@ fn record(name: &str) -> EvidenceRecord {
         .unwrap();
     tree.lookup("base_link", "camera_optical", LookupTime::Latest)
         .unwrap();
-    tree.lookup_at_times("camera_optical", at(1.55), "camera_optical", at(0.75), "odom")
-        .unwrap();
+    tree.lookup_at_times(
+        "camera_optical",
+        at(1.55),
+        "camera_optical",
+        at(0.75),
+        "odom",
+    )
+    .unwrap();
     assert!(
         tree.lookup("map", "camera_optical", LookupTime::At(at(30.0)))
             .is_err()
@@ -152,7 +158,11 @@ fn the_case_holds_every_kind_of_hop_and_lists_what_it_leaves_out() {
     let left_out: Vec<&str> = case.not_exported.iter().map(|n| n.kind.as_str()).collect();
     assert_eq!(left_out.len(), 2, "{:#?}", case.not_exported);
     assert!(left_out.contains(&"check"));
-    assert!(case.not_exported.iter().any(|n| n.reason.contains("failed")));
+    assert!(
+        case.not_exported
+            .iter()
+            .any(|n| n.reason.contains("failed"))
+    );
 }
 
 #[test]
@@ -221,7 +231,14 @@ fn the_script_holds_every_recorded_number_bit_for_bit() {
     };
     let mut record = record("bits");
     // Numbers whose decimal forms are long or extreme.
-    let odd = [0.1 + 0.2, -0.0, 5e-324, 1e300, f64::MIN_POSITIVE, 0.123456789012345];
+    let odd = [
+        0.1 + 0.2,
+        -0.0,
+        5e-324,
+        1e300,
+        f64::MIN_POSITIVE,
+        0.123456789012345,
+    ];
     if let HopSource::Static(s) = &mut record.lookups[0].edges[0].source {
         s.pose.translation_m = [odd[0], odd[1], odd[2]];
     }
@@ -271,7 +288,11 @@ fn the_script_holds_every_recorded_number_bit_for_bit() {
         }
         let answer = mine.iter().find(|l| l.get("point_bits").is_some()).unwrap();
         let output = exported.lookup.output.as_ref().unwrap();
-        let point: Vec<u64> = output.probe_in_source_m.iter().map(|v| v.to_bits()).collect();
+        let point: Vec<u64> = output
+            .probe_in_source_m
+            .iter()
+            .map(|v| v.to_bits())
+            .collect();
         assert_eq!(answer["point_bits"], serde_json::json!(point));
         let recorded: Vec<u64> = output
             .probe_in_target_m
@@ -305,7 +326,14 @@ fn refusals_name_the_record_the_edge_and_the_numbers() {
     let error = Case::of(&nan).unwrap_err();
     let text = error.to_string();
     assert!(
-        matches!(&error, ExportError::NonFinite { lookup: 2, field: "translation_m", .. }),
+        matches!(
+            &error,
+            ExportError::NonFinite {
+                lookup: 2,
+                field: "translation_m",
+                ..
+            }
+        ),
         "{error:?}"
     );
     assert!(
@@ -375,7 +403,11 @@ fn the_mcap_holds_every_sample_on_tf_and_the_statics_on_a_transient_local_tf_sta
         let qos = &channel.metadata["offered_qos_profiles"];
         let is_static = channel.topic == "/tf_static";
         assert!(
-            qos.contains(if is_static { "durability: 1" } else { "durability: 2" }),
+            qos.contains(if is_static {
+                "durability: 1"
+            } else {
+                "durability: 2"
+            }),
             "{qos}"
         );
         assert!(message.log_time >= last_log, "log times in order");
@@ -412,7 +444,10 @@ fn the_bag_reader_reads_the_mcap_back_and_its_tree_answers_as_recorded() {
     let edges = json["edges"].as_array().unwrap();
     let samples = distinct_samples(&case);
     for edge in edges {
-        let (parent, child) = (edge["parent"].as_str().unwrap(), edge["child"].as_str().unwrap());
+        let (parent, child) = (
+            edge["parent"].as_str().unwrap(),
+            edge["child"].as_str().unwrap(),
+        );
         let mine: Vec<_> = samples
             .iter()
             .filter(|s| s.0 == parent && s.1 == child)
@@ -434,12 +469,20 @@ fn the_bag_reader_reads_the_mcap_back_and_its_tree_answers_as_recorded() {
         let tree = bag::tree_at(&path, at, &TreeAtOptions::default()).unwrap();
         let answer = tree
             .tree
-            .lookup(lookup.query.target.as_str(), lookup.query.source.as_str(), at)
+            .lookup(
+                lookup.query.target.as_str(),
+                lookup.query.source.as_str(),
+                at,
+            )
             .unwrap();
         let output = lookup.output.as_ref().unwrap();
         let landed = answer.apply_point(output.probe_in_source_m);
         for (a, b) in landed.iter().zip(output.probe_in_target_m) {
-            assert!((a - b).abs() < 1e-12, "{landed:?} vs {:?}", output.probe_in_target_m);
+            assert!(
+                (a - b).abs() < 1e-12,
+                "{landed:?} vs {:?}",
+                output.probe_in_target_m
+            );
         }
         compared += 1;
     }
@@ -453,10 +496,7 @@ fn an_independent_reader_decodes_every_message_back_to_the_recorded_values() {
     };
     let (_, case, path, _) = mcap_case("mcap_independent");
     let reader = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/export/read_mcap.py");
-    let ran = python::run(
-        &python,
-        &[reader.to_str().unwrap(), path.to_str().unwrap()],
-    );
+    let ran = python::run(&python, &[reader.to_str().unwrap(), path.to_str().unwrap()]);
     assert_eq!(ran.status, 0, "{}\n{}", ran.stdout, ran.stderr);
     let mut read: Vec<(String, String, i64, bool, Vec<u64>)> = ran
         .stdout

@@ -70,16 +70,33 @@ fn the_robot_files_chains_agree_in_tf2_scipy_and_frame_audit() {
         dir,
         "robot",
         &robot,
-        &["--target", "map", "--source", "camera_optical_frame", "--at", "1.15"],
+        &[
+            "--target",
+            "map",
+            "--source",
+            "camera_optical_frame",
+            "--at",
+            "1.15",
+        ],
     ) {
-        assert!(out.contains("map_from_camera_optical_frame, at 1.150000000 s, 4 edges"), "{out}");
+        assert!(
+            out.contains("map_from_camera_optical_frame, at 1.150000000 s, 4 edges"),
+            "{out}"
+        );
     }
     // The other way round: every hop from parent to child.
     lookup_exported(
         dir,
         "robot_down",
         &robot,
-        &["--target", "camera_optical_frame", "--source", "map", "--at", "1.05"],
+        &[
+            "--target",
+            "camera_optical_frame",
+            "--source",
+            "map",
+            "--at",
+            "1.05",
+        ],
     );
     // A static edge alone, at tf2's latest time.
     lookup_exported(
@@ -94,7 +111,14 @@ fn the_robot_files_chains_agree_in_tf2_scipy_and_frame_audit() {
         dir,
         "mistakes",
         &data("mistakes.yaml"),
-        &["--target", "map", "--source", "camera_optical_frame", "--at", "1.0"],
+        &[
+            "--target",
+            "map",
+            "--source",
+            "camera_optical_frame",
+            "--at",
+            "1.0",
+        ],
     );
     // A camera mount stored inverted, at a time between two odometry samples.
     lookup_exported(
@@ -112,10 +136,22 @@ fn real_arms_and_robots_from_their_urdfs_agree() {
     for (urdf, target, source) in [
         ("urdf/real/panda.urdf", "panda_link0", "panda_rightfinger"),
         ("urdf/real/ur5.urdf", "world", "tool0"),
-        ("urdf/real/pr2.urdf", "base_link", "r_forearm_cam_optical_frame"),
-        ("urdf/real/talos_full_v2.urdf", "torso_2_link", "right_sole_link"),
+        (
+            "urdf/real/pr2.urdf",
+            "base_link",
+            "r_forearm_cam_optical_frame",
+        ),
+        (
+            "urdf/real/talos_full_v2.urdf",
+            "torso_2_link",
+            "right_sole_link",
+        ),
     ] {
-        let name = Path::new(urdf).file_stem().unwrap().to_string_lossy().into_owned();
+        let name = Path::new(urdf)
+            .file_stem()
+            .unwrap()
+            .to_string_lossy()
+            .into_owned();
         lookup_exported(
             dir,
             &name,
@@ -170,7 +206,10 @@ fn every_shipped_recording_with_lookups_exports_and_agrees() {
         let lookups = answer["exported"].as_array().unwrap().len();
         assert!(lookups > 0, "{name}");
         assert_eq!(answer["tf2"], script.as_str());
-        assert!(answer["mcap"]["tf_messages"].as_u64().unwrap() > 0, "{answer}");
+        assert!(
+            answer["mcap"]["tf_messages"].as_u64().unwrap() > 0,
+            "{answer}"
+        );
         let Some(python) = &python else {
             continue;
         };
@@ -224,8 +263,16 @@ fn a_tampered_record_makes_the_script_exit_1_naming_the_lookup() {
         "{}",
         ran.stdout
     );
-    assert!(ran.stdout.contains("differ by 1.000e-06 m"), "{}", ran.stdout);
-    assert!(ran.stdout.contains("1 of 30 lookups disagree: #7"), "{}", ran.stdout);
+    assert!(
+        ran.stdout.contains("differ by 1.000e-06 m"),
+        "{}",
+        ran.stdout
+    );
+    assert!(
+        ran.stdout.contains("1 of 30 lookups disagree: #7"),
+        "{}",
+        ran.stdout
+    );
 }
 
 #[test]
@@ -240,7 +287,11 @@ fn the_mcap_reads_back_with_bag_with_the_records_edges() {
         &mcap,
     ]);
     assert_eq!(exported.status, 0, "{}", exported.stderr);
-    assert!(exported.stdout.contains("ros2 bag play"), "{}", exported.stdout);
+    assert!(
+        exported.stdout.contains("ros2 bag play"),
+        "{}",
+        exported.stdout
+    );
     let bag = json(&run(&["--json", "bag", &mcap]));
     let edges = bag["edges"].as_array().unwrap();
     let edge = |child: &str| {
@@ -267,25 +318,57 @@ fn bad_input_is_refused_with_exit_2_and_a_sentence() {
     let evidence = data("evidence/lookup_robot.json");
     let nothing = run(&["export", &evidence]);
     assert_eq!(nothing.status, 2);
-    assert!(nothing.stderr.contains("give --tf2 FILE"), "{}", nothing.stderr);
+    assert!(
+        nothing.stderr.contains("give --tf2 FILE"),
+        "{}",
+        nothing.stderr
+    );
 
-    let checks = run(&["export", &data("evidence/check_mistakes.json"), "--tf2", &path(dir, "x.py")]);
+    let checks = run(&[
+        "export",
+        &data("evidence/check_mistakes.json"),
+        "--tf2",
+        &path(dir, "x.py"),
+    ]);
     assert_eq!(checks.status, 2);
     assert!(
-        checks.stderr.contains("holds no lookup to hand to tf2 (10 records: 8 check, 2 chain)"),
+        checks
+            .stderr
+            .contains("holds no lookup to hand to tf2 (10 records: 8 check, 2 chain)"),
         "{}",
         checks.stderr
     );
 
     let unwritable = run(&["export", &evidence, "--tf2", "/no/such/dir/case.py"]);
     assert_eq!(unwritable.status, 2);
-    assert!(unwritable.stderr.contains("cannot write /no/such/dir/case.py"), "{}", unwritable.stderr);
+    assert!(
+        unwritable
+            .stderr
+            .contains("cannot write /no/such/dir/case.py"),
+        "{}",
+        unwritable.stderr
+    );
 
     let not_evidence = run(&["export", &data("robot.yaml"), "--tf2", &path(dir, "y.py")]);
     assert_eq!(not_evidence.status, 2);
-    assert!(not_evidence.stderr.contains("not an evidence record"), "{}", not_evidence.stderr);
+    assert!(
+        not_evidence.stderr.contains("not an evidence record"),
+        "{}",
+        not_evidence.stderr
+    );
 
-    let refused = run(&["--rrd", &path(dir, "z.rrd"), "export", &evidence, "--tf2", &path(dir, "z.py")]);
+    let refused = run(&[
+        "--rrd",
+        &path(dir, "z.rrd"),
+        "export",
+        &evidence,
+        "--tf2",
+        &path(dir, "z.py"),
+    ]);
     assert_eq!(refused.status, 2);
-    assert!(refused.stderr.contains("cannot honour --rrd"), "{}", refused.stderr);
+    assert!(
+        refused.stderr.contains("cannot honour --rrd"),
+        "{}",
+        refused.stderr
+    );
 }

@@ -105,6 +105,36 @@ fn samples(case: &Case) -> (Vec<StaticValue<'_>>, Vec<Stamped<'_>>) {
 /// # Errors
 ///
 /// [`ExportError::Write`] naming the path when the file cannot be created or written.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::bag::{self, BagOptions};
+/// use frame_audit::check::Tolerances;
+/// use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
+/// use frame_audit::export::{self, Case};
+/// use frame_audit::tree::{FrameTree, LookupTime};
+/// use frame_audit::{Stamp, Transform};
+///
+/// let tree = FrameTree::new();
+/// tree.set_static_transform(&Transform::builder("base_link", "lidar").translation_m([0.2, 0.0, 0.4]).build()?)?;
+/// for (t_s, x) in [(1.0, 0.0), (2.0, 1.0)] {
+///     tree.set_transform(
+///         &Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(Stamp::from_secs_f64(t_s)?).build()?,
+///     )?;
+/// }
+/// let at = Stamp::from_secs_f64(1.25)?;
+/// let trace = tree.lookup_traced("odom", "lidar", at)?;
+/// let mut record = EvidenceRecord::new(Tolerances::default(), [1.0, 0.0, 0.0]);
+/// record.lookups.push(LookupEvidence::from_trace(&trace, QueryTime::At(at.nanos()), [1.0, 0.0, 0.0], &[]));
+///
+/// let path = std::env::temp_dir().join("frame-audit-export-doc.mcap");
+/// let written = export::write_mcap(&Case::of(&record)?, &path)?;
+/// assert_eq!((written.tf_messages, written.tf_static_messages), (2, 1));
+/// let report = bag::audit_bag(&path, &BagOptions::default())?;
+/// assert_eq!(report.bag.transforms, 3);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn write_mcap(case: &Case, path: &Path) -> Result<McapSummary, ExportError> {
     let error = |reason: String| ExportError::Write {
         path: path.to_path_buf(),
@@ -142,7 +172,11 @@ pub fn write_mcap(case: &Case, path: &Path) -> Result<McapSummary, ExportError> 
     let file = std::fs::File::create(path).map_err(|e| error(e.to_string()))?;
     let options = mcap::WriteOptions::new()
         .profile("ros2")
-        .library(concat!("frame-audit ", env!("CARGO_PKG_VERSION"), " export"))
+        .library(concat!(
+            "frame-audit ",
+            env!("CARGO_PKG_VERSION"),
+            " export"
+        ))
         .compression(None);
     let mut writer = options
         .create(BufWriter::new(file))
@@ -169,11 +203,13 @@ pub fn write_mcap(case: &Case, path: &Path) -> Result<McapSummary, ExportError> 
         .iter()
         .map(|(at, transforms)| (*at, tf_static, tf_message::encode(transforms)))
         .collect();
-    messages.extend(
-        dynamic
-            .iter()
-            .map(|d| (d.sample.stamp_ns, tf, tf_message::encode(std::slice::from_ref(d)))),
-    );
+    messages.extend(dynamic.iter().map(|d| {
+        (
+            d.sample.stamp_ns,
+            tf,
+            tf_message::encode(std::slice::from_ref(d)),
+        )
+    }));
     messages.sort_by_key(|(at, channel, _)| (*at, *channel != tf_static));
     let mut sequence: BTreeMap<u16, u32> = BTreeMap::new();
     for (at, channel_id, data) in &messages {
@@ -193,7 +229,9 @@ pub fn write_mcap(case: &Case, path: &Path) -> Result<McapSummary, ExportError> 
             .map_err(|e| error(e.to_string()))?;
     }
     writer.finish().map_err(|e| error(e.to_string()))?;
-    let log_times = messages.iter().map(|(at, _, _)| u64::try_from(*at).unwrap_or(0));
+    let log_times = messages
+        .iter()
+        .map(|(at, _, _)| u64::try_from(*at).unwrap_or(0));
     Ok(McapSummary {
         tf_messages: dynamic.len(),
         tf_static_messages: static_messages.len(),

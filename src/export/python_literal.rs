@@ -51,7 +51,11 @@ mod tests {
                     .all(|c| c.is_ascii_digit() || "-.e".contains(c)),
                 "{text}"
             );
-            assert_eq!(text.parse::<f64>().unwrap().to_bits(), v.to_bits(), "{text}");
+            assert_eq!(
+                text.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{text}"
+            );
         }
         assert_eq!(floats(&[1.0]), "(1.0,)");
     }

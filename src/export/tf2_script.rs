@@ -3,7 +3,7 @@
 //! prints one point and one direction from each beside frame-audit's recorded answer.
 //!
 //! The comparison itself is `tf2_case.py` beside this file, the same for every case; this
-//! file writes the case above it as Python literals ([`super::python_literal`]).
+//! file writes the case above it as Python literals (`python_literal.rs`).
 
 use std::fmt::Write as _;
 use std::path::Path;
@@ -103,17 +103,26 @@ pub fn tf2_script(case: &Case, origin: &str) -> String {
     let mut out = String::new();
     let _ = write!(
         out,
-        "#!/usr/bin/python3\n\"\"\"The case of {origin}, through ROS tf2 and SciPy.\n\n\
-         Written by frame-audit {version} (`frame-audit export`). For each of the {n} recorded \
-         lookups below it loads the exact edge samples frame-audit used (every f64 as \
-         recorded, bit for bit) into a tf2 BufferCore and into SciPy Rotation compositions, \
-         asks the same lookup, and prints one point and one direction vector from tf2, SciPy \
-         and frame-audit side by side.\n\n    /usr/bin/python3 {{this file}}                 \
-         # Debian: apt-get install python3-tf2 python3-scipy\n    /usr/bin/python3 \
-         {{this file}} --sample-bits   # every loaded number as its IEEE-754 bits\n\n\
-         Exit status: 0 when all three agree to {tolerance:e} on every lookup, 1 when one \
-         does not (the lookup and the numbers are printed), 2 when tf2 or SciPy is missing.\n\
-         \"\"\"\n\n# The case, as recorded.\nTOLERANCE = {tolerance:e}\nLOOKUPS = [\n",
+        "#!/usr/bin/python3
+\"\"\"The case of {origin}, through ROS tf2 and SciPy.
+
+Written by frame-audit {version} (`frame-audit export`). For each of the {n} lookups
+below, it loads the exact edge samples frame-audit used (every f64 as recorded, bit for
+bit) into a tf2 BufferCore and into SciPy Rotation compositions, asks the same lookup,
+and prints one point and one direction vector from tf2, SciPy and frame-audit side by
+side.
+
+    /usr/bin/python3 THIS_FILE                # Debian: apt-get install python3-tf2 python3-scipy
+    /usr/bin/python3 THIS_FILE --sample-bits  # every loaded number as its IEEE-754 bits
+
+Exit status: 0 when the three agree to {tolerance:e} on every lookup, 1 when one does not
+(the lookup and the numbers are printed), 2 when tf2 or SciPy is missing.
+\"\"\"
+
+# The case, as recorded.
+TOLERANCE = {tolerance:e}
+LOOKUPS = [
+",
         origin = origin.replace('\\', "/").replace("\"\"\"", "'''"),
         version = env!("CARGO_PKG_VERSION"),
         n = case.lookups.len(),
@@ -142,6 +151,30 @@ pub fn tf2_script(case: &Case, origin: &str) -> String {
 /// # Errors
 ///
 /// [`ExportError::Write`] naming the path when it cannot be written.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::check::Tolerances;
+/// use frame_audit::evidence::{EvidenceRecord, LookupEvidence, QueryTime};
+/// use frame_audit::export::{self, Case, ExportError};
+/// use frame_audit::tree::{FrameTree, LookupTime};
+/// use frame_audit::Transform;
+///
+/// let tree = FrameTree::new();
+/// tree.set_static_transform(&Transform::builder("base_link", "lidar").translation_m([0.2, 0.0, 0.4]).build()?)?;
+/// let trace = tree.lookup_traced("base_link", "lidar", LookupTime::Latest)?;
+/// let mut record = EvidenceRecord::new(Tolerances::default(), [1.0, 0.0, 0.0]);
+/// record.lookups.push(LookupEvidence::from_trace(&trace, QueryTime::Latest, [1.0, 0.0, 0.0], &[]));
+/// let case = Case::of(&record)?;
+///
+/// let path = std::env::temp_dir().join("frame-audit-export-doc.py");
+/// export::write_tf2_script(&case, "the lidar mount", &path)?;
+/// assert!(std::fs::read_to_string(&path)?.starts_with("#!/usr/bin/python3"));
+/// let nowhere = export::write_tf2_script(&case, "x", "/no/such/dir/case.py".as_ref());
+/// assert!(matches!(nowhere, Err(ExportError::Write { .. })));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn write_tf2_script(case: &Case, origin: &str, path: &Path) -> Result<(), ExportError> {
     let error = |e: std::io::Error| ExportError::Write {
         path: path.to_path_buf(),

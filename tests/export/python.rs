@@ -61,11 +61,7 @@ pub fn tf2_python() -> Option<PathBuf> {
 
 /// The interpreter with the independent MCAP reader, or `None` when it is not set.
 pub fn mcap_python() -> Option<PathBuf> {
-    find(
-        "FRAME_AUDIT_MCAP_PYTHON",
-        None,
-        "mcap, mcap_ros2.decoder",
-    )
+    find("FRAME_AUDIT_MCAP_PYTHON", None, "mcap, mcap_ros2.decoder")
 }
 
 /// What one run of a script printed and how it exited.
