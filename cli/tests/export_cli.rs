@@ -357,18 +357,42 @@ fn bad_input_is_refused_with_exit_2_and_a_sentence() {
         not_evidence.stderr
     );
 
-    let refused = run(&[
-        "--rrd",
-        &path(dir, "z.rrd"),
+    for (option, file) in [
+        ("--rrd", Some("z.rrd")),
+        ("--spawn", None),
+        ("--evidence", Some("z.json")),
+    ] {
+        let script = path(dir, "z.py");
+        let mut argv = vec![option];
+        let written = file.map(|f| path(dir, f));
+        if let Some(written) = &written {
+            argv.push(written);
+        }
+        argv.extend(["export", evidence.as_str(), "--tf2", script.as_str()]);
+        let refused = run(&argv);
+        assert_eq!(refused.status, 2, "{option}");
+        assert!(
+            refused
+                .stderr
+                .contains(&format!("`frame-audit export` cannot honour {option}: ")),
+            "{}",
+            refused.stderr
+        );
+        assert!(
+            !Path::new(&script).exists(),
+            "{option}: the script written anyway"
+        );
+    }
+
+    let as_json = run(&[
+        "--json",
         "export",
-        &evidence,
-        "--tf2",
-        &path(dir, "z.py"),
+        &data("robot.yaml"),
+        "--mcap",
+        &path(dir, "j.mcap"),
     ]);
-    assert_eq!(refused.status, 2);
-    assert!(
-        refused.stderr.contains("cannot honour --rrd"),
-        "{}",
-        refused.stderr
-    );
+    assert_eq!(as_json.status, 2);
+    let answer = json(&as_json);
+    assert_eq!(answer["ok"], false);
+    assert_eq!(answer["error"]["kind"], "invalid_input");
 }
