@@ -396,3 +396,31 @@ fn bad_input_is_refused_with_exit_2_and_a_sentence() {
     assert_eq!(answer["ok"], false);
     assert_eq!(answer["error"]["kind"], "invalid_input");
 }
+
+#[test]
+fn a_truncated_recording_exports_what_was_read_and_exits_2() {
+    let dir = scratch();
+    let dir = dir.path();
+    let bytes = std::fs::read(repository("recordings/demo.rrd")).unwrap();
+    let cut = path(dir, "cut.rrd");
+    std::fs::write(&cut, &bytes[..bytes.len() / 2]).unwrap();
+    let script = path(dir, "cut.py");
+    let exported = run(&["--json", "export", &cut, "--tf2", &script]);
+    assert_eq!(exported.status, 2, "{}", exported.stderr);
+    assert!(
+        exported.stderr.contains("is truncated")
+            && exported.stderr.contains("exported what was read"),
+        "{}",
+        exported.stderr
+    );
+    let answer = json(&exported);
+    assert_eq!(answer["ok"], true);
+    let lookups = answer["exported"].as_array().unwrap().len();
+    assert!(lookups > 0, "{answer}");
+    assert!(!answer["incomplete"].as_array().unwrap().is_empty());
+    let Some(python) = python::tf2_python() else {
+        return;
+    };
+    let ran = python::run(&python, &[&script]);
+    assert_eq!(ran.status, 0, "{}\n{}", ran.stdout, ran.stderr);
+}
