@@ -299,6 +299,30 @@ pub fn lookup(
     }
 }
 
+/// Records a time-travel lookup (`--fixed`), as [`lookup`] records a plain one.
+#[cfg(feature = "rerun")]
+pub fn lookup_at_times(
+    recorder: &Recorder,
+    tree: &frame_audit::tree::FrameTree,
+    (target, target_at): (&str, frame_audit::tree::LookupTime),
+    (source, source_at): (&str, frame_audit::tree::LookupTime),
+    fixed: &str,
+) {
+    if recorder.is_enabled() {
+        let _ = recorder.lookup_at_times(tree, target, target_at, source, source_at, fixed);
+    }
+}
+
+#[cfg(not(feature = "rerun"))]
+pub fn lookup_at_times(
+    _recorder: &Recorder,
+    _tree: &frame_audit::tree::FrameTree,
+    _target: (&str, frame_audit::tree::LookupTime),
+    _source: (&str, frame_audit::tree::LookupTime),
+    _fixed: &str,
+) {
+}
+
 #[cfg(not(feature = "rerun"))]
 pub fn lookup(
     _recorder: &Recorder,

@@ -120,6 +120,28 @@ fn the_robot_files_chains_agree_in_tf2_scipy_and_frame_audit() {
             "1.0",
         ],
     );
+    // Time travel: the camera at 1.05 s seen from the base at 1.15 s, through the fixed map
+    // frame. The command records it (it used to write an empty evidence record), and tf2's
+    // lookupTransform with a fixed frame gives the same point.
+    if let Some(out) = lookup_exported(
+        dir,
+        "time_travel",
+        &robot,
+        &[
+            "--target",
+            "base_link",
+            "--source",
+            "camera_optical_frame",
+            "--target-time",
+            "1.15",
+            "--source-time",
+            "1.05",
+            "--fixed",
+            "map",
+        ],
+    ) {
+        assert!(out.contains("fixed frame map"), "{out}");
+    }
     // A camera mount stored inverted, at a time between two odometry samples.
     lookup_exported(
         dir,

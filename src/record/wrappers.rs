@@ -88,6 +88,56 @@ impl Recorder {
         self.observed_lookup(tree, target, source, LookupTime::Latest, Some(data_time))
     }
 
+    /// [`FrameTree::lookup_at_times`] (tf2's time travel), recorded into this recorder
+    /// whatever is attached to the tree: the chain up to `fixed` at `source_time` and down
+    /// from it at `target_time`, hop by hop, with its evidence, as [`Recorder::lookup`]
+    /// records a plain lookup.
+    ///
+    /// # Errors
+    ///
+    /// The tree's [`TreeError`], unchanged (see [`FrameTree::lookup_at_times`]); the
+    /// failed lookup is recorded too.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::record::{Recorder, RecorderOptions};
+    /// use frame_audit::tree::FrameTree;
+    /// use frame_audit::{Stamp, Transform};
+    ///
+    /// let (recorder, _storage) = Recorder::in_memory(RecorderOptions::default())?;
+    /// let tree = FrameTree::new();
+    /// for (t_s, x) in [(1.0, 0.0), (2.0, 1.0)] {
+    ///     let odom_from_base = Transform::builder("odom", "base_link")
+    ///         .translation_m([x, 0.0, 0.0])
+    ///         .stamp(Stamp::from_secs_f64(t_s)?);
+    ///     tree.set_transform(&odom_from_base.build()?)?;
+    /// }
+    /// let (now, then) = (Stamp::from_secs_f64(2.0)?, Stamp::from_secs_f64(1.0)?);
+    /// // Where the robot was at 1 s, seen from where it is at 2 s.
+    /// let base_now_from_base_then =
+    ///     recorder.lookup_at_times(&tree, "base_link", now, "base_link", then, "odom")?;
+    /// assert_eq!(base_now_from_base_then.apply_point([0.0; 3]), [-1.0, 0.0, 0.0]);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn lookup_at_times(
+        &self,
+        tree: &FrameTree,
+        target: impl FrameRef,
+        target_time: impl Into<LookupTime>,
+        source: impl FrameRef,
+        source_time: impl Into<LookupTime>,
+        fixed: impl FrameRef,
+    ) -> Result<Transform, TreeError> {
+        let (target_time, source_time) = (target_time.into(), source_time.into());
+        if !self.is_enabled() {
+            return quiet(|| tree.lookup_at_times(target, target_time, source, source_time, fixed));
+        }
+        tree.observed_by(Arc::new(self.clone()))
+            .lookup_at_times(tree, (target, target_time), (source, source_time), fixed)
+            .map(|trace| trace.transform)
+    }
+
     fn observed_lookup(
         &self,
         tree: &FrameTree,

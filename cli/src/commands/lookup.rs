@@ -62,6 +62,20 @@ struct Query {
     fixed: Option<String>,
 }
 
+impl Query {
+    /// The target side's time and the source side's (the same time without `fixed`).
+    fn times(&self) -> Result<(LookupTime, LookupTime), String> {
+        match (&self.fixed, &self.at) {
+            (Some(_), Some(_)) => Err("give target_at and source_at with fixed, not at".to_owned()),
+            (Some(_), None) => when(&self.target_at).and_then(|t| Ok((t, when(&self.source_at)?))),
+            (None, _) if self.target_at.is_some() || self.source_at.is_some() => {
+                Err("target_at and source_at need a fixed frame".to_owned())
+            }
+            (None, _) => when(&self.at).map(|t| (t, t)),
+        }
+    }
+}
+
 /// `"latest"` or integer nanoseconds.
 #[derive(Debug, Deserialize)]
 #[serde(untagged)]
@@ -165,15 +179,7 @@ fn query_answer(tree: &FrameTree, line: &str) -> (String, bool) {
         Ok(query) => query,
         Err(e) => return (answer::error_json("invalid_input", &e.to_string()), false),
     };
-    let times = match (&query.fixed, &query.at) {
-        (Some(_), Some(_)) => Err("give target_at and source_at with fixed, not at".to_owned()),
-        (Some(_), None) => when(&query.target_at).and_then(|t| Ok((t, when(&query.source_at)?))),
-        (None, _) if query.target_at.is_some() || query.source_at.is_some() => {
-            Err("target_at and source_at need a fixed frame".to_owned())
-        }
-        (None, _) => when(&query.at).map(|t| (t, t)),
-    };
-    let (target_at, source_at) = match times {
+    let (target_at, source_at) = match query.times() {
         Ok(times) => times,
         Err(message) => return (answer::error_json("invalid_input", &message), false),
     };
@@ -225,8 +231,15 @@ impl Args {
             fixed: self.fixed.as_deref(),
         };
         let tree = &loaded.tree;
-        if request.fixed.is_none() {
-            recording::lookup(recorder, tree, target, source, request.target_at);
+        match request.fixed {
+            None => recording::lookup(recorder, tree, target, source, request.target_at),
+            Some(fixed) => recording::lookup_at_times(
+                recorder,
+                tree,
+                (target, request.target_at),
+                (source, request.source_at),
+                fixed,
+            ),
         }
         match request.answer(tree) {
             Ok(answered) => {
@@ -271,10 +284,19 @@ fn answer_queries(
         all_ok &= ok;
         if recorder.is_enabled()
             && let Ok(query) = serde_json::from_str::<Query>(line)
-            && query.fixed.is_none()
-            && let Ok(at) = when(&query.at)
+            && let Ok((target_at, source_at)) = query.times()
         {
-            recording::lookup(recorder, tree, &query.target, &query.source, at);
+            let (target, source) = (query.target.as_str(), query.source.as_str());
+            match &query.fixed {
+                None => recording::lookup(recorder, tree, target, source, target_at),
+                Some(fixed) => recording::lookup_at_times(
+                    recorder,
+                    tree,
+                    (target, target_at),
+                    (source, source_at),
+                    fixed,
+                ),
+            }
         }
         writeln!(stdout, "{answer}")?;
         bar.inc(1);
