@@ -1,0 +1,103 @@
+"""A worker killed mid-run costs a retry, not a bag.
+
+The fleet audits a folder of small bags and one big one (tests/bags/make_bags.py's fleet
+bag: 12,001 messages of 200 transforms, 2.4 M transforms). While a worker process runs the
+big bag's task (Ray titles it ``ray::audit big.mcap``), the test kills it by its pid; the
+report must still cover every bag, name the big one as retried with the killed pid among
+its attempts, and equal the CLI's report.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from fleet_cluster import (
+    REPO,
+    RUN_TIMEOUT_S,
+    cli_report,
+    cluster_or_skip,
+    fleet_command,
+    normalised,
+)
+
+SMALL = ["clean.mcap", "clean_db3.db3", "split_statics_first", "fault_two_parents.mcap", "truncated.mcap"]
+
+
+@pytest.fixture(scope="module")
+def big_bag(tmp_path_factory) -> Path:
+    """``FRAME_AUDIT_BIG_BAG``, or the fleet bag made here (about 40 s; needs rosbags and
+    mcap, which CI's fleet venv installs)."""
+    given = os.environ.get("FRAME_AUDIT_BIG_BAG")
+    if given:
+        return Path(given)
+    try:
+        import mcap  # noqa: F401
+        import rosbags  # noqa: F401
+    except ImportError as e:
+        message = f"making the big bag needs rosbags and mcap ({e})"
+        if os.environ.get("CI"):
+            pytest.fail(message, pytrace=False)
+        pytest.skip(message)
+    path = tmp_path_factory.mktemp("big") / "big.mcap"
+    subprocess.run(
+        [sys.executable, str(REPO / "tests/bags/make_bags.py"), "--fleet", str(path)],
+        check=True,
+        timeout=600,
+    )
+    return path
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    c = cluster_or_skip(workers=2)
+    try:
+        yield c
+    finally:
+        c.stop()
+
+
+def test_a_worker_killed_mid_audit_costs_a_retry_not_a_bag(cluster, big_bag, tmp_path):
+    folder = tmp_path / "bags"
+    folder.mkdir()
+    for name in SMALL:
+        source = REPO / "tests/data/bags" / name
+        (shutil.copytree if source.is_dir() else shutil.copy)(source, folder / name)
+    os.symlink(big_bag, folder / "big.mcap")
+    out = tmp_path / "report.json"
+
+    driver = cluster.popen(
+        fleet_command([str(folder)], "--address", cluster.client_address, "--out", str(out)),
+        cwd=tmp_path,
+    )
+    worker = cluster.worker_running("audit big.mcap", timeout_s=120)
+    assert worker is not None, "no worker ever ran the big bag's task"
+    # Let the attempt register and the Rust audit start, then kill the worker by its pid;
+    # it is a process of this cluster (worker_running looks nowhere else).
+    time.sleep(0.15)
+    killed_pid = worker.pid
+    os.kill(killed_pid, signal.SIGKILL)
+    assert driver.wait(timeout=RUN_TIMEOUT_S) in (0, 1)
+
+    report = json.loads(out.read_text())
+    expected, _ = cli_report([str(folder)], tmp_path)
+    # Every bag is covered, with the numbers the single-process audit gives.
+    assert normalised(report) == normalised(expected)
+    assert len(report["bags"]) == len(SMALL) + 1 and not report["errors"]
+
+    # And the report says which bag was retried, and that the killed worker was its first try.
+    big = str(folder / "big.mcap")
+    assert report["ray"]["retried"] == [big]
+    (entry,) = [b for b in report["ray"]["bags"] if b["bag"] == big]
+    assert entry["attempts"] >= 2
+    assert entry["pids"][0] == killed_pid and killed_pid not in entry["pids"][1:]
+    others = [b for b in report["ray"]["bags"] if b["bag"] != big]
+    assert all(b["attempts"] == 1 for b in others)
