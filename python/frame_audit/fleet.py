@@ -141,6 +141,12 @@ def _local_auth_env() -> None:
         return
     os.environ["RAY_AUTH_MODE"] = "token"
     os.environ["RAY_AUTH_TOKEN"] = secrets.token_hex(32)
+    if "ray" in sys.modules:
+        # Ray reads its configuration when imported: re-read it, as Ray itself does when it
+        # turns token authentication on (authentication_token_setup._enable_token_auth).
+        from ray._raylet import Config
+
+        Config.initialize("")
 
 
 def run(
@@ -156,13 +162,14 @@ def run(
     keyword arguments, the same for every bag. ``progress``: called with a line per
     finished bag (``None``: logged).
     """
+    owned = address is None
+    if owned:
+        _local_auth_env()
     ray = _import_ray()
     options = dict(options or {})
     bags, unreadable = expand(paths)
     started = time.perf_counter()
-    owned = address is None
     if owned:
-        _local_auth_env()
         ray.init(address="local", include_dashboard=False, logging_level="ERROR")
     else:
         ray.init(address=address, logging_level="ERROR")

@@ -343,9 +343,10 @@ def require_frame_audit():
 
 
 def cli_binary() -> str:
-    """The frame-audit CLI the fleet is compared with: ``FRAME_AUDIT_BIN``, else the
-    workspace's target directory (``CARGO_TARGET_DIR`` or ``target/``), debug then release."""
-    explicit = os.environ.get("FRAME_AUDIT_BIN")
+    """The frame-audit CLI the fleet is compared with: ``FRAME_AUDIT_CLI`` (as for the
+    package's tests), else the workspace's target directory (``CARGO_TARGET_DIR`` or
+    ``target/``), debug then release."""
+    explicit = os.environ.get("FRAME_AUDIT_CLI")
     if explicit:
         return explicit
     target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
@@ -353,7 +354,7 @@ def cli_binary() -> str:
         candidate = target / profile / "frame-audit"
         if candidate.exists():
             return str(candidate)
-    message = "no frame-audit binary: build it (cargo build -p frame-audit-cli) or set FRAME_AUDIT_BIN"
+    message = "no frame-audit binary: build it (cargo build -p frame-audit-cli) or set FRAME_AUDIT_CLI"
     if os.environ.get("CI"):
         pytest.fail(message, pytrace=False)
     pytest.skip(message)

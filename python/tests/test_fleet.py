@@ -39,9 +39,13 @@ def cluster():
 def test_the_fleet_report_is_the_clis_on_every_test_bag(cluster, tmp_path):
     out = tmp_path / "report.json"
     findings = tmp_path / "findings.parquet"
+    # A folder that holds no bag: the CLI lists it in `errors` without auditing anything.
+    empty = tmp_path / "no_bags_here"
+    empty.mkdir()
+    paths = [BAGS, MISSING, str(empty)]
     done = cluster.run(
         fleet_command(
-            [BAGS, MISSING],
+            paths,
             "--address",
             cluster.client_address,
             "--out",
@@ -54,22 +58,25 @@ def test_the_fleet_report_is_the_clis_on_every_test_bag(cluster, tmp_path):
         capture_output=True,
         text=True,
     )
-    expected, expected_status = cli_report([BAGS, MISSING], REPO)
+    expected, expected_status = cli_report(paths, REPO)
     assert done.returncode == expected_status, done.stderr[-3000:]
     report = json.loads(out.read_text())
 
     assert normalised(report) == normalised(expected)
     # The comparison covers something: readable bags with findings, and unreadable ones.
     assert len(report["bags"]) >= 30 and report["findings"]
-    errored = {e["bag"] for e in report["errors"]}
-    assert MISSING in errored and f"{BAGS}/garbage.mcap" in errored
+    errored = [e["bag"] for e in report["errors"]]
+    assert {MISSING, f"{BAGS}/garbage.mcap"} <= set(errored)
+    assert errored[-1] == str(empty)
     # A split rosbag2 directory is one bag, not one per file.
     assert f"{BAGS}/split_statics_first" in [b["bag"]["path"] for b in report["bags"]]
 
+    # One task per bag the paths stand for; the empty folder never reached Ray.
     ray_facts = report["ray"]
     audited = [b["bag"] for b in ray_facts["bags"]]
     readable = [b["bag"]["path"] for b in report["bags"]]
-    assert sorted(audited) == sorted(readable + list(errored - {MISSING}))
+    assert sorted(audited) == sorted(readable + errored[:-1])
+    assert [b["bag"] for b in ray_facts["bags"] if b["error"]] == errored[:-1]
     assert all(b["attempts"] == 1 for b in ray_facts["bags"]), ray_facts["bags"]
     assert ray_facts["retried"] == []
     # Three nodes, all on loopback; the head has no CPU, so the two workers audited it all.
