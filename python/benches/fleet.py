@@ -90,7 +90,7 @@ def main() -> int:
         cli_times, fleet_times = [], []
         out = folder.parent / (folder.name + "-report.json")
         fleet_argv = [sys.executable, "-m", "frame_audit.fleet", str(folder), "--address",
-                      cluster.client_address, "--out", str(out)]
+                      cluster.address, "--out", str(out)]
         for round_ in range(args.rounds + 1):
             t = time.perf_counter()
             cli = subprocess.run([args.cli, "bag", str(folder), "--json"], capture_output=True, text=True)
@@ -116,7 +116,7 @@ def main() -> int:
         print(f"fleet / cli time: {fleet_m / cli_m:.2f}")
 
         done = cluster.run([sys.executable, "-c", OVERHEAD, str(args.bag), str(args.overhead_rounds),
-                            cluster.client_address], timeout_s=1800, capture_output=True, text=True)
+                            cluster.address], timeout_s=1800, capture_output=True, text=True)
         if done.returncode != 0:
             print(done.stderr[-3000:])
             return 1

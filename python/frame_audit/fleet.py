@@ -203,6 +203,9 @@ def _run_tasks(ray, bags: list[str], options: dict, progress) -> dict:
         retry_exceptions=False,
     )(_audit_task)
     attempts = ray.remote(num_cpus=0)(_Attempts).remote()
+    # Wait for the actor's process: a first attempt must not spend its time (and so risk
+    # its worker) waiting for the actor to start before it has registered.
+    ray.get(attempts.all.remote())
     cwd = os.getcwd()
     cpus = max(1, int(ray.cluster_resources().get("CPU", 1)))
     in_flight_max = cpus * IN_FLIGHT_PER_CPU

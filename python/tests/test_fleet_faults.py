@@ -32,6 +32,22 @@ from fleet_cluster import (
 SMALL = ["clean.mcap", "clean_db3.db3", "split_statics_first", "fault_two_parents.mcap", "truncated.mcap"]
 
 
+def wait_until_open(process, path: Path, timeout_s: float) -> bool:
+    """Whether ``process`` opens (or maps) ``path`` within ``timeout_s``."""
+    wanted = str(path)
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline:
+        try:
+            if any(f.path == wanted for f in process.open_files()) or any(
+                m.path == wanted for m in process.memory_maps()
+            ):
+                return True
+        except Exception:  # the process ended: it can no longer open anything
+            return False
+        time.sleep(0.002)
+    return False
+
+
 @pytest.fixture(scope="module")
 def big_bag(tmp_path_factory) -> Path:
     """``FRAME_AUDIT_BIG_BAG``, or the fleet bag made here (about 40 s; needs rosbags and
@@ -74,15 +90,18 @@ def test_a_worker_killed_mid_audit_costs_a_retry_not_a_bag(cluster, big_bag, tmp
     os.symlink(big_bag, folder / "big.mcap")
     out = tmp_path / "report.json"
 
+    # The GCS address, as a driver on a node of the cluster connects (test_fleet.py goes
+    # through Ray Client's ray://).
     driver = cluster.popen(
-        fleet_command([str(folder)], "--address", cluster.client_address, "--out", str(out)),
+        fleet_command([str(folder)], "--address", cluster.address, "--out", str(out)),
         cwd=tmp_path,
     )
     worker = cluster.worker_running("audit big.mcap", timeout_s=120)
     assert worker is not None, "no worker ever ran the big bag's task"
-    # Let the attempt register and the Rust audit start, then kill the worker by its pid;
-    # it is a process of this cluster (worker_running looks nowhere else).
-    time.sleep(0.15)
+    # Kill it once the Rust audit has the bag open: the attempt registers before that
+    # (importing the package on a fresh worker burns CPU too, so CPU time tells nothing).
+    # The pid is a process of this cluster (worker_running looks nowhere else).
+    assert wait_until_open(worker, big_bag.resolve(), timeout_s=60), "the task never opened the bag"
     killed_pid = worker.pid
     os.kill(killed_pid, signal.SIGKILL)
     assert driver.wait(timeout=RUN_TIMEOUT_S) in (0, 1)
