@@ -69,7 +69,9 @@ def summary(values: list[float]) -> str:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--bag", type=Path, required=True, help="the bag each of the --bags entries links to")
     parser.add_argument("--bags", type=int, default=40)
     parser.add_argument("--cli", default=str(REPO / "target/release/frame-audit"))
@@ -110,6 +112,13 @@ def main() -> int:
             if round_:
                 cli_times.append(cli_s)
                 fleet_times.append(fleet_s)
+            # Where the fleet's time went: each worker's audits against the tasks' wall time.
+            ray_facts = report["ray"]
+            for node in ray_facts["nodes"]:
+                if node["bags"]:
+                    busy = sum(b["audit_s"] for b in ray_facts["bags"] if b["node_id"] == node["node_id"])
+                    print(f"  node {node['node_id'][:8]}: {node['bags']} bags, audits {busy:.3f} s"
+                          f" of {ray_facts['wall_s']:.3f} s ({100 * busy / ray_facts['wall_s']:.0f} % busy)")
         cli_m, fleet_m = statistics.median(cli_times), statistics.median(fleet_times)
         print(f"cli   bag DIR: {summary(cli_times)}: {args.bags / cli_m:.2f} bags/s, {args.bags * size_mb / cli_m:.0f} MB/s")
         print(f"fleet on Ray : {summary(fleet_times)}: {args.bags / fleet_m:.2f} bags/s, {args.bags * size_mb / fleet_m:.0f} MB/s")

@@ -323,8 +323,12 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         description="Audit many bags on a Ray cluster into one report "
         "(the bags, errors and findings of `frame-audit bag PATHS --json`, plus \"ray\").",
     )
-    parser.add_argument("paths", nargs="+", metavar="PATHS", help=".mcap/.db3 files, rosbag2 directories, folders of bags")
-    parser.add_argument("--address", help="a running Ray cluster, ray://HOST:PORT (default: start a local Ray instance)")
+    parser.add_argument(
+        "paths", nargs="+", metavar="PATHS", help=".mcap/.db3 files, rosbag2 directories, folders of bags"
+    )
+    parser.add_argument(
+        "--address", help="a running Ray cluster, ray://HOST:PORT (default: start a local Ray instance)"
+    )
     parser.add_argument("--out", help="write the JSON report here (default: standard output)")
     parser.add_argument("--findings", help="write the findings table here, as Parquet")
     args = parser.parse_args(argv)

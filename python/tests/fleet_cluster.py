@@ -108,6 +108,7 @@ class LoopbackCluster:
         self.env.pop("RAY_AUTH_TOKEN_PATH", None)
         self._started: list[subprocess.Popen] = []
         self._nodes: list[subprocess.Popen] = []
+        self._agent_ports: list[int] = []
         self._known: dict[int, object] = {}
         self._logs: list[Path] = []
         try:
@@ -140,6 +141,12 @@ class LoopbackCluster:
                 )
                 self._wait_for_nodes(2 + i)
             self._wait_for_port(self.client_port)
+            # Ray Client's server asks the head's runtime-env agent for each new driver,
+            # with 5 retries in 3 s: a driver right after startup, on a loaded machine,
+            # failed so ("Starting Ray client server failed"). Wait for every node's
+            # runtime-env agent.
+            for port in self._agent_ports:
+                self._wait_for_port(port)
         except BaseException:
             self.stop()
             raise
@@ -244,6 +251,7 @@ class LoopbackCluster:
         # The namespace has its own ports, but the nodes share it: each node's agents get
         # their own (Ray's defaults would collide on the second node).
         base = 20000 + 10 * len(self._logs)
+        self._agent_ports.append(base + 3)
         agents = [
             f"--dashboard-agent-listen-port={base}",
             f"--dashboard-agent-grpc-port={base + 1}",
