@@ -77,6 +77,14 @@ def main() -> int:
     parser.add_argument("--cli", default=str(REPO / "target/release/frame-audit"))
     parser.add_argument("-n", "--rounds", type=int, default=3, help="rounds of the throughput runs")
     parser.add_argument("--overhead-rounds", type=int, default=7)
+    parser.add_argument(
+        "--worker-niceness",
+        type=int,
+        default=0,
+        help="RAY_worker_niceness for the cluster: Ray runs its workers at nice 15 by default, "
+        "so on a machine shared with other work they lose the CPU that the CLI (nice 0) gets; "
+        "0 compares like with like",
+    )
     args = parser.parse_args()
 
     folder = Path(tempfile.mkdtemp(prefix="fa-fleet-bags-"))
@@ -86,7 +94,8 @@ def main() -> int:
     print(f"{args.bags} links to {args.bag} ({size_mb:.1f} MB) in {folder}")
     print(f"load average before: {load()}")
     started = time.monotonic()
-    cluster = LoopbackCluster(workers=2)
+    cluster = LoopbackCluster(workers=2, extra_env={"RAY_worker_niceness": str(args.worker_niceness)})
+    print(f"workers at nice {args.worker_niceness}, the CLI at nice {os.nice(0)}")
     print(f"cluster of a head and two 1-CPU workers up in {time.monotonic() - started:.1f} s")
     try:
         cli_times, fleet_times = [], []

@@ -31,6 +31,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Optional
 
 import pytest
 
@@ -92,7 +93,7 @@ class LoopbackCluster:
     """A head (no CPUs: it schedules, it audits nothing) and ``workers`` worker nodes of
     ``cpus_per_worker`` CPUs each, all in one loopback-only network namespace."""
 
-    def __init__(self, workers: int = 2, cpus_per_worker: int = 1):
+    def __init__(self, workers: int = 2, cpus_per_worker: int = 1, extra_env: Optional[dict] = None):
         import psutil
 
         self._psutil = psutil
@@ -104,6 +105,7 @@ class LoopbackCluster:
             RAY_AUTH_TOKEN=self.token,
             RAY_USAGE_STATS_ENABLED="0",
         )
+        self.env.update(extra_env or {})
         self.env.pop("RAY_ADDRESS", None)
         self.env.pop("RAY_AUTH_TOKEN_PATH", None)
         self._started: list[subprocess.Popen] = []
