@@ -125,9 +125,12 @@ def main() -> int:
             ray_facts = report["ray"]
             for node in ray_facts["nodes"]:
                 if node["bags"]:
-                    busy = sum(b["audit_s"] for b in ray_facts["bags"] if b["node_id"] == node["node_id"])
+                    mine = [b for b in ray_facts["bags"] if b["node_id"] == node["node_id"]]
+                    busy = sum(b["audit_s"] for b in mine)
+                    register = statistics.median(b["register_s"] for b in mine)
                     print(f"  node {node['node_id'][:8]}: {node['bags']} bags, audits {busy:.3f} s"
-                          f" of {ray_facts['wall_s']:.3f} s ({100 * busy / ray_facts['wall_s']:.0f} % busy)")
+                          f" of {ray_facts['wall_s']:.3f} s ({100 * busy / ray_facts['wall_s']:.0f} % busy),"
+                          f" registering an attempt: median {1000 * register:.1f} ms")
         cli_m, fleet_m = statistics.median(cli_times), statistics.median(fleet_times)
         print(f"cli   bag DIR: {summary(cli_times)}: {args.bags / cli_m:.2f} bags/s, {args.bags * size_mb / cli_m:.0f} MB/s")
         print(f"fleet on Ray : {summary(fleet_times)}: {args.bags / fleet_m:.2f} bags/s, {args.bags * size_mb / fleet_m:.0f} MB/s")

@@ -51,6 +51,8 @@ log = logging.getLogger("frame_audit.fleet")
 TASK_MEMORY_BYTES = 512 * 1024 * 1024
 # How often Ray re-runs a task whose worker process died.
 MAX_RETRIES = 3
+# How many times a driver tries to connect to a cluster (see _connect).
+CONNECT_ATTEMPTS = 3
 # Tasks in flight per CPU of the cluster: enough to keep every CPU busy while results
 # stream back, few enough that thousands of bags do not queue thousands of results.
 IN_FLIGHT_PER_CPU = 4
@@ -103,7 +105,9 @@ def _audit_task(index: int, bag_path: str, cwd: str, options: dict, attempts) ->
     from . import bag as bag_module
 
     context = ray.get_runtime_context()
+    registering = time.perf_counter()
     attempt = ray.get(attempts.begin.remote(index, context.get_node_id(), os.getpid()))
+    register_s = time.perf_counter() - registering
     # The path is the user's, relative to the driver's directory as in the CLI, so the
     # report names it as `frame-audit bag` does (on a cluster, paths are on shared storage).
     if os.path.isdir(cwd):
@@ -114,7 +118,7 @@ def _audit_task(index: int, bag_path: str, cwd: str, options: dict, attempts) ->
     except BagError as e:
         outcome = str(e)
     audit_s = time.perf_counter() - started
-    return index, outcome, {"attempt": attempt, "audit_s": audit_s}
+    return index, outcome, {"attempt": attempt, "audit_s": audit_s, "register_s": register_s}
 
 
 def expand(paths: Iterable[str]) -> tuple[list[str], list[tuple[str, str]]]:
@@ -149,6 +153,23 @@ def _local_auth_env() -> None:
         Config.initialize("")
 
 
+def _connect(ray, address: str) -> None:
+    """Connects to a running cluster. Ray Client (ray://) sometimes fails a new driver's
+    first connection ("Starting Ray client server failed": the per-driver server process
+    exits at once, and the next connection works), so a refused connection is tried again,
+    CONNECT_ATTEMPTS times in all."""
+    for attempt in range(1, CONNECT_ATTEMPTS + 1):
+        try:
+            ray.init(address=address, logging_level="ERROR")
+            return
+        except ConnectionError as e:
+            if attempt == CONNECT_ATTEMPTS:
+                raise
+            log.warning("connecting to %s failed (%s), trying again", address, str(e).splitlines()[0])
+            ray.shutdown()
+            time.sleep(1.0)
+
+
 def run(
     paths: Sequence[str],
     address: Optional[str] = None,
@@ -172,7 +193,7 @@ def run(
     if owned:
         ray.init(address="local", include_dashboard=False, logging_level="ERROR")
     else:
-        ray.init(address=address, logging_level="ERROR")
+        _connect(ray, address)
     try:
         facts = _run_tasks(ray, bags, options, progress)
     finally:
@@ -242,11 +263,12 @@ def _run_tasks(ray, bags: list[str], options: dict, progress) -> dict:
                     f"{bags[i]}: not audited: Ray lost the task's worker "
                     f"{MAX_RETRIES + 1} times ({type(e).__name__})"
                 )
-                fact = {"attempt": None, "audit_s": None}
+                fact = {"attempt": None, "audit_s": None, "register_s": None}
             outcomes[i] = outcome
             per_bag[i] = {
                 "bag": bags[i],
                 "audit_s": fact["audit_s"],
+                "register_s": fact["register_s"],
                 "task_s": time.perf_counter() - submitted_at[i],
                 "error": isinstance(outcome, str),
             }

@@ -39,6 +39,7 @@ import pytest
 # pin the same).
 RAY_VERSION = "2.60.0"
 PYARROW_VERSION = "26.0.1"
+PSUTIL_VERSION = "7.2.2"
 
 # How long a node may take to register, and a whole cluster to start, in seconds.
 START_TIMEOUT_S = 90.0
@@ -47,23 +48,32 @@ START_TIMEOUT_S = 90.0
 OBJECT_STORE_BYTES = 256 * 1024 * 1024
 
 
+def fleet_tests_required() -> bool:
+    """Whether the run asks for the fleet tests (``FRAME_AUDIT_FLEET_TESTS=1``, as CI's
+    fleet step sets it): then a missing Ray, pyarrow, package, CLI or namespace tool fails
+    the test, so that CI cannot pass a fleet test it never ran. Otherwise they skip (the
+    package's own test run, in a venv without Ray, skips them)."""
+    return os.environ.get("FRAME_AUDIT_FLEET_TESTS") == "1"
+
+
 def require_ray():
-    """Imports ray (and psutil, which ray brings), or skips; under CI (``CI`` set) a
-    missing Ray fails the test instead, so CI cannot pass a fleet test it never ran."""
+    """Imports ray, psutil and pyarrow, or skips (fails when the fleet tests are required)."""
     try:
         import psutil  # noqa: F401
+        import pyarrow  # noqa: F401
         import ray
     except ImportError as e:
-        if os.environ.get("CI"):
+        if fleet_tests_required():
             pytest.fail(
-                f"CI asks for the fleet tests but Ray is not installed ({e}): "
-                f"pip install 'ray[default]=={RAY_VERSION}' 'pyarrow=={PYARROW_VERSION}'",
+                f"FRAME_AUDIT_FLEET_TESTS=1 asks for the fleet tests, but {e.name} is not installed: "
+                f"pip install 'ray[default]=={RAY_VERSION}' 'pyarrow=={PYARROW_VERSION}' "
+                f"'psutil=={PSUTIL_VERSION}'",
                 pytrace=False,
             )
-        pytest.skip(f"Ray is not installed ({e})")
+        pytest.skip(f"the fleet tests need Ray, psutil and pyarrow ({e})")
     if ray.__version__ != RAY_VERSION:
         message = f"the fleet is pinned to Ray {RAY_VERSION}, found {ray.__version__}"
-        if os.environ.get("CI"):
+        if fleet_tests_required():
             pytest.fail(message, pytrace=False)
         pytest.skip(message)
     return ray
@@ -78,7 +88,7 @@ def require_namespace():
     elif os.geteuid() != 0:
         reason = "the loopback cluster needs root, to make a network namespace"
     if reason:
-        if os.environ.get("CI"):
+        if fleet_tests_required():
             pytest.fail(reason, pytrace=False)
         pytest.skip(reason)
 
@@ -347,7 +357,7 @@ def require_frame_audit():
         import frame_audit.bag  # noqa: F401
     except ImportError as e:
         message = f"the frame_audit package is not installed ({e}): pip install ./python"
-        if os.environ.get("CI"):
+        if fleet_tests_required():
             pytest.fail(message, pytrace=False)
         pytest.skip(message)
 
@@ -365,7 +375,7 @@ def cli_binary() -> str:
         if candidate.exists():
             return str(candidate)
     message = "no frame-audit binary: build it (cargo build -p frame-audit-cli) or set FRAME_AUDIT_CLI"
-    if os.environ.get("CI"):
+    if fleet_tests_required():
         pytest.fail(message, pytrace=False)
     pytest.skip(message)
 

@@ -26,6 +26,7 @@ from fleet_cluster import (
     cli_report,
     cluster_or_skip,
     fleet_command,
+    fleet_tests_required,
     normalised,
 )
 
@@ -51,7 +52,8 @@ def wait_until_open(process, path: Path, timeout_s: float) -> bool:
 @pytest.fixture(scope="module")
 def big_bag(tmp_path_factory) -> Path:
     """``FRAME_AUDIT_BIG_BAG``, or the fleet bag made here (about 40 s; needs rosbags and
-    mcap, which CI's fleet venv installs)."""
+    mcap, which CI's fleet venv installs; missing, they skip the test, or fail it when
+    FRAME_AUDIT_FLEET_TESTS=1)."""
     given = os.environ.get("FRAME_AUDIT_BIG_BAG")
     if given:
         return Path(given)
@@ -60,7 +62,7 @@ def big_bag(tmp_path_factory) -> Path:
         import rosbags  # noqa: F401
     except ImportError as e:
         message = f"making the big bag needs rosbags and mcap ({e})"
-        if os.environ.get("CI"):
+        if fleet_tests_required():
             pytest.fail(message, pytrace=False)
         pytest.skip(message)
     path = tmp_path_factory.mktemp("big") / "big.mcap"
