@@ -24,7 +24,7 @@
 //! | the spine | [`observe`] | one [`observe::Observer`] trait for every event, one registry: a tree's attachment, the thread's scoped default, the process default |
 //! | operations that report | [`Transform::compose`], [`Transform::inverse`], [`check`] | each check a function returning [`check::Finding`]s; [`check::Tolerances`] |
 //! | the tree | [`tree`] | the time buffer with tf2's semantics; one traced walk behind every observed lookup form |
-//! | reasoning and inputs | [`diagnose`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
+//! | reasoning and inputs | [`diagnose`], [`perturb`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; how much each edge's noise and a latency move it; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
 //! | Rerun | `record`, then `inspect`, then `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
 //! | comparing | [`diff`] | what changed between two trees: tree files, URDFs, bags (feature `bag`), recordings (feature `rerun`) |
 //!
@@ -38,7 +38,8 @@
 //! - Hold a robot's frames: [`tree::FrameTree`] (inserts, lookups, time travel).
 //! - Record a program's frames: attach a `record::Recorder` to its tree
 //!   (`tree.attach(&recorder)`), or make it the process default ([`observe::set_global`]).
-//! - Name the faulty edge from one known point: [`diagnose`].
+//! - Name the faulty edge from one known point: [`diagnose`]; then how much each edge's
+//!   uncertainty and a latency move it: [`perturb`].
 //! - The command line, the file formats, the JSON contract and the measurements are in the
 //!   repository's `docs/`.
 //!
@@ -78,6 +79,7 @@ mod frame;
 #[cfg(feature = "rerun")]
 pub mod inspect;
 pub mod observe;
+pub mod perturb;
 #[cfg(feature = "rerun")]
 pub mod record;
 #[cfg(feature = "rerun")]

@@ -17,7 +17,7 @@ const LAYERS: &[&[&str]] = &[
     &["observe"],
     &["composition", "check"],
     &["tree"],
-    &["diagnose", "evidence", "spec", "bag"],
+    &["diagnose", "perturb", "evidence", "spec", "bag"],
     &["record"],
     &["inspect"],
     &["replay"],
