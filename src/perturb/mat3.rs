@@ -84,6 +84,7 @@ pub(crate) fn outer_self(a: &Mat3) -> Mat3 {
     mul(a, &transpose(a))
 }
 
+#[cfg(test)]
 pub(crate) fn trace(a: &Mat3) -> f64 {
     a[0][0] + a[1][1] + a[2][2]
 }

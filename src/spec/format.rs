@@ -80,6 +80,22 @@ pub struct EdgeEntry {
     pub samples: Vec<SampleEntry>,
     /// Provenance: the edge was computed as `composed_from[0] * composed_from[1]`.
     pub composed_from: Option<[PoseEntry; 2]>,
+    /// How well the edge is known (`uncertainty:`), for `perturb`'s Monte Carlo run.
+    pub uncertainty: Option<Uncertainty>,
+}
+
+/// An edge's standard deviations (`uncertainty: {translation_mm, rotation_deg}`), per axis
+/// of its translation (millimetres, whatever the edge's `unit`) and of its rotation vector
+/// (degrees). Either may be left out (0); both are finite and not negative.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Uncertainty {
+    /// Of each component of the translation (mm).
+    #[serde(default)]
+    pub translation_mm: f64,
+    /// Of each component of the rotation vector (degrees).
+    #[serde(default)]
+    pub rotation_deg: f64,
 }
 
 impl EdgeEntry {

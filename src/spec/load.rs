@@ -172,6 +172,7 @@ pub fn from_tree(tree: &FrameTree) -> TreeFile {
                 })
                 .collect(),
             composed_from: None,
+            uncertainty: None,
         })
         .collect();
     TreeFile {

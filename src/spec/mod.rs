@@ -40,7 +40,7 @@ pub use conventions::{FileFinding, declared_convention_findings};
 pub use error::{Position, SpecError};
 pub use format::{
     Convention, EdgeEntry, FrameEntry, PoseEntry, Rotation, SCHEMA_VERSION, SampleEntry, StampForm,
-    TreeFile,
+    TreeFile, Uncertainty,
 };
 pub use joints::{JointValues, read_joint_values};
 pub use load::{config_for, from_tree, to_tree, to_tree_lenient};

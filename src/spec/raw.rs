@@ -6,6 +6,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use super::format::{
     EdgeEntry, FrameEntry, PoseEntry, Rotation, SCHEMA_VERSION, SampleEntry, StampForm, TreeFile,
+    Uncertainty,
 };
 use crate::frame::{LengthUnit, Stamp};
 
@@ -462,6 +463,39 @@ pub(crate) struct RawEdge {
     samples: Option<Vec<SampleEntry>>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     composed_from: Option<[PoseEntry; 2]>,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "flow_uncertainty"
+    )]
+    uncertainty: Option<Uncertainty>,
+}
+
+/// `uncertainty: {translation_mm: 1.0, rotation_deg: 0.1}` on one line in YAML.
+fn flow_uncertainty<S: Serializer>(
+    value: &Option<Uncertainty>,
+    serializer: S,
+) -> Result<S::Ok, S::Error> {
+    match value {
+        Some(value) => serde_saphyr::FlowMap(value).serialize(serializer),
+        None => serializer.serialize_none(),
+    }
+}
+
+/// A standard deviation is a finite number, not negative.
+fn checked_uncertainty(edge: &str, uncertainty: Uncertainty) -> Result<Uncertainty, String> {
+    for (field, value) in [
+        ("translation_mm", uncertainty.translation_mm),
+        ("rotation_deg", uncertainty.rotation_deg),
+    ] {
+        if !value.is_finite() || value < 0.0 {
+            return Err(format!(
+                "{edge}: uncertainty.{field} is {value}; a standard deviation must be a finite \
+                 number >= 0"
+            ));
+        }
+    }
+    Ok(uncertainty)
 }
 
 impl TryFrom<RawEdge> for EdgeEntry {
@@ -469,6 +503,10 @@ impl TryFrom<RawEdge> for EdgeEntry {
 
     fn try_from(raw: RawEdge) -> Result<EdgeEntry, String> {
         let edge = format!("edge {} -> {}", raw.parent, raw.child);
+        let uncertainty = raw
+            .uncertainty
+            .map(|u| checked_uncertainty(&edge, u))
+            .transpose()?;
         let inline = RawPose {
             quat_xyzw: raw.quat_xyzw,
             quat_wxyz: raw.quat_wxyz,
@@ -515,6 +553,7 @@ impl TryFrom<RawEdge> for EdgeEntry {
             authority: raw.authority,
             samples,
             composed_from: raw.composed_from,
+            uncertainty,
         })
     }
 }
@@ -538,6 +577,7 @@ impl From<EdgeEntry> for RawEdge {
             translation: None,
             samples: None,
             composed_from: edge.composed_from,
+            uncertainty: edge.uncertainty,
         };
         match edge.samples.as_slice() {
             [only] if edge.is_static => {

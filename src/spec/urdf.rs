@@ -688,6 +688,7 @@ fn edge_of(file: &str, joint: &Joint, value: f64) -> EdgeEntry {
         authority: Some(authority),
         samples: Vec::new(),
         composed_from: None,
+        uncertainty: None,
     };
     if !moves {
         return EdgeEntry {

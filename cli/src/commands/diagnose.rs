@@ -272,6 +272,7 @@ fn tree_file_of(tree: &frame_audit::tree::FrameTree) -> TreeFile {
                 })
                 .collect(),
             composed_from: None,
+            uncertainty: None,
         })
         .collect();
     TreeFile {
