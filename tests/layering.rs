@@ -17,7 +17,9 @@ const LAYERS: &[&[&str]] = &[
     &["observe"],
     &["composition", "check"],
     &["tree"],
-    &["diagnose", "perturb", "evidence", "spec", "bag"],
+    // Below the evidence record, which keeps a perturbation test's result.
+    &["perturb"],
+    &["diagnose", "evidence", "spec", "bag"],
     &["record"],
     &["inspect"],
     &["replay"],

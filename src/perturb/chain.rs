@@ -4,8 +4,9 @@
 
 use super::error::PerturbError;
 use super::mat3::{self, Mat3};
+use super::recorded::{self, RecordedHop};
 use crate::frame::{FrameId, FrameRef};
-use crate::tree::{FrameTree, HopDirection, LookupTime, Pose};
+use crate::tree::{FrameTree, Hop, HopDirection, LookupTime, Pose};
 
 /// One edge of the path, as the lookup used it.
 #[derive(Debug, Clone, PartialEq)]
@@ -21,6 +22,17 @@ pub(crate) struct PathEdge {
 }
 
 impl PathEdge {
+    pub(crate) fn of(hop: &Hop) -> PathEdge {
+        PathEdge {
+            parent: hop.parent,
+            child: hop.child,
+            direction: hop.direction,
+            is_static: hop.is_static,
+            parent_from_child: hop.parent_from_child,
+            rotation: mat3::from_quat_xyzw(hop.parent_from_child.rotation_xyzw),
+        }
+    }
+
     /// The hop applied to `p`: `parent_from_child` going up, its inverse going down.
     #[inline(always)]
     pub(crate) fn apply(&self, p: [f64; 3]) -> [f64; 3] {
@@ -88,6 +100,8 @@ pub(crate) struct PathChain {
     pub(crate) points_m: Vec<[f64; 3]>,
     /// `target_rotation[k]`: the rotation of `target_from_<frame hop k maps into>`.
     pub(crate) target_rotation: Vec<Mat3>,
+    /// The hops as the lookup read them (and the latency's lookup, if any).
+    pub(crate) recorded: Vec<RecordedHop>,
 }
 
 impl PathChain {
@@ -109,25 +123,10 @@ impl PathChain {
         if trace.hops.is_empty() {
             return Err(PerturbError::NoEdges { frame: source });
         }
-        let edges: Vec<PathEdge> = trace
-            .hops
-            .iter()
-            .map(|hop| PathEdge {
-                parent: hop.parent,
-                child: hop.child,
-                direction: hop.direction,
-                is_static: hop.is_static,
-                parent_from_child: hop.parent_from_child,
-                rotation: mat3::from_quat_xyzw(hop.parent_from_child.rotation_xyzw),
-            })
-            .collect();
-        Ok(PathChain::from_edges(
-            target,
-            source,
-            trace.stamp.nanos(),
-            point_m,
-            edges,
-        ))
+        let edges: Vec<PathEdge> = trace.hops.iter().map(PathEdge::of).collect();
+        let mut chain = PathChain::from_edges(target, source, trace.stamp.nanos(), point_m, edges);
+        chain.recorded = trace.hops.iter().map(recorded::recorded_hop).collect();
+        Ok(chain)
     }
 
     pub(crate) fn from_edges(
@@ -157,6 +156,7 @@ impl PathChain {
             edges,
             points_m,
             target_rotation,
+            recorded: Vec::new(),
         }
     }
 

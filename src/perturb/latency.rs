@@ -4,11 +4,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::chain::{PathChain, PathEdge};
+use super::chain::PathChain;
 use super::error::PerturbError;
-use super::mat3;
-use crate::frame::FrameId;
-use crate::tree::FrameTree;
+use super::recorded;
+use crate::frame::{FrameId, Stamp};
+use crate::tree::{FrameTree, LookupTime, TreeError};
 
 /// One dynamic edge read late, alone.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -46,55 +46,64 @@ pub(crate) fn latency_ns(latency_ms: f64) -> Result<i64, PerturbError> {
     Ok(ns.round() as i64)
 }
 
-pub(crate) fn run(
+/// Reads each dynamic edge at `t - L` by a lookup of the same path at that time (the
+/// same interpolation and extrapolation rules as any lookup) into `chain.recorded`.
+pub(crate) fn read_late(
     tree: &FrameTree,
-    chain: &PathChain,
+    chain: &mut PathChain,
     latency_ms: f64,
-) -> Result<Latency, PerturbError> {
+) -> Result<(), PerturbError> {
     let lag_ns = latency_ns(latency_ms)?;
     let read_at_ns = chain.at_ns.saturating_sub(lag_ns);
-    // Each dynamic edge's value at `t - L`, read under one lock.
-    let late: Vec<Option<PathEdge>> = {
-        let inner = tree.read();
-        chain
-            .edges
+    let late_trace = tree
+        .lookup_traced(
+            chain.target,
+            chain.source,
+            LookupTime::At(Stamp::from_nanos(read_at_ns)),
+        )
+        .map_err(|e| match e {
+            TreeError::Extrapolation {
+                parent,
+                child,
+                oldest,
+                newest,
+                ..
+            } => PerturbError::LatencyExtrapolation {
+                parent,
+                child,
+                latency_ms,
+                read_at_ns,
+                oldest_ns: oldest.nanos(),
+                newest_ns: newest.nanos(),
+            },
+            other => PerturbError::Tree(other),
+        })?;
+    // The same path, hop for hop, or the tree changed in between.
+    let same_path = late_trace.hops.len() == chain.edges.len()
+        && late_trace
+            .hops
             .iter()
-            .map(|edge| {
-                if edge.is_static {
-                    return Ok(None);
-                }
-                let changed = || PerturbError::TreeChanged {
-                    parent: edge.parent,
-                    child: edge.child,
-                };
-                let node = inner
-                    .find_id(edge.child)
-                    .and_then(|n| inner.nodes.get(n as usize))
-                    .ok_or_else(changed)?;
-                let tree_edge = node.edge.as_ref().ok_or_else(changed)?;
-                if inner.nodes.get(tree_edge.parent as usize).map(|p| p.frame) != Some(edge.parent)
-                {
-                    return Err(changed());
-                }
-                let buffer = &tree_edge.buffer;
-                let pose = buffer.pose_at(read_at_ns).ok_or_else(|| {
-                    PerturbError::LatencyExtrapolation {
-                        parent: edge.parent,
-                        child: edge.child,
-                        latency_ms,
-                        read_at_ns,
-                        oldest_ns: buffer.oldest_ns().unwrap_or(0),
-                        newest_ns: buffer.newest_ns().unwrap_or(0),
-                    }
-                })?;
-                Ok(Some(PathEdge {
-                    parent_from_child: pose,
-                    rotation: mat3::from_quat_xyzw(pose.rotation_xyzw),
-                    ..edge.clone()
-                }))
-            })
-            .collect::<Result<_, PerturbError>>()?
-    };
+            .zip(&chain.edges)
+            .all(|(hop, edge)| hop.parent == edge.parent && hop.child == edge.child);
+    if !same_path {
+        let first = &chain.edges[0];
+        return Err(PerturbError::TreeChanged {
+            parent: first.parent,
+            child: first.child,
+        });
+    }
+    for (recorded, hop) in chain.recorded.iter_mut().zip(&late_trace.hops) {
+        if !hop.is_static {
+            recorded.late = Some(recorded::late_value(hop));
+        }
+    }
+    Ok(())
+}
+
+/// The point with the late edges of `chain.recorded`, each alone and all together.
+pub(crate) fn compute(chain: &PathChain, latency_ms: f64) -> Result<Latency, PerturbError> {
+    let read_at_ns = chain.at_ns.saturating_sub(latency_ns(latency_ms)?);
+    let late = recorded::edges_late(&chain.recorded);
     let landed = chain.landed_m();
     let distance = |p: [f64; 3]| {
         ((p[0] - landed[0]).powi(2) + (p[1] - landed[1]).powi(2) + (p[2] - landed[2]).powi(2))

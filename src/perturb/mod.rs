@@ -46,6 +46,7 @@ mod mat3;
 mod monte_carlo;
 mod noise;
 mod perturbation;
+mod recorded;
 mod rng;
 mod sensitivity;
 #[cfg(test)]
@@ -57,6 +58,7 @@ pub use linearized::Linearized;
 pub use monte_carlo::{CHI_SQUARE_3_DOF_95, Draws, MonteCarlo, VarianceShare};
 pub use noise::{EdgeNoise, EdgeSigma, NoiseModel};
 pub use perturbation::{PerturbRequest, Perturbation};
+pub use recorded::{EdgeValue, RecordedHop, UsedSample};
 pub use sensitivity::{EdgeSensitivity, Sensitivity};
 
 use crate::frame::FrameRef;
@@ -118,6 +120,7 @@ pub fn latency(
     latency_ms: f64,
 ) -> Result<Latency, PerturbError> {
     latency::latency_ns(latency_ms)?;
-    let chain = PathChain::read(tree, target, source, point_m, at.into())?;
-    latency::run(tree, &chain, latency_ms)
+    let mut chain = PathChain::read(tree, target, source, point_m, at.into())?;
+    latency::read_late(tree, &mut chain, latency_ms)?;
+    latency::compute(&chain, latency_ms)
 }

@@ -10,6 +10,7 @@ use super::latency::{self, Latency};
 use super::linearized::Linearized;
 use super::monte_carlo::{self, Draws, MonteCarlo};
 use super::noise::NoiseModel;
+use super::recorded::{self, RecordedHop};
 use super::sensitivity::Sensitivity;
 use crate::frame::{FrameId, Stamp};
 use crate::tree::{FrameTree, LookupTime};
@@ -56,34 +57,66 @@ pub struct Perturbation {
     pub monte_carlo: MonteCarlo,
     /// The latency, when one was asked.
     pub latency: Option<Latency>,
+    /// The path's hops as read (exact values and their samples), for a replay.
+    pub path: Vec<RecordedHop>,
 }
 
 impl Perturbation {
     /// Runs `request` on `tree`: the sensitivity, the linearised covariance, the Monte
-    /// Carlo run and the latency, all on one read of the chain.
+    /// Carlo run and the latency, all on one read of the chain (and, for the latency, one
+    /// lookup of the same path at `t - L`).
     ///
     /// # Errors
     ///
     /// As [`super::sensitivity`], [`super::monte_carlo`] and [`super::latency`].
     pub fn run(tree: &FrameTree, request: &PerturbRequest) -> Result<Perturbation, PerturbError> {
-        request.noise.validate()?;
-        check_draws(request.draws)?;
-        if let Some(latency_ms) = request.latency_ms {
-            latency::latency_ns(latency_ms)?;
-        }
-        let chain = PathChain::read(
+        check_request(request)?;
+        let mut chain = PathChain::read(
             tree,
             request.target,
             request.source,
             request.point_m,
             request.lookup_time(),
         )?;
-        let sensitivity = Sensitivity::of(&chain);
+        if let Some(latency_ms) = request.latency_ms {
+            latency::read_late(tree, &mut chain, latency_ms)?;
+        }
+        Perturbation::compute(request, &chain)
+    }
+
+    /// Runs the same request again from the edges this run read ([`Perturbation::path`]),
+    /// exactly as recorded, as a replay of the evidence record does: the same seed gives
+    /// the same draws, so a build that computes as this one did gives the same bits.
+    ///
+    /// # Errors
+    ///
+    /// As [`Perturbation::run`] for a request or path that is not valid (a record edited
+    /// by hand).
+    pub fn rerun(&self) -> Result<Perturbation, PerturbError> {
+        check_request(&self.request)?;
+        if self.path.is_empty() {
+            return Err(PerturbError::NoEdges {
+                frame: self.request.source,
+            });
+        }
+        let mut chain = PathChain::from_edges(
+            self.sensitivity.target,
+            self.sensitivity.source,
+            self.sensitivity.at_ns,
+            self.request.point_m,
+            recorded::edges_now(&self.path),
+        );
+        chain.recorded = self.path.clone();
+        Perturbation::compute(&self.request, &chain)
+    }
+
+    fn compute(request: &PerturbRequest, chain: &PathChain) -> Result<Perturbation, PerturbError> {
+        let sensitivity = Sensitivity::of(chain);
         let linearized = Linearized::of(&sensitivity, &request.noise);
-        let monte_carlo = monte_carlo::run(&chain, &request.noise, request.draws);
+        let monte_carlo = monte_carlo::run(chain, &request.noise, request.draws);
         let latency = request
             .latency_ms
-            .map(|latency_ms| latency::run(tree, &chain, latency_ms))
+            .map(|latency_ms| latency::compute(chain, latency_ms))
             .transpose()?;
         Ok(Perturbation {
             request: request.clone(),
@@ -91,8 +124,39 @@ impl Perturbation {
             linearized,
             monte_carlo,
             latency,
+            path: chain.recorded.clone(),
         })
     }
+
+    /// Whether `other` holds the same numbers, bit for bit (every f64 by its bits, so
+    /// `-0.0` and `0.0` differ), the Monte Carlo points included.
+    pub fn same_bits(&self, other: &Perturbation) -> bool {
+        // serde_json writes every f64 as its shortest round-trip decimal (and -0.0 as
+        // such), so equal text is equal bits.
+        let text = |p: &Perturbation| serde_json::to_string(p).ok();
+        let bits = |p: &Perturbation| {
+            p.monte_carlo
+                .points_m
+                .iter()
+                .flat_map(|q| q.map(f64::to_bits))
+                .collect::<Vec<u64>>()
+        };
+        text(self).is_some() && text(self) == text(other) && bits(self) == bits(other)
+    }
+}
+
+fn check_request(request: &PerturbRequest) -> Result<(), PerturbError> {
+    request.noise.validate()?;
+    check_draws(request.draws)?;
+    if let Some(latency_ms) = request.latency_ms {
+        latency::latency_ns(latency_ms)?;
+    }
+    if request.point_m.iter().any(|x| !x.is_finite()) {
+        return Err(PerturbError::NonFinitePoint {
+            point_m: request.point_m,
+        });
+    }
+    Ok(())
 }
 
 pub(crate) fn check_draws(draws: Draws) -> Result<(), PerturbError> {

@@ -485,3 +485,45 @@ fn bad_input_gives_typed_errors_that_name_the_numbers() {
         ));
     }
 }
+
+#[test]
+fn a_rerun_from_the_recorded_path_reproduces_the_result_bit_for_bit() {
+    let tree = robot();
+    let request = PerturbRequest {
+        target: crate::FrameId::new("camera").unwrap(),
+        source: crate::FrameId::new("beacon").unwrap(),
+        point_m: [0.5, 0.2, 1.0],
+        at_ns: None,
+        noise: NoiseModel::new(EdgeSigma::from_mm_deg(2.0, 0.2)).unwrap(),
+        draws: Draws {
+            samples: 2000,
+            seed: 77,
+        },
+        latency_ms: Some(40.0),
+    };
+    let first = Perturbation::run(&tree, &request).unwrap();
+    // The latest common time is map -> odom's newest stamp; 40 ms earlier is interpolated.
+    assert_eq!(first.sensitivity.at_ns, at(3.0).nanos());
+    let odom = first
+        .path
+        .iter()
+        .find(|h| h.child.as_str() == "odom")
+        .unwrap();
+    assert_eq!(odom.late.as_ref().unwrap().samples.len(), 2);
+    assert!(
+        first
+            .path
+            .iter()
+            .filter(|h| h.is_static)
+            .all(|h| h.late.is_none())
+    );
+    // Through JSON, as the evidence record keeps it.
+    let json = serde_json::to_string(&first).unwrap();
+    let back: Perturbation = serde_json::from_str(&json).unwrap();
+    let again = back.rerun().unwrap();
+    assert!(first.same_bits(&again));
+    // A different seed is a different run.
+    let mut other = back.clone();
+    other.request.draws.seed = 78;
+    assert!(!first.same_bits(&other.rerun().unwrap()));
+}
