@@ -69,6 +69,7 @@ pub const HONOURED: &[(&str, [Support; 4])] = &[
     ("trace", [Honoured; 4]),
     ("tree", [Honoured; 4]),
     ("diagnose", [Honoured; 4]),
+    ("perturb", [Honoured; 4]),
     (
         "bag",
         [

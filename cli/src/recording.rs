@@ -54,6 +54,17 @@ pub fn open_judged(
     )
 }
 
+/// [`open`] for `perturb`: the recording opens on the perturbation test.
+#[cfg(feature = "rerun")]
+pub fn open_perturbation(out: &Output, loaded: &Loaded) -> anyhow::Result<Recorder> {
+    open_with(
+        out,
+        loaded,
+        frame_audit::record::RecordingLayout::Perturbation,
+        &frame_audit::check::Tolerances::default(),
+    )
+}
+
 /// [`open`] for `diagnose`: the recording opens on the diagnosis.
 #[cfg(feature = "rerun")]
 pub fn open_diagnosis(

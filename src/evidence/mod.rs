@@ -142,6 +142,12 @@ pub struct EvidenceRecord {
     pub metrics: Vec<MetricDefinition>,
     /// Every audited lookup, in call order.
     pub lookups: Vec<LookupEvidence>,
+    /// A perturbation test (`frame-audit perturb`): its request (point, noise model,
+    /// samples, seed, latency), its result and the path as read, which
+    /// [`crate::perturb::Perturbation::rerun`] reproduces bit for bit. Optional, so a
+    /// record written before it existed still reads (the schema stays version 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perturbation: Option<crate::perturb::Perturbation>,
     /// What was missing when the record was assembled from a recording cut short (a
     /// lookup whose samples were never written, a row that is not valid evidence).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
@@ -188,6 +194,7 @@ impl EvidenceRecord {
             seed: None,
             metrics: config::standard_metrics(),
             lookups: Vec::new(),
+            perturbation: None,
             gaps: Vec::new(),
         }
     }

@@ -9,6 +9,7 @@
 //!   has it.
 //! - [`ENTITY_LOOKUPS`]: one row per audited lookup ([`LookupRow`]): query, outputs,
 //!   per-hop ages and references, and the ids of its samples and labels.
+//! - [`ENTITY_PERTURBATION`]: a perturbation test's result, whole (the last one wins).
 //!
 //! Poses in rows are exact f64 bits in base64 (75 characters for the seven numbers where
 //! decimals take about 150: at one row per lookup, these digits are most of the bytes);
@@ -44,3 +45,6 @@ pub const ENTITY_SAMPLES: &str = "frame_audit/evidence/samples";
 pub const ENTITY_LABELS: &str = "frame_audit/evidence/labels";
 /// One row per audited lookup.
 pub const ENTITY_LOOKUPS: &str = "frame_audit/evidence/lookups";
+/// A perturbation test's whole result ([`crate::perturb::Perturbation`], with its seed,
+/// noise model and the path as read), one row per test.
+pub const ENTITY_PERTURBATION: &str = "frame_audit/evidence/perturbation";

@@ -110,6 +110,7 @@ pub(crate) struct EvidenceRows {
     samples: Pending,
     labels: Pending,
     lookups: Pending,
+    perturbations: Pending,
     /// Every row so far, for the standalone JSON (only when one was asked for).
     kept: Option<Vec<(&'static str, String)>>,
     json_path: Option<PathBuf>,
@@ -125,6 +126,7 @@ impl EvidenceRows {
             samples: Pending::default(),
             labels: Pending::default(),
             lookups: Pending::default(),
+            perturbations: Pending::default(),
             kept: options.json_path.as_ref().map(|_| Vec::new()),
             json_path: options.json_path.clone(),
             unwritable: 0,
@@ -188,11 +190,28 @@ impl EvidenceRows {
         }
     }
 
+    /// The evidence row of a perturbation test, at `time`.
+    pub(crate) fn add_perturbation(
+        &mut self,
+        perturbation: &crate::perturb::Perturbation,
+        time: TimePoint,
+    ) {
+        let Ok(json) = serde_json::to_string(perturbation) else {
+            self.unwritable += 1;
+            return;
+        };
+        if let Some(kept) = &mut self.kept {
+            kept.push((layout::EVIDENCE_PERTURBATION, json.clone()));
+        }
+        self.perturbations.push(time, json);
+    }
+
     /// Sends the buffered rows: samples and labels before the lookups that name them.
     pub(crate) fn send(&mut self, rec: &RecordingStream) -> Result<(), String> {
         self.samples.send(rec, layout::EVIDENCE_SAMPLES)?;
         self.labels.send(rec, layout::EVIDENCE_LABELS)?;
-        self.lookups.send(rec, layout::EVIDENCE_LOOKUPS)
+        self.lookups.send(rec, layout::EVIDENCE_LOOKUPS)?;
+        self.perturbations.send(rec, layout::EVIDENCE_PERTURBATION)
     }
 
     /// Writes the standalone evidence JSON, when one was asked for.

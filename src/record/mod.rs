@@ -50,6 +50,7 @@ pub(crate) mod layout;
 mod model;
 mod observer;
 mod options;
+mod perturbation;
 mod program;
 mod recorder;
 pub(crate) mod replayed;

@@ -40,6 +40,7 @@ pub(crate) enum Record {
     Point(Box<PointRecord>),
     Event(Box<EventRecord>),
     Findings(Box<FindingsRecord>),
+    Perturbation(Box<crate::perturb::Perturbation>),
 }
 
 impl Record {
@@ -61,6 +62,8 @@ impl Record {
             Record::Point(_) => 1,
             Record::Event(e) => 1 + u64::from(e.call.is_some()),
             Record::Findings(f) => f.findings.len() as u64 * 2,
+            // The cloud, the ellipsoid, the point, the dominant edge, the report, the evidence.
+            Record::Perturbation(_) => 6,
         }
     }
 
@@ -75,6 +78,7 @@ impl Record {
                     || e.level == rerun::TextLogLevel::CRITICAL
             }
             Record::Findings(f) => f.findings.iter().any(Finding::is_problem),
+            Record::Perturbation(_) => false,
         }
     }
 }

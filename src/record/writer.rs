@@ -56,6 +56,7 @@ mod finding_groups;
 mod findings;
 mod frames;
 mod inserts;
+mod perturbation;
 mod program_points;
 mod shared;
 mod thin;
@@ -273,6 +274,7 @@ impl Writer {
             Record::Point(point) => self.add_point(*point),
             Record::Event(event) => self.add_event(*event),
             Record::Findings(findings) => self.add_findings(&findings),
+            Record::Perturbation(perturbation) => self.add_perturbation(&perturbation),
         }
     }
 

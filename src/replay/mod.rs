@@ -10,6 +10,10 @@
 //! with its own evidence), and the replay's evidence comes back to
 //! [`EvidenceRecord::compare`] with the original.
 //!
+//! A perturbation test the record holds ([`EvidenceRecord::perturbation`]) is run again
+//! from the exact edge values it read, with its request and seed, and compared bit for
+//! bit ([`Replayed::perturbation`]).
+//!
 //! Checks, chains, compositions, inverses and known-point checks of the caller's own
 //! transforms replay the same way, from their exact values (a linear part that is no
 //! rotation kept as given), against the reference chain they were audited with and the
@@ -53,6 +57,7 @@
 mod error;
 mod outcome;
 mod own_chain;
+mod perturbation;
 mod rebuild;
 mod recorder_options;
 mod tree_lookup;
@@ -68,6 +73,7 @@ use tree_lookup::replay_one;
 
 pub use error::ReplayError;
 pub use outcome::{Replayed, Skipped};
+pub use perturbation::PerturbationReplay;
 pub use recorder_options::recorder_options;
 
 /// The calls a tree answers, by the name recordings give them.
@@ -185,6 +191,7 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
             Err(reason) => skipped.push(skip(reason)),
         }
     }
+    let perturbation = perturbation::replay_perturbation(record, recorder);
     recorder.flush()?;
     let comparison = original.compare(&replayed);
     Ok(Replayed {
@@ -192,5 +199,6 @@ pub fn replay(record: &EvidenceRecord, recorder: &Recorder) -> Result<Replayed, 
         skipped,
         numbers,
         comparison,
+        perturbation,
     })
 }

@@ -35,6 +35,9 @@ pub struct Replayed {
     /// case reproduced bit for bit with the same tolerances. Its differences number the
     /// replayed lookups from 1; [`Replayed::number_of`] gives the original's number to show.
     pub comparison: Comparison,
+    /// The record's perturbation test run again from its recorded path and seed, when the
+    /// record holds one (`frame-audit perturb`).
+    pub perturbation: Option<super::PerturbationReplay>,
 }
 
 impl Replayed {

@@ -15,6 +15,7 @@ mod evidence_file;
 #[cfg(feature = "rerun")]
 mod inspect;
 mod lookup;
+mod perturb;
 #[cfg(feature = "rerun")]
 mod replay;
 mod trace;
@@ -40,6 +41,10 @@ pub enum Command {
     /// place, ranked with the alternatives. Exit 0 when the chain is correct, 1 on a
     /// diagnosis (explained or not), 2 on bad input.
     Diagnose(diagnose::Args),
+    /// How much each edge's uncertainty and a latency move a point: closed-form
+    /// sensitivities ranked, a seeded Monte Carlo run, the latency's move. Exit 0 when
+    /// computed, 1 when the tree cannot answer the lookup, 2 on bad input.
+    Perturb(perturb::Args),
     /// What a recording (.rrd) holds: frames, edges, lookups, findings grouped by check and
     /// edge, the first faulty hop of each failing lookup. Exit 0 when clean, 1 on a
     /// warning or an error, 2 on a file that is not a frame-audit recording or is truncated.
@@ -69,6 +74,7 @@ impl Command {
             Command::Tree(args) => args.run(out),
             Command::Bag(args) => args.run(out),
             Command::Diagnose(args) => args.run(out),
+            Command::Perturb(args) => args.run(out),
             Command::Diff(args) => args.run(out),
             #[cfg(feature = "rerun")]
             Command::Inspect(args) => args.run(out),

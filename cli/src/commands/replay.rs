@@ -53,6 +53,9 @@ struct Answer<'a> {
     recording: Option<String>,
     /// The comparison's differences, each `lookup` the record's lookup number.
     differences: Vec<serde_json::Value>,
+    /// The record's perturbation test run again, when it holds one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    perturbation: Option<serde_json::Value>,
 }
 
 #[derive(Serialize)]
@@ -85,7 +88,10 @@ impl Args {
         let replayed = replay::replay(&record, &recorder)?;
         drop(recorder);
         // Nothing replayed reproduces nothing, however equal the empty lists are.
-        let reproduced = replayed.comparison.is_equal() && !replayed.record.lookups.is_empty();
+        let perturbation_reproduced = replayed.perturbation.as_ref().is_none_or(|p| p.same_bits);
+        let reproduced = replayed.comparison.is_equal()
+            && (!replayed.record.lookups.is_empty() || replayed.perturbation.is_some())
+            && perturbation_reproduced;
         if out.json {
             println!(
                 "{}",
@@ -112,6 +118,14 @@ impl Args {
                         .iter()
                         .map(|d| numbered(d, &replayed))
                         .collect(),
+                    perturbation: replayed.perturbation.as_ref().map(|p| {
+                        serde_json::json!({
+                            "seed": p.seed,
+                            "samples": p.samples,
+                            "reproduced": p.same_bits,
+                            "error": p.outcome.as_ref().err().map(ToString::to_string),
+                        })
+                    }),
                 })
             );
         } else {
@@ -123,6 +137,19 @@ impl Args {
                 );
             } else {
                 print_differences(out, reproduced, &replayed);
+            }
+            if let Some(p) = &replayed.perturbation {
+                let what = format!("perturbation test (seed {}, {} samples)", p.seed, p.samples);
+                match (&p.outcome, p.same_bits) {
+                    (Ok(_), true) => println!("{what}: reproduced bit for bit"),
+                    (Ok(_), false) => println!(
+                        "{}",
+                        out.bold(&format!(
+                            "{what}: the replay's numbers differ from the record's"
+                        ))
+                    ),
+                    (Err(e), _) => println!("{}", out.bold(&format!("{what}: not replayed: {e}"))),
+                }
             }
             if let Some(path) = &out.rrd {
                 println!("recording: {}", path.display());

@@ -4,8 +4,8 @@
 use std::collections::HashMap;
 
 use super::{
-    ENTITY_LABELS, ENTITY_LOOKUPS, ENTITY_RUN, ENTITY_SAMPLES, EvidenceGap, Header, HopRow,
-    LabelRow, LookupRow, SampleIds, SampleRow,
+    ENTITY_LABELS, ENTITY_LOOKUPS, ENTITY_PERTURBATION, ENTITY_RUN, ENTITY_SAMPLES, EvidenceGap,
+    Header, HopRow, LabelRow, LookupRow, SampleIds, SampleRow,
 };
 use crate::evidence::{
     EdgeEvidence, EvidenceError, EvidenceRecord, FailureLabel, HopSource, LookupEvidence,
@@ -110,6 +110,7 @@ pub fn assemble<'a>(
     let mut samples: HashMap<u64, SampleRow> = HashMap::new();
     let mut labels: HashMap<u64, FailureLabel> = HashMap::new();
     let mut lookups = Vec::new();
+    let mut perturbation = None;
     let mut gaps = Vec::new();
     let mut count = 0;
     for (index, (entity, text)) in rows.into_iter().enumerate() {
@@ -155,6 +156,10 @@ pub fn assemble<'a>(
                 }
                 Err(e) => gaps.push(bad(e)),
             },
+            ENTITY_PERTURBATION => match serde_json::from_str(text) {
+                Ok(row) => perturbation = Some(row),
+                Err(e) => gaps.push(bad(e)),
+            },
             _ => {}
         }
     }
@@ -168,6 +173,7 @@ pub fn assemble<'a>(
         seed: header.seed,
         metrics: header.metrics,
         lookups,
+        perturbation,
         gaps,
     })
 }

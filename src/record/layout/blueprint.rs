@@ -11,7 +11,7 @@ use rerun::blueprint::{
 use super::paths::{
     CHAIN, EDGE_AGE, EDGE_DETERMINANT, EDGE_ORTHONORMALITY, EDGE_TRANSLATION, FINDINGS, FRAMES,
     HOPS, MISS, PROBE, PROGRAM_MISS, PROGRAM_OBSERVED, PROGRAM_TARGET, REFERENCE_PROBE, RESIDUAL,
-    SCENE, SUMMARY, TREE,
+    SCENE, SUMMARY, TREE, perturb,
 };
 use super::timelines::TIMELINE_LOOKUP;
 
@@ -31,24 +31,48 @@ fn time_series(name: &str, roots: &[&str]) -> ContainerLike {
 
 /// Without a reference the residual plot would stay empty: the edge checks take its place.
 pub(super) fn blueprint_and_3d_view(has_reference: bool) -> (Blueprint, Option<EntityPath>) {
-    let title = if has_reference {
-        "the chain, green where it matches the reference, red from the faulty hop on"
-    } else {
-        "the chain (no reference: red where a finding names the hop)"
+    layout_of(has_reference, false)
+}
+
+/// [`blueprint_and_3d_view`] for a perturbation test: its cloud, ellipsoid and dominant
+/// edge in the 3D view, its report first among the texts.
+pub(super) fn perturbation_blueprint_and_3d_view(
+    has_reference: bool,
+) -> (Blueprint, Option<EntityPath>) {
+    layout_of(has_reference, true)
+}
+
+fn layout_of(has_reference: bool, perturbation: bool) -> (Blueprint, Option<EntityPath>) {
+    let title = match (perturbation, has_reference) {
+        (true, _) => {
+            "the chain, orange: the dominant edge; blue: where the noise puts the point, white: its 95 % ellipsoid"
+        }
+        (false, true) => {
+            "the chain, green where it matches the reference, red from the faulty hop on"
+        }
+        (false, false) => "the chain (no reference: red where a finding names the hop)",
     };
+    let mut contents = vec![
+        format!("+ /{TREE}/**"),
+        format!("+ /{FRAMES}/**"),
+        format!("+ /{CHAIN}/**"),
+    ];
+    if perturbation {
+        contents.push(format!("+ /{}/**", perturb::ROOT));
+        contents.push(format!("- /{}", perturb::REPORT));
+    } else {
+        contents.push(format!("+ /{PROBE}/**"));
+    }
+    contents.extend([
+        format!("+ /{REFERENCE_PROBE}/**"),
+        format!("+ /{MISS}/**"),
+        format!("+ /{PROGRAM_TARGET}"),
+        format!("+ /{PROGRAM_OBSERVED}"),
+        format!("+ /{PROGRAM_MISS}"),
+    ]);
     let spatial: ContainerLike = Spatial3DView::new(title)
         .with_origin(format!("/{SCENE}"))
-        .with_contents([
-            format!("+ /{TREE}/**"),
-            format!("+ /{FRAMES}/**"),
-            format!("+ /{CHAIN}/**"),
-            format!("+ /{PROBE}/**"),
-            format!("+ /{REFERENCE_PROBE}/**"),
-            format!("+ /{MISS}/**"),
-            format!("+ /{PROGRAM_TARGET}"),
-            format!("+ /{PROGRAM_OBSERVED}"),
-            format!("+ /{PROGRAM_MISS}"),
-        ])
+        .with_contents(contents)
         .into();
     let spatial_path = match &spatial {
         ContainerLike::View(view) => Some(view.blueprint_path()),
@@ -72,8 +96,15 @@ pub(super) fn blueprint_and_3d_view(has_reference: bool) -> (Blueprint, Option<E
     let hops = DataframeView::new("hops: parent, child, unit, stamp, order (on change)")
         .with_origin(format!("/{HOPS}"))
         .with_contents([format!("+ /{HOPS}")]);
-    // The hop table is one click behind the latest lookup's summary.
-    let lookup_tabs: ContainerLike = Tabs::new([summary, hops.into()]).into();
+    // The hop table is one click behind the latest lookup's summary (and both behind a
+    // perturbation's report).
+    let lookup_tabs: ContainerLike = if perturbation {
+        let report = TextDocumentView::new("the perturbation test")
+            .with_origin(format!("/{}", perturb::REPORT));
+        Tabs::new([report.into(), summary, hops.into()]).into()
+    } else {
+        Tabs::new([summary, hops.into()]).into()
+    };
     let (bottom_left, right_plots) = if has_reference {
         (
             vec![residual, lookup_tabs],

@@ -20,6 +20,18 @@ pub const PROGRAM_TARGET: [u8; 3] = [60, 220, 90];
 /// Where it ended up.
 pub const PROGRAM_OBSERVED: [u8; 3] = [240, 60, 200];
 
+/// A perturbation test's colours, named as its 3D view's title names them.
+pub mod perturb {
+    /// The Monte Carlo cloud (translucent, so the ellipsoid and the point show through).
+    pub const CLOUD: [u8; 4] = [90, 170, 255, 110];
+    /// The 95 % ellipsoid.
+    pub const ELLIPSOID: [u8; 3] = [255, 255, 255];
+    /// The dominant edge.
+    pub const DOMINANT: [u8; 3] = [255, 140, 0];
+    /// Where the point lands.
+    pub const POINT: [u8; 3] = [255, 200, 40];
+}
+
 /// A diagnosis recording's colours, named as its 3D view's title names them.
 pub mod diagnosis {
     /// The true points.

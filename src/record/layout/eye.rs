@@ -115,6 +115,9 @@ pub(crate) fn send_blueprint(
 ) -> Result<(), String> {
     let (blueprint, spatial_path) = match layout {
         super::RecordingLayout::Lookups => blueprint_and_3d_view(has_reference),
+        super::RecordingLayout::Perturbation => {
+            super::blueprint::perturbation_blueprint_and_3d_view(has_reference)
+        }
         // The diagnosis's scene is drawn around its points: the viewer's own eye fits it.
         super::RecordingLayout::Diagnosis => (
             super::super::diagnosis::diagnosis_blueprint_with_hops(),

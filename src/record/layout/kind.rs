@@ -13,4 +13,8 @@ pub enum RecordingLayout {
     /// with [`crate::record::log_diagnosis_rows`], which sends no blueprint of its own:
     /// two blueprints would race for the first screen.
     Diagnosis,
+    /// A perturbation test: the lookups' layout with the Monte Carlo cloud, its 95 %
+    /// ellipsoid and the dominant edge in the 3D view, and the perturbation's report first
+    /// among the texts. Log the test with [`crate::record::Recorder::perturbation`].
+    Perturbation,
 }

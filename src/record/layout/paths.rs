@@ -78,6 +78,26 @@ pub const EVIDENCE_LOOKUPS: &str = crate::evidence::rows::ENTITY_LOOKUPS;
 /// The root of every evidence entity: `frame_audit/evidence`.
 pub const EVIDENCE: &str = parent(EVIDENCE_RUN);
 
+/// The evidence of a perturbation test, whole, one row per test.
+pub const EVIDENCE_PERTURBATION: &str = crate::evidence::rows::ENTITY_PERTURBATION;
+
+/// A perturbation test's own entities (`frame-audit perturb`), each logged static in the
+/// target frame.
+pub mod perturb {
+    /// Every Monte Carlo sample of the landed point.
+    pub const CLOUD: &str = "perturb/cloud";
+    /// The 95 % ellipsoid around the samples' mean.
+    pub const ELLIPSOID: &str = "perturb/ellipsoid";
+    /// Where the point lands, labelled.
+    pub const POINT: &str = "perturb/point";
+    /// The dominant edge, drawn over the chain from frame origin to frame origin.
+    pub const DOMINANT: &str = "perturb/dominant_edge";
+    /// The report: ranked sensitivities, the Monte Carlo summary, the latency (markdown).
+    pub const REPORT: &str = "perturb/report";
+    /// The root of them all.
+    pub const ROOT: &str = "perturb";
+}
+
 /// A bag recording's own entities.
 pub mod bag {
     /// A child frame's static edge: `tree/<child>/static` (its dynamic edges share
@@ -178,6 +198,7 @@ mod tests {
             EVIDENCE_SAMPLES,
             EVIDENCE_LABELS,
             EVIDENCE_LOOKUPS,
+            EVIDENCE_PERTURBATION,
         ] {
             assert!(is_under(entity, EVIDENCE), "{entity}");
         }
