@@ -238,6 +238,14 @@ fn tree_of_record(record: &EvidenceRecord) -> anyhow::Result<FrameTree> {
 
 /// --sigma-mm and --sigma-deg for every edge; a tree file's `uncertainty` for its edge.
 fn noise_model(args: &Args, loaded: &Loaded) -> anyhow::Result<NoiseModel> {
+    for (flag, value, unit) in [
+        ("--sigma-mm", args.sigma_mm, "millimetres"),
+        ("--sigma-deg", args.sigma_deg, "degrees"),
+    ] {
+        if !(value.is_finite() && value >= 0.0) {
+            anyhow::bail!("{flag} {value}: expected a finite number of {unit} >= 0");
+        }
+    }
     let mut noise = NoiseModel::new(EdgeSigma::from_mm_deg(args.sigma_mm, args.sigma_deg))
         .context("--sigma-mm/--sigma-deg")?;
     for edge in &loaded.file.edges {
