@@ -58,8 +58,10 @@ fn layout_of(has_reference: bool, perturbation: bool) -> (Blueprint, Option<Enti
         format!("+ /{CHAIN}/**"),
     ];
     if perturbation {
+        // The point's label belongs to the close-up; here it would cover the frames' names.
         contents.push(format!("+ /{}/**", perturb::ROOT));
         contents.push(format!("- /{}", perturb::REPORT));
+        contents.push(format!("- /{}", perturb::POINT));
     } else {
         contents.push(format!("+ /{PROBE}/**"));
     }
@@ -105,7 +107,23 @@ fn layout_of(has_reference: bool, perturbation: bool) -> (Blueprint, Option<Enti
     } else {
         Tabs::new([summary, hops.into()]).into()
     };
-    let (bottom_left, right_plots) = if has_reference {
+    let (bottom_left, right_plots) = if perturbation {
+        // The cloud is millimetres wide in a scene of metres: a second view holds only the
+        // point, the cloud and the ellipsoid, so its default eye frames them.
+        let closeup: ContainerLike = Spatial3DView::new(
+            "up close: the point, its noisy samples (blue), their 95 % ellipsoid",
+        )
+        .with_origin(format!("/{SCENE}"))
+        .with_contents([
+            format!("+ /{}", perturb::CLOUD),
+            format!("+ /{}", perturb::ELLIPSOID),
+            format!("+ /{}", perturb::POINT),
+        ])
+        .into();
+        // (The perturbed tree is the file's own values: no reference, no residual plot.)
+        let plots = Vertical::new([Horizontal::new([translation, age]).into(), rotation]);
+        (vec![closeup, lookup_tabs], plots)
+    } else if has_reference {
         (
             vec![residual, lookup_tabs],
             Vertical::new([Horizontal::new([translation, age]).into(), rotation]),

@@ -168,17 +168,20 @@ impl Writer {
             )
             .with_quaternions([rerun::Quaternion::from_xyzw(q)])
             .with_colors([rgb(colours::perturb::ELLIPSOID)])
-            .with_labels([format!(
-                "95 %: {} x {} x {}",
-                length(a),
-                length(b),
-                length(c)
-            )])
+            // Three cross-sections: the cloud and the point stay visible inside.
+            .with_fill_mode(rerun::components::FillMode::MajorWireframe)
+            .with_line_radii([rerun::Radius::new_ui_points(1.5)])
         });
         let point = rerun::Points3D::new([f32s(p.sensitivity.landed_m)])
             .with_colors([rgb(colours::perturb::POINT)])
-            .with_radii([rerun::Radius::new_ui_points(6.0)])
-            .with_labels([format!("{} in {}", "the point", frame)]);
+            .with_radii([rerun::Radius::new_ui_points(7.0)])
+            // The ellipsoid's size on the point's label: one label, not two over each other.
+            .with_labels([format!(
+                "the point ({frame}); 95 %: {} x {} x {}",
+                length(a),
+                length(b),
+                length(c)
+            )]);
         let dominant = p.sensitivity.dominant().and_then(|d| {
             let k = p
                 .path
