@@ -67,6 +67,8 @@ pub enum CheckKind {
     ClockDomain,
     /// A known point lands away from where it is known to be.
     KnownPoint,
+    /// The stamp ages along a chain move a known point more than its tolerance.
+    LatencyBudget,
     /// An optical frame does not relate to its body frame by the REP 103 rotation.
     OpticalConvention,
     /// Three implementations of the same chain disagree.
@@ -92,6 +94,7 @@ impl CheckKind {
             CheckKind::StampSkew => "stamp_skew",
             CheckKind::ClockDomain => "clock_domain",
             CheckKind::KnownPoint => "known_point",
+            CheckKind::LatencyBudget => "latency_budget",
             CheckKind::OpticalConvention => "optical_convention",
             CheckKind::Agreement => "agreement",
         }

@@ -18,6 +18,7 @@
 //! | nominal value | [`nominal`], [`nominal_chain`] | a nominal value (URDF, CAD) |
 //! | timestamps | [`timestamps`] | a query time |
 //! | known point | [`known_point`] | one point known in both end frames |
+//! | latency budget | [`latency_budget`] | a chain's dynamic edges with their previous samples, a query time |
 //! | optical convention | [`optical_convention`]; on an edge [`optical_edge`] | frame names (`*_optical_frame`, and for an edge any non-optical parent) |
 //! | what the optical check skips | [`optical_coverage`] | a tree's edges |
 //! | agreement | [`agreement`] | a chain (three implementations) |
@@ -26,6 +27,7 @@ mod agreement;
 mod convention;
 mod identity;
 mod known_point;
+mod latency_budget;
 mod optical_coverage;
 mod rigidity;
 pub(crate) use rigidity::passes_rigidity;
@@ -48,6 +50,7 @@ pub use agreement::{AgreementReport, agreement};
 pub use convention::{optical_convention, optical_edge};
 pub use identity::{identity, nominal, nominal_chain, published_pair, two_paths};
 pub use known_point::{HopPoint, KnownPointReport, known_point};
+pub use latency_budget::{LATENCY_PROBE_M, latency_budget};
 pub use optical_coverage::{OpticalCoverage, OpticalSkip, SkippedOptical, optical_coverage};
 pub use rigidity::{
     determinant, distance_preservation, finite, inverse_round_trip, orthonormality,

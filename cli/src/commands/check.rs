@@ -400,6 +400,38 @@ impl Args {
                 report.add_recorded(recorder, subject, "chain", Severity::Error, e.to_string())
             }
         }
+        // The chain's latency budget: each edge's sample before its newest, to move the
+        // aged edges on to the query time.
+        if let Some(query) = query {
+            let previous: Vec<Option<Transform>> = chain
+                .iter()
+                .map(|edge| {
+                    let mut stamps: Vec<_> = edge.samples.iter().collect();
+                    stamps.sort_by_key(|s| s.stamp);
+                    let before = stamps.len().checked_sub(2).and_then(|i| stamps.get(i))?;
+                    edge.transform(before).ok()
+                })
+                .collect();
+            if let Ok(findings) = check::latency_budget(
+                &transforms,
+                &previous,
+                query,
+                check::LATENCY_PROBE_M,
+                tolerances,
+            ) {
+                // Computed here, not by the recorder: the findings panel needs them too.
+                recording::findings(recorder, &findings);
+                for finding in &findings {
+                    report.finding(
+                        Subject::Chain {
+                            target: first.parent.clone(),
+                            source: last.child.clone(),
+                        },
+                        finding,
+                    );
+                }
+            }
+        }
     }
 }
 
