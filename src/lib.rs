@@ -117,6 +117,8 @@ mod docs_doctests {
     mod performance {}
     #[doc = include_str!("../docs/performance-tree.md")]
     mod performance_tree {}
+    #[doc = include_str!("../docs/perturb.md")]
+    mod perturb {}
     #[doc = include_str!("../docs/recordings.md")]
     mod recordings {}
     #[doc = include_str!("../docs/tf2-differences.md")]

@@ -71,6 +71,23 @@ use chain::PathChain;
 ///
 /// [`PerturbError::Tree`] where the lookup fails (unknown frame, no path, extrapolation),
 /// [`PerturbError::NoEdges`] for one frame, [`PerturbError::NonFinitePoint`].
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::tree::{FrameTree, LookupTime};
+/// use frame_audit::{Stamp, Transform};
+/// let tree = FrameTree::new();
+/// for (t, x) in [(1.0, 0.0), (2.0, 1.0)] {
+///     tree.set_transform(&Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(Stamp::from_secs_f64(t)?).build()?)?;
+/// }
+/// tree.set_static_transform(&Transform::builder("base_link", "camera").translation_m([0.2, 0.0, 0.5]).build()?)?;
+/// let s = frame_audit::perturb::sensitivity(&tree, "odom", "camera", [1.0, 0.0, 0.0], LookupTime::Latest)?;
+/// // The camera's point is 1 m from the camera and 1.2 m from the base: the base's edge dominates.
+/// assert_eq!(s.dominant().unwrap().child.as_str(), "base_link");
+/// assert!((s.edges[0].rotation_gain_m_per_rad - 1.0).abs() < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn sensitivity(
     tree: &FrameTree,
     target: impl FrameRef,
@@ -88,6 +105,25 @@ pub fn sensitivity(
 ///
 /// As [`sensitivity`], and [`PerturbError::TooFewSamples`] under 2 samples,
 /// [`PerturbError::BadSigma`] for a model with a negative or non-finite sigma.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::tree::{FrameTree, LookupTime};
+/// use frame_audit::{Stamp, Transform};
+/// let tree = FrameTree::new();
+/// for (t, x) in [(1.0, 0.0), (2.0, 1.0)] {
+///     tree.set_transform(&Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(Stamp::from_secs_f64(t)?).build()?)?;
+/// }
+/// tree.set_static_transform(&Transform::builder("base_link", "camera").translation_m([0.2, 0.0, 0.5]).build()?)?;
+/// use frame_audit::perturb::{self, Draws, EdgeSigma, NoiseModel};
+/// let noise = NoiseModel::new(EdgeSigma::from_mm_deg(2.0, 0.0))?;
+/// let run = perturb::monte_carlo(&tree, "odom", "camera", [0.0; 3], LookupTime::Latest, &noise, Draws { samples: 4000, seed: 7 })?;
+/// // Two edges of 2 mm per axis: about 2.8 mm per axis, 95 % within about 7.9 mm.
+/// assert!((run.ellipsoid_95_half_axes_m[0] - 0.0079).abs() < 0.001);
+/// assert!(perturb::monte_carlo(&tree, "odom", "camera", [0.0; 3], LookupTime::Latest, &noise, Draws { samples: 0, seed: 7 }).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn monte_carlo(
     tree: &FrameTree,
     target: impl FrameRef,
@@ -111,6 +147,24 @@ pub fn monte_carlo(
 /// As [`sensitivity`], [`PerturbError::BadLatency`] for a negative or non-finite latency,
 /// [`PerturbError::LatencyExtrapolation`] where an edge read earlier falls before its
 /// samples.
+///
+/// # Examples
+///
+/// ```
+/// use frame_audit::tree::{FrameTree, LookupTime};
+/// use frame_audit::{Stamp, Transform};
+/// let tree = FrameTree::new();
+/// for (t, x) in [(1.0, 0.0), (2.0, 1.0)] {
+///     tree.set_transform(&Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(Stamp::from_secs_f64(t)?).build()?)?;
+/// }
+/// tree.set_static_transform(&Transform::builder("base_link", "camera").translation_m([0.2, 0.0, 0.5]).build()?)?;
+/// // The base drives 1 m/s: read 30 ms late, the camera's point is 3 cm behind.
+/// let late = frame_audit::perturb::latency(&tree, "odom", "camera", [0.0; 3], Stamp::from_secs_f64(1.5)?, 30.0)?;
+/// assert!((late.moved_m - 0.03).abs() < 1e-9);
+/// assert_eq!(late.per_edge[0].child.as_str(), "base_link");
+/// assert!(frame_audit::perturb::latency(&tree, "odom", "camera", [0.0; 3], Stamp::from_secs_f64(1.01)?, 30.0).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn latency(
     tree: &FrameTree,
     target: impl FrameRef,

@@ -65,6 +65,16 @@ impl NoiseModel {
     /// # Errors
     ///
     /// [`PerturbError::BadSigma`] for a negative or non-finite sigma.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::perturb::{EdgeSigma, NoiseModel};
+    /// let noise = NoiseModel::new(EdgeSigma::from_mm_deg(1.0, 0.1))?;
+    /// assert_eq!(noise.default.translation_m, 0.001);
+    /// assert!(NoiseModel::new(EdgeSigma::from_mm_deg(-1.0, 0.1)).is_err());
+    /// # Ok::<(), frame_audit::perturb::PerturbError>(())
+    /// ```
     pub fn new(default: EdgeSigma) -> Result<NoiseModel, PerturbError> {
         Ok(NoiseModel {
             default: default.checked(SigmaScope(None))?,
@@ -78,6 +88,20 @@ impl NoiseModel {
     /// # Errors
     ///
     /// [`PerturbError::BadSigma`], naming the edge, for a negative or non-finite sigma.
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::FrameId;
+    /// use frame_audit::perturb::{EdgeSigma, NoiseModel};
+    /// let (base, camera) = (FrameId::new("base_link")?, FrameId::new("camera")?);
+    /// let noise = NoiseModel::new(EdgeSigma::from_mm_deg(1.0, 0.1))?
+    ///     .with_edge(base, camera, EdgeSigma::from_mm_deg(5.0, 0.5))?;
+    /// assert_eq!(noise.sigma_of(base, camera).translation_m, 0.005);
+    /// let bad = NoiseModel::new(EdgeSigma::from_mm_deg(1.0, 0.1))?.with_edge(base, camera, EdgeSigma::from_mm_deg(f64::NAN, 0.1));
+    /// assert!(bad.unwrap_err().to_string().contains("edge base_link -> camera"));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn with_edge(
         mut self,
         parent: FrameId,

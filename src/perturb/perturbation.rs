@@ -69,6 +69,34 @@ impl Perturbation {
     /// # Errors
     ///
     /// As [`super::sensitivity`], [`super::monte_carlo`] and [`super::latency`].
+    ///
+    /// # Examples
+    ///
+    /// ```
+    /// use frame_audit::tree::{FrameTree, LookupTime};
+    /// use frame_audit::{Stamp, Transform};
+    /// let tree = FrameTree::new();
+    /// for (t, x) in [(1.0, 0.0), (2.0, 1.0)] {
+    ///     tree.set_transform(&Transform::builder("odom", "base_link").translation_m([x, 0.0, 0.0]).stamp(Stamp::from_secs_f64(t)?).build()?)?;
+    /// }
+    /// tree.set_static_transform(&Transform::builder("base_link", "camera").translation_m([0.2, 0.0, 0.5]).build()?)?;
+    /// use frame_audit::FrameId;
+    /// use frame_audit::perturb::{Draws, EdgeSigma, NoiseModel, PerturbRequest, Perturbation};
+    /// let request = PerturbRequest {
+    ///     target: FrameId::new("odom")?,
+    ///     source: FrameId::new("camera")?,
+    ///     point_m: [1.0, 0.0, 0.0],
+    ///     at_ns: Some(1_500_000_000),
+    ///     noise: NoiseModel::new(EdgeSigma::from_mm_deg(1.0, 0.1))?,
+    ///     draws: Draws { samples: 1000, seed: 3 },
+    ///     latency_ms: Some(30.0),
+    /// };
+    /// let result = Perturbation::run(&tree, &request)?;
+    /// assert!((result.latency.as_ref().unwrap().moved_m - 0.03).abs() < 1e-9);
+    /// // Again from the path it read, as a replay does: the same bits.
+    /// assert!(result.same_bits(&result.rerun()?));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn run(tree: &FrameTree, request: &PerturbRequest) -> Result<Perturbation, PerturbError> {
         check_request(request)?;
         let mut chain = PathChain::read(
@@ -92,6 +120,17 @@ impl Perturbation {
     ///
     /// As [`Perturbation::run`] for a request or path that is not valid (a record edited
     /// by hand).
+    ///
+    /// # Examples
+    ///
+    /// See [`Perturbation::run`]: `result.rerun()?` gives `result`'s bits again.
+    ///
+    /// ```
+    /// # use frame_audit::perturb::Perturbation;
+    /// fn reproduces(p: &Perturbation) -> bool {
+    ///     p.rerun().is_ok_and(|again| p.same_bits(&again))
+    /// }
+    /// ```
     pub fn rerun(&self) -> Result<Perturbation, PerturbError> {
         check_request(&self.request)?;
         if self.path.is_empty() {
