@@ -164,8 +164,8 @@ fn the_numbers_agree_with_the_trees_own_lookups() {
     ]));
     let at = landed(1.15);
     let got = numbers(&v["landed_m"]);
-    for i in 0..3 {
-        assert!((got[i] - at[i]).abs() < 1e-12, "{got:?} vs {at:?}");
+    for (g, a) in got.iter().zip(at) {
+        assert!((g - a).abs() < 1e-12, "{got:?} vs {at:?}");
     }
     // odom -> base_link is the only dynamic edge: 30 ms late is the chain at 1.12 s.
     let then = landed(1.12);
@@ -190,8 +190,8 @@ fn the_numbers_agree_with_the_trees_own_lookups() {
     let n = 20000.0;
     let trace = |c: &[[f64; 3]; 3]| c[0][0] + c[1][1] + c[2][2];
     let mean = numbers(&v["monte_carlo"]["mean_m"]);
-    for i in 0..3 {
-        assert!((mean[i] - at[i]).abs() < 5.0 * (linear[i][i] / n).sqrt());
+    for (i, (m, a)) in mean.iter().zip(at).enumerate() {
+        assert!((m - a).abs() < 5.0 * (linear[i][i] / n).sqrt());
     }
     assert!((trace(&sampled) - trace(&linear)).abs() < 5.0 * trace(&linear) * (2.0 / n).sqrt());
     // The 95 % half-axes: sqrt(7.8147 λ), their squares summing to 7.8147 × the trace.

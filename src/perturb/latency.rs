@@ -40,7 +40,7 @@ pub struct Latency {
 pub(crate) fn latency_ns(latency_ms: f64) -> Result<i64, PerturbError> {
     let ns = latency_ms * 1e6;
     // Ten years is far beyond any bag; past it (or negative, or NaN) is a typo.
-    if !ns.is_finite() || ns < 0.0 || ns > 3.2e17 {
+    if !(0.0..=3.2e17).contains(&ns) {
         return Err(PerturbError::BadLatency { latency_ms });
     }
     Ok(ns.round() as i64)

@@ -92,8 +92,8 @@ pub(crate) fn run(chain: &PathChain, noise: &NoiseModel, draws: Draws) -> MonteC
                 alone[1] - landed[1],
                 alone[2] - landed[2],
             ];
-            for axis in 0..3 {
-                alone_sum[k][axis] += d[axis];
+            for (sum, d) in alone_sum[k].iter_mut().zip(d) {
+                *sum += d;
             }
             alone_square[k] += d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
         }
@@ -141,8 +141,8 @@ fn mean_and_covariance(points_m: &[[f64; 3]], origin: [f64; 3]) -> ([f64; 3], Ma
     let n = points_m.len() as f64;
     let mut offset = [0.0; 3];
     for p in points_m {
-        for axis in 0..3 {
-            offset[axis] += p[axis] - origin[axis];
+        for ((sum, x), o) in offset.iter_mut().zip(p).zip(origin) {
+            *sum += x - o;
         }
     }
     let offset = offset.map(|x| x / n);

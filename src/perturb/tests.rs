@@ -3,6 +3,8 @@
 //! bound; large rotations: where they part), latency against the tree's own lookups, and
 //! the errors.
 
+use std::f64::consts::FRAC_PI_2;
+
 use super::chain::PathChain;
 use super::sensitivity::jacobians;
 use super::*;
@@ -34,7 +36,7 @@ fn robot() -> FrameTree {
             "base_link",
             "camera",
             [0.2, 0.0, 0.5],
-            [-1.5708, 0.0, -1.5708],
+            [-FRAC_PI_2, 0.0, -FRAC_PI_2],
         ),
         ("map", "beacon", [5.0, 2.0, 1.0], [0.3, -0.2, 1.1]),
     ] {
@@ -112,8 +114,8 @@ fn the_closed_form_matches_finite_differences_walking_up_and_down() {
             .lookup(target, source, at(1.7))
             .unwrap()
             .apply_point(point);
-        for i in 0..3 {
-            assert!((chain.landed_m()[i] - looked_up[i]).abs() < 1e-12);
+        for (walked, looked) in chain.landed_m().iter().zip(looked_up) {
+            assert!((walked - looked).abs() < 1e-12);
         }
         assert_close_to_finite_differences(&chain);
     }

@@ -182,54 +182,64 @@ fn loaded_from_tree(path: &Path, tree: FrameTree) -> Loaded {
     }
 }
 
+/// One recorded sample of an edge.
+struct Recorded<'a> {
+    parent: &'a str,
+    child: &'a str,
+    is_static: bool,
+    sample: frame_audit::evidence::SampleEvidence,
+}
+
 /// A tree holding every sample the record's lookups used (each once), in metres.
 fn tree_of_record(record: &EvidenceRecord) -> anyhow::Result<FrameTree> {
     use frame_audit::evidence::HopSource;
-    let mut samples: Vec<(&str, &str, bool, i64, [f64; 4], [f64; 3])> = Vec::new();
+    let mut samples: Vec<Recorded<'_>> = Vec::new();
     for edge in record.lookups.iter().flat_map(|l| &l.edges) {
         let used = match &edge.source {
             HopSource::Static(s) | HopSource::Exact(s) => vec![*s],
             HopSource::Between { earlier, later, .. } => vec![*earlier, *later],
         };
-        for s in used {
-            let key = (edge.parent.as_str(), edge.child.as_str(), s.stamp_ns);
-            if !samples.iter().any(|k| (k.0, k.1, k.3) == key) {
-                samples.push((
-                    key.0,
-                    key.1,
-                    edge.is_static,
-                    s.stamp_ns,
-                    s.pose.quat_xyzw,
-                    s.pose.translation_m,
-                ));
+        for sample in used {
+            let seen = samples.iter().any(|k| {
+                k.parent == edge.parent
+                    && k.child == edge.child
+                    && k.sample.stamp_ns == sample.stamp_ns
+            });
+            if !seen {
+                samples.push(Recorded {
+                    parent: &edge.parent,
+                    child: &edge.child,
+                    is_static: edge.is_static,
+                    sample,
+                });
             }
         }
     }
-    if samples.is_empty() {
+    samples.sort_by_key(|s| s.sample.stamp_ns);
+    let (Some(first), Some(last)) = (samples.first(), samples.last()) else {
         anyhow::bail!("the record holds no lookup with edges");
-    }
-    samples.sort_by_key(|s| s.3);
-    let span_ns = samples[samples.len() - 1].3.saturating_sub(samples[0].3);
+    };
+    let span_ns = last.sample.stamp_ns.saturating_sub(first.sample.stamp_ns);
     let tree = FrameTree::try_with_config(TreeConfig {
         cache_window_ns: span_ns.saturating_add(1),
         ..TreeConfig::default()
     })?;
-    for (parent, child, is_static, stamp_ns, rotation_xyzw, translation) in samples {
+    for s in samples {
         let handle = tree.edge_handle(
-            parent,
-            child,
+            s.parent,
+            s.child,
             EdgeSpec {
                 unit: frame_audit::LengthUnit::Meter,
                 authority: None,
-                is_static,
+                is_static: s.is_static,
             },
         )?;
         tree.insert(
             &handle,
             &EdgeSample {
-                stamp: frame_audit::Stamp::from_nanos(stamp_ns),
-                rotation_xyzw,
-                translation,
+                stamp: frame_audit::Stamp::from_nanos(s.sample.stamp_ns),
+                rotation_xyzw: s.sample.pose.quat_xyzw,
+                translation: s.sample.pose.translation_m,
             },
         )?;
     }
