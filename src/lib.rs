@@ -24,7 +24,8 @@
 //! | the spine | [`observe`] | one [`observe::Observer`] trait for every event, one registry: a tree's attachment, the thread's scoped default, the process default |
 //! | operations that report | [`Transform::compose`], [`Transform::inverse`], [`check`] | each check a function returning [`check::Finding`]s; [`check::Tolerances`] |
 //! | the tree | [`tree`] | the time buffer with tf2's semantics; one traced walk behind every observed lookup form |
-//! | reasoning and inputs | [`diagnose`], [`perturb`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; how much each edge's noise and a latency move it; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
+//! | perturbation | [`perturb`] | how much each edge's noise and a latency move a point: closed-form sensitivities, a seeded Monte Carlo run, the latency's move (below the evidence record, which keeps its result) |
+//! | reasoning and inputs | [`diagnose`], [`evidence`], `spec` (feature `spec`), `bag` (features `bag`, `bag-sqlite`) | which edge and mistake explain a known point; the serde record of a case; tree files and URDF; ROS 2 bags audited offline |
 //! | Rerun | `record`, then `inspect`, then `replay` (feature `rerun`) | the recorder and its one recording layout; reading recordings back; re-running a case |
 //! | comparing | [`diff`] | what changed between two trees: tree files, URDFs, bags (feature `bag`), recordings (feature `rerun`) |
 //!
