@@ -19,17 +19,37 @@ pub(crate) struct PathEdge {
     pub(crate) parent_from_child: Pose,
     /// Its rotation `R` as a matrix.
     pub(crate) rotation: Mat3,
+    /// `Rᵀ`, for the hops that walk the edge down.
+    pub(crate) rotation_transposed: Mat3,
 }
 
 impl PathEdge {
     pub(crate) fn of(hop: &Hop) -> PathEdge {
+        PathEdge::new(
+            hop.parent,
+            hop.child,
+            hop.direction,
+            hop.is_static,
+            hop.parent_from_child,
+        )
+    }
+
+    pub(crate) fn new(
+        parent: FrameId,
+        child: FrameId,
+        direction: HopDirection,
+        is_static: bool,
+        parent_from_child: Pose,
+    ) -> PathEdge {
+        let rotation = mat3::from_quat_xyzw(parent_from_child.rotation_xyzw);
         PathEdge {
-            parent: hop.parent,
-            child: hop.child,
-            direction: hop.direction,
-            is_static: hop.is_static,
-            parent_from_child: hop.parent_from_child,
-            rotation: mat3::from_quat_xyzw(hop.parent_from_child.rotation_xyzw),
+            parent,
+            child,
+            direction,
+            is_static,
+            parent_from_child,
+            rotation,
+            rotation_transposed: mat3::transpose(&rotation),
         }
     }
 
@@ -43,7 +63,7 @@ impl PathEdge {
                 [r[0] + t[0], r[1] + t[1], r[2] + t[2]]
             }
             HopDirection::Down => mat3::apply(
-                &mat3::transpose(&self.rotation),
+                &self.rotation_transposed,
                 [p[0] - t[0], p[1] - t[1], p[2] - t[2]],
             ),
         }
@@ -51,12 +71,19 @@ impl PathEdge {
 
     /// The hop applied to `p` with the edge perturbed to `(R Exp(dtheta), t + dt)`:
     /// exactly, not linearised, so large rotations show where the closed form parts.
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn apply_perturbed(&self, p: [f64; 3], dt: [f64; 3], dtheta: [f64; 3]) -> [f64; 3] {
+        self.apply_with(p, dt, &mat3::exp(dtheta))
+    }
+
+    /// The perturbed hop (`apply_perturbed`) with `Exp(dtheta)` given as its matrix, so one draw's
+    /// rotation serves twice (the whole chain, and the edge alone).
+    #[inline(always)]
+    pub(crate) fn apply_with(&self, p: [f64; 3], dt: [f64; 3], exp_dtheta: &Mat3) -> [f64; 3] {
         let t = self.parent_from_child.translation_m;
         match self.direction {
             HopDirection::Up => {
-                let r = mat3::apply(&self.rotation, mat3::rotate_by_exp(dtheta, p));
+                let r = mat3::apply(&self.rotation, mat3::apply(exp_dtheta, p));
                 [
                     r[0] + t[0] + dt[0],
                     r[1] + t[1] + dt[1],
@@ -64,14 +91,14 @@ impl PathEdge {
                 ]
             }
             HopDirection::Down => {
-                // (R Exp(dtheta))^T (p - t - dt) = Exp(-dtheta) R^T (p - t - dt)
+                // (R Exp(dtheta))ᵀ (p - t - dt) = Exp(dtheta)ᵀ Rᵀ (p - t - dt)
                 let local = [
                     p[0] - t[0] - dt[0],
                     p[1] - t[1] - dt[1],
                     p[2] - t[2] - dt[2],
                 ];
-                let back = mat3::apply(&mat3::transpose(&self.rotation), local);
-                mat3::rotate_by_exp([-dtheta[0], -dtheta[1], -dtheta[2]], back)
+                let back = mat3::apply(&self.rotation_transposed, local);
+                mat3::apply(&mat3::transpose(exp_dtheta), back)
             }
         }
     }
@@ -80,7 +107,7 @@ impl PathEdge {
     pub(crate) fn hop_rotation(&self) -> Mat3 {
         match self.direction {
             HopDirection::Up => self.rotation,
-            HopDirection::Down => mat3::transpose(&self.rotation),
+            HopDirection::Down => self.rotation_transposed,
         }
     }
 }

@@ -120,18 +120,12 @@ pub(crate) fn spectral_norm(a: &Mat3) -> f64 {
     values[0].max(0.0).sqrt()
 }
 
-/// `v` rotated by `Exp(theta)`, the rotation about `theta` by `|theta|` radians
-/// (Rodrigues), with the series near zero where `1 - cos` would cancel.
+/// The rotation matrix `Exp(theta)`: about `theta` by `|theta|` radians (Rodrigues,
+/// `I cos a + [theta]x sin(a)/a + theta thetaᵀ (1 - cos a)/a²`), with the series near zero
+/// where `1 - cos` would cancel.
 #[inline(always)]
-pub(crate) fn rotate_by_exp(theta: [f64; 3], v: [f64; 3]) -> [f64; 3] {
+pub(crate) fn exp(theta: [f64; 3]) -> Mat3 {
     let angle2 = theta[0] * theta[0] + theta[1] * theta[1] + theta[2] * theta[2];
-    let cross = [
-        theta[1] * v[2] - theta[2] * v[1],
-        theta[2] * v[0] - theta[0] * v[2],
-        theta[0] * v[1] - theta[1] * v[0],
-    ];
-    let dot = theta[0] * v[0] + theta[1] * v[1] + theta[2] * v[2];
-    // v cos a + (theta x v) sin(a)/a + theta (theta . v) (1 - cos a)/a^2
     let (c, s_over_a, one_minus_c_over_a2) = if angle2 < 1e-12 {
         (1.0 - angle2 / 2.0, 1.0 - angle2 / 6.0, 0.5 - angle2 / 24.0)
     } else {
@@ -139,9 +133,23 @@ pub(crate) fn rotate_by_exp(theta: [f64; 3], v: [f64; 3]) -> [f64; 3] {
         let (s, c) = angle.sin_cos();
         (c, s / angle, (1.0 - c) / angle2)
     };
+    let [x, y, z] = theta;
+    let k = one_minus_c_over_a2;
     [
-        v[0] * c + cross[0] * s_over_a + theta[0] * dot * one_minus_c_over_a2,
-        v[1] * c + cross[1] * s_over_a + theta[1] * dot * one_minus_c_over_a2,
-        v[2] * c + cross[2] * s_over_a + theta[2] * dot * one_minus_c_over_a2,
+        [
+            c + k * x * x,
+            k * x * y - s_over_a * z,
+            k * x * z + s_over_a * y,
+        ],
+        [
+            k * x * y + s_over_a * z,
+            c + k * y * y,
+            k * y * z - s_over_a * x,
+        ],
+        [
+            k * x * z - s_over_a * y,
+            k * y * z + s_over_a * x,
+            c + k * z * z,
+        ],
     ]
 }

@@ -85,8 +85,9 @@ pub(crate) fn run(chain: &PathChain, noise: &NoiseModel, draws: Draws) -> MonteC
         for (k, (edge, sigma)) in chain.edges.iter().zip(&sigmas).enumerate() {
             let dt = [(); 3].map(|()| normals.normal() * sigma.translation_m);
             let dtheta = [(); 3].map(|()| normals.normal() * sigma.rotation_rad);
-            q = edge.apply_perturbed(q, dt, dtheta);
-            let alone = chain.landed_from(k, edge.apply_perturbed(chain.points_m[k], dt, dtheta));
+            let exp_dtheta = mat3::exp(dtheta);
+            q = edge.apply_with(q, dt, &exp_dtheta);
+            let alone = chain.landed_from(k, edge.apply_with(chain.points_m[k], dt, &exp_dtheta));
             let d = [
                 alone[0] - landed[0],
                 alone[1] - landed[1],

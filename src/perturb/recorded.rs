@@ -7,7 +7,6 @@
 use serde::{Deserialize, Serialize};
 
 use super::chain::PathEdge;
-use super::mat3;
 use crate::frame::{FrameId, Stamp};
 use crate::tree::{Hop, HopDirection, HopSamples, Pose};
 
@@ -107,15 +106,13 @@ pub(crate) fn late_value(hop: &Hop) -> EdgeValue {
 }
 
 fn edge_of(hop: &RecordedHop, value: &EdgeValue) -> PathEdge {
-    let pose = value.pose();
-    PathEdge {
-        parent: hop.parent,
-        child: hop.child,
-        direction: hop.direction,
-        is_static: hop.is_static,
-        parent_from_child: pose,
-        rotation: mat3::from_quat_xyzw(pose.rotation_xyzw),
-    }
+    PathEdge::new(
+        hop.parent,
+        hop.child,
+        hop.direction,
+        hop.is_static,
+        value.pose(),
+    )
 }
 
 /// The chain's edges at the query time.
