@@ -445,3 +445,36 @@ fn an_older_evidence_record_without_a_perturbation_still_reads() {
         assert!(record.perturbation.is_none());
     }
 }
+
+#[test]
+fn a_bag_is_perturbed_at_its_tree_as_diagnose_reads_it() {
+    let out = run(&[
+        "perturb",
+        &data("bags/diagnose_stale_odom.mcap"),
+        "--target",
+        "odom",
+        "--source",
+        "camera_link",
+        "--point",
+        "1,0,0",
+        "--latency-ms",
+        "30",
+        "--samples",
+        "1000",
+        "--json",
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let v = json(&out);
+    let edges: Vec<(&str, &str)> = v["edges"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| (e["parent"].as_str().unwrap(), e["child"].as_str().unwrap()))
+        .collect();
+    assert_eq!(edges, [("base_link", "camera_link"), ("odom", "base_link")]);
+    // Only odometry is dynamic; read 30 ms late it moves the point.
+    let per_edge = v["latency"]["per_edge"].as_array().unwrap();
+    assert_eq!(per_edge.len(), 1);
+    assert_eq!(per_edge[0]["child"], "base_link");
+    assert!(v["latency"]["moved_m"].as_f64().unwrap() > 0.0);
+}
