@@ -17,6 +17,8 @@ const LAYERS: &[&[&str]] = &[
     &["observe"],
     &["composition", "check"],
     &["tree"],
+    // Below the evidence record, which keeps a perturbation test's result.
+    &["perturb"],
     &["diagnose", "evidence", "spec", "bag"],
     &["record"],
     &["inspect"],
