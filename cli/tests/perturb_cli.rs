@@ -377,12 +377,27 @@ fn the_evidence_and_the_recording_replay_bit_for_bit() {
             "{text}"
         );
     }
-    // inspect reads the recording.
+    // inspect reads the recording and shows its perturbation test, as perturb printed it.
     let inspected = run(&["inspect", &rrd]);
     assert!(
         inspected.status == 0 || inspected.status == 1,
         "{}",
         inspected.stderr
+    );
+    assert!(
+        inspected
+            .stdout
+            .contains("perturbation test (seed 5, 3000 samples):"),
+        "{}",
+        inspected.stdout
+    );
+    let inspected = json(&run(&["inspect", &rrd, "--json"]));
+    assert_eq!(inspected["perturbation"]["monte_carlo"]["seed"], 5);
+    let dominant = kept.sensitivity.dominant().expect("a dominant edge");
+    assert_eq!(
+        inspected["perturbation"]["dominant"]["child"],
+        dominant.child.as_str(),
+        "{inspected}"
     );
     // A number changed by one ulp in the record is found.
     let mut edited: Value =

@@ -45,6 +45,9 @@ struct Answer<'a> {
     file: String,
     #[serde(flatten)]
     report: &'a Report,
+    /// A `perturb --rrd` recording's perturbation test, as `perturb --json` prints it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    perturbation: Option<serde_json::Value>,
 }
 
 fn error_kind(error: &InspectError) -> &'static str {
@@ -81,15 +84,29 @@ impl Args {
         };
         let report = recording.report();
         let file = self.recording.display().to_string();
+        // Only a recorder's recording with an evidence record can hold one; any other
+        // answer here means there is none to show.
+        let perturbation = recording
+            .evidence_record(&self.recording)
+            .ok()
+            .and_then(|record| record.perturbation);
         if out.json {
             let answer = Answer {
                 ok: true,
                 file: file.clone(),
                 report: &report,
+                perturbation: perturbation.as_ref().map(super::perturb::json_of),
             };
             println!("{}", to_json(&answer));
         } else {
             print_text(out, &file, &report);
+            if let Some(perturbation) = &perturbation {
+                println!(
+                    "perturbation test (seed {}, {} samples):",
+                    perturbation.monte_carlo.seed, perturbation.monte_carlo.samples
+                );
+                print!("{}", super::perturb::text_of(perturbation, out));
+            }
         }
         if let Some(truncation) = &report.truncation {
             eprintln!(
