@@ -19,8 +19,9 @@ def _cli_path() -> Path | None:
     """The CLI: $FRAME_AUDIT_CLI, else the debug binary of $CARGO_TARGET_DIR or target/."""
     given = os.environ.get("FRAME_AUDIT_CLI")
     if given:
-        return Path(given)
-    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+        # Absolute: the tests run the CLI from other working directories.
+        return Path(given).resolve()
+    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target")).resolve()
     candidate = target / "debug" / "frame-audit"
     if candidate.exists():
         return candidate

@@ -368,8 +368,9 @@ def cli_binary() -> str:
     ``target/``), debug then release."""
     explicit = os.environ.get("FRAME_AUDIT_CLI")
     if explicit:
-        return explicit
-    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target"))
+        # Absolute: the tests run the CLI from other working directories.
+        return str(Path(explicit).resolve())
+    target = Path(os.environ.get("CARGO_TARGET_DIR", REPO / "target")).resolve()
     for profile in ("debug", "release"):
         candidate = target / profile / "frame-audit"
         if candidate.exists():
