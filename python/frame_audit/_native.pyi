@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import os
 from types import TracebackType
-from typing import Any, Dict, List, Optional, Sequence, Tuple, Type, Union
+from typing import Any, Dict, List, Optional, Sequence, Tuple, Type, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -162,6 +162,14 @@ class Recorder:
         tb: Optional[TracebackType],
     ) -> bool: ...
 
+class _Judged(TypedDict):
+    """The tolerances a native function judges with (`_options.tolerance_kwargs`)."""
+
+    robot_extent_m: Optional[float]
+    world_frames: List[str]
+    tolerances_file: Optional[str]
+    tolerances_json: Optional[str]
+
 def bag_audit_json(
     path: _PathLike,
     *,
@@ -171,29 +179,20 @@ def bag_audit_json(
     wait_ms: Optional[float],
     sensor_topics: List[str],
     chain: Optional[Tuple[str, str]],
-    robot_extent_m: Optional[float],
-    world_frames: List[str],
-    tolerances_file: Optional[str],
-    tolerances_json: Optional[str],
+    judged: _Judged,
 ) -> str: ...
 def expand_bag_paths(path: _PathLike) -> List[str]: ...
 def fleet_report_json(results: List[Tuple[str, Optional[str], Optional[str]]]) -> str: ...
 def audit_transform_json(
     transform: Transform,
     *,
-    robot_extent_m: Optional[float],
-    world_frames: List[str],
-    tolerances_file: Optional[str],
-    tolerances_json: Optional[str],
+    judged: _Judged,
 ) -> str: ...
 def audit_chain_json(
     chain: List[Transform],
     query: Optional[Time],
     *,
-    robot_extent_m: Optional[float],
-    world_frames: List[str],
-    tolerances_file: Optional[str],
-    tolerances_json: Optional[str],
+    judged: _Judged,
 ) -> str: ...
 def diagnose_json(
     tree: FrameTree,

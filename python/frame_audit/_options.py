@@ -28,7 +28,7 @@ def tolerance_kwargs(
     robot_extent_m: Optional[float],
     world_frames: Union[None, str, Iterable[str]],
 ) -> Dict[str, Any]:
-    """The native functions' tolerance arguments: a file path or a dict of fields (as
+    """The native functions' `judged` argument: a file path or a dict of fields (as
     JSON), then the two flags, which win over both."""
     tolerances_file: Optional[str] = None
     tolerances_json: Optional[str] = None

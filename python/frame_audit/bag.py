@@ -54,7 +54,7 @@ def audit(
         wait_ms=None if wait_ms is None else float(wait_ms),
         sensor_topics=_names(sensor_topics, "sensor_topics"),
         chain=chain,
-        **tolerance_kwargs(tolerances, robot_extent_m, world_frames),
+        judged=tolerance_kwargs(tolerances, robot_extent_m, world_frames),
     )
     return json.loads(text)
 

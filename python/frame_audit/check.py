@@ -42,7 +42,7 @@ def audit_transform(
     ``--robot-extent`` and ``--world-frame``.
     """
     text = _native.audit_transform_json(
-        transform, **tolerance_kwargs(tolerances, robot_extent_m, world_frames)
+        transform, judged=tolerance_kwargs(tolerances, robot_extent_m, world_frames)
     )
     return json.loads(text)
 
@@ -63,6 +63,6 @@ def audit_chain(
     chain's frames do not meet.
     """
     text = _native.audit_chain_json(
-        list(chain), query, **tolerance_kwargs(tolerances, robot_extent_m, world_frames)
+        list(chain), query, judged=tolerance_kwargs(tolerances, robot_extent_m, world_frames)
     )
     return json.loads(text)

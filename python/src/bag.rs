@@ -9,8 +9,9 @@ use frame_audit::bag::{self, BagOptions, BagReport, FleetReport};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use crate::convert::to_json;
 use crate::errors::{BagError, field, raise};
-use crate::tolerances::tolerances_of;
+use crate::tolerances::Judged;
 
 /// A `frame_audit.BagError` carrying the library's message and the error's fields.
 pub(crate) fn bag_error(py: Python<'_>, error: &bag::BagError) -> PyErr {
@@ -79,20 +80,11 @@ fn options_of(
     wait_ms: Option<f64>,
     sensor_topics: Vec<String>,
     chain: Option<(String, String)>,
-    robot_extent_m: Option<f64>,
-    world_frames: Vec<String>,
-    tolerances_file: Option<PathBuf>,
-    tolerances_json: Option<String>,
+    judged: Judged,
 ) -> PyResult<BagOptions> {
     let mut options = BagOptions::default();
     options.extra_topics = topics;
-    options.tolerances = tolerances_of(
-        py,
-        robot_extent_m,
-        world_frames,
-        tolerances_file,
-        tolerances_json,
-    )?;
+    options.tolerances = judged.tolerances(py)?;
     options.chain = chain;
     if let Some(cache_s) = cache_s {
         options.cache_ns = duration_ns("cache_s", cache_s, 1e9, "seconds")?;
@@ -110,15 +102,11 @@ fn options_of(
     Ok(options)
 }
 
-fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
-    serde_json::to_string(value).map_err(|e| PyValueError::new_err(e.to_string()))
-}
-
 /// The audit of one bag as the JSON text of `frame-audit bag PATH --json`. The GIL is
 /// released while the bag is read.
 #[pyfunction]
 #[pyo3(signature = (path, *, topics, target_frames, cache_s, wait_ms, sensor_topics, chain,
-    robot_extent_m, world_frames, tolerances_file, tolerances_json))]
+    judged))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn bag_audit_json(
     py: Python<'_>,
@@ -129,10 +117,7 @@ pub(crate) fn bag_audit_json(
     wait_ms: Option<f64>,
     sensor_topics: Vec<String>,
     chain: Option<(String, String)>,
-    robot_extent_m: Option<f64>,
-    world_frames: Vec<String>,
-    tolerances_file: Option<PathBuf>,
-    tolerances_json: Option<String>,
+    judged: Judged,
 ) -> PyResult<String> {
     let options = options_of(
         py,
@@ -142,10 +127,7 @@ pub(crate) fn bag_audit_json(
         wait_ms,
         sensor_topics,
         chain,
-        robot_extent_m,
-        world_frames,
-        tolerances_file,
-        tolerances_json,
+        judged,
     )?;
     let report = py.detach(|| bag::audit_bag(&path, &options));
     match report {

@@ -1,41 +1,25 @@
 //! `frame_audit.check` and `frame_audit.diagnose`'s native half: the library's checks and
 //! diagnosis, their findings as the library's JSON (the package parses it into dicts).
 
-use std::path::PathBuf;
-
 use frame_audit::diagnose::{self, KnownPoint, Options, Provenance, Query};
 use frame_audit::{Transform, check};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
-use crate::convert::{array_of, lookup_time_of, stamp_of};
+use crate::convert::{array_of, lookup_time_of, stamp_of, to_json};
 use crate::errors::{diagnose_error, frame_error, transform_error};
-use crate::tolerances::tolerances_of;
+use crate::tolerances::Judged;
 use crate::transform::PyTransform;
 use crate::tree::PyFrameTree;
 
-fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
-    serde_json::to_string(value).map_err(|e| PyValueError::new_err(e.to_string()))
-}
-
 /// Every check of one transform, as JSON findings.
 #[pyfunction]
-#[pyo3(signature = (transform, *, robot_extent_m, world_frames, tolerances_file, tolerances_json))]
+#[pyo3(signature = (transform, *, judged))]
 pub(crate) fn audit_transform_json(
     py: Python<'_>,
     transform: PyRef<'_, PyTransform>,
-    robot_extent_m: Option<f64>,
-    world_frames: Vec<String>,
-    tolerances_file: Option<PathBuf>,
-    tolerances_json: Option<String>,
+    judged: Judged,
 ) -> PyResult<String> {
-    let tolerances = tolerances_of(
-        py,
-        robot_extent_m,
-        world_frames,
-        tolerances_file,
-        tolerances_json,
-    )?;
+    let tolerances = judged.tolerances(py)?;
     let t = transform.inner.clone();
     let findings = py.detach(|| check::audit_transform(&t, &tolerances));
     to_json(&findings)
@@ -43,23 +27,14 @@ pub(crate) fn audit_transform_json(
 
 /// Every check of a chain (composition order, `chain[0]` leftmost), as JSON findings.
 #[pyfunction]
-#[pyo3(signature = (chain, query, *, robot_extent_m, world_frames, tolerances_file, tolerances_json))]
+#[pyo3(signature = (chain, query, *, judged))]
 pub(crate) fn audit_chain_json(
     py: Python<'_>,
     chain: Vec<PyRef<'_, PyTransform>>,
     query: Option<&Bound<'_, PyAny>>,
-    robot_extent_m: Option<f64>,
-    world_frames: Vec<String>,
-    tolerances_file: Option<PathBuf>,
-    tolerances_json: Option<String>,
+    judged: Judged,
 ) -> PyResult<String> {
-    let tolerances = tolerances_of(
-        py,
-        robot_extent_m,
-        world_frames,
-        tolerances_file,
-        tolerances_json,
-    )?;
+    let tolerances = judged.tolerances(py)?;
     let query = match query {
         Some(q) if !q.is_none() => Some(stamp_of(py, "query", q)?),
         _ => None,

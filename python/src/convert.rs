@@ -115,3 +115,8 @@ pub(crate) fn shape_error(py: Python<'_>, name: &str, got: &[usize], expected: &
         ],
     )
 }
+
+/// The library's JSON of `value`: what the package's Python half parses into dicts.
+pub(crate) fn to_json(value: &impl serde::Serialize) -> PyResult<String> {
+    serde_json::to_string(value).map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))
+}

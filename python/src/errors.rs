@@ -108,6 +108,18 @@ fn frame(py: Python<'_>, id: &frame_audit::FrameId) -> Py<PyAny> {
     field(py, id.as_str().to_owned())
 }
 
+/// An edge's `parent` and `child` fields, then `more`.
+fn edge_fields<'f>(
+    py: Python<'_>,
+    parent: &frame_audit::FrameId,
+    child: &frame_audit::FrameId,
+    more: impl IntoIterator<Item = (&'f str, Py<PyAny>)>,
+) -> Vec<(&'f str, Py<PyAny>)> {
+    let mut fields = vec![("parent", frame(py, parent)), ("child", frame(py, child))];
+    fields.extend(more);
+    fields
+}
+
 /// `frame_audit.FrameError`: `e.given`, the name refused.
 pub(crate) fn frame_error(py: Python<'_>, error: &frame_audit::FrameError) -> PyErr {
     let (kind, given) = match error {
@@ -137,22 +149,21 @@ pub(crate) fn transform_error(py: Python<'_>, error: &frame_audit::TransformErro
             values,
         } => (
             "non_finite",
-            vec![
-                ("parent", frame(py, into)),
-                ("child", frame(py, from)),
-                ("field", field(py, *which)),
-                ("values", field(py, values.clone())),
-            ],
+            edge_fields(
+                py,
+                into,
+                from,
+                [
+                    ("field", field(py, *which)),
+                    ("values", field(py, values.clone())),
+                ],
+            ),
         ),
         E::ZeroRotation {
             into, from, norm, ..
         } => (
             "zero_rotation",
-            vec![
-                ("parent", frame(py, into)),
-                ("child", frame(py, from)),
-                ("norm", field(py, *norm)),
-            ],
+            edge_fields(py, into, from, [("norm", field(py, *norm))]),
         ),
         E::Singular {
             into,
@@ -160,11 +171,7 @@ pub(crate) fn transform_error(py: Python<'_>, error: &frame_audit::TransformErro
             determinant,
         } => (
             "singular",
-            vec![
-                ("parent", frame(py, into)),
-                ("child", frame(py, from)),
-                ("determinant", field(py, *determinant)),
-            ],
+            edge_fields(py, into, from, [("determinant", field(py, *determinant))]),
         ),
         E::NotAffine {
             into,
@@ -172,11 +179,12 @@ pub(crate) fn transform_error(py: Python<'_>, error: &frame_audit::TransformErro
             bottom_row,
         } => (
             "not_affine",
-            vec![
-                ("parent", frame(py, into)),
-                ("child", frame(py, from)),
-                ("bottom_row", field(py, bottom_row.to_vec())),
-            ],
+            edge_fields(
+                py,
+                into,
+                from,
+                [("bottom_row", field(py, bottom_row.to_vec()))],
+            ),
         ),
         E::FrameMismatch {
             left_into,
@@ -199,11 +207,7 @@ pub(crate) fn transform_error(py: Python<'_>, error: &frame_audit::TransformErro
             ..
         } => (
             "not_rigid",
-            vec![
-                ("parent", frame(py, into)),
-                ("child", frame(py, from)),
-                ("determinant", field(py, *determinant)),
-            ],
+            edge_fields(py, into, from, [("determinant", field(py, *determinant))]),
         ),
         E::Overflow {
             into,
@@ -212,11 +216,7 @@ pub(crate) fn transform_error(py: Python<'_>, error: &frame_audit::TransformErro
             ..
         } => (
             "overflow",
-            vec![
-                ("parent", frame(py, into)),
-                ("child", frame(py, from)),
-                ("operation", field(py, *operation)),
-            ],
+            edge_fields(py, into, from, [("operation", field(py, *operation))]),
         ),
         E::EmptyChain => ("empty_chain", Vec::new()),
         _ => ("other", Vec::new()),
@@ -229,9 +229,7 @@ pub(crate) fn transform_error(py: Python<'_>, error: &frame_audit::TransformErro
 pub(crate) fn tree_error(py: Python<'_>, error: &frame_audit::tree::TreeError) -> PyErr {
     use frame_audit::tree::TreeError as E;
     let message = error.to_string();
-    let edge = |parent: &frame_audit::FrameId, child: &frame_audit::FrameId| {
-        vec![("parent", frame(py, parent)), ("child", frame(py, child))]
-    };
+    let edge = |parent, child| edge_fields(py, parent, child, []);
     let (kind, fields) = match error {
         E::Frame(inner) => return frame_error(py, inner),
         E::UnknownFrame {

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 
 use crate::convert::array_of;
 use crate::errors::{self, field, frame_error, raise};
-use crate::tolerances::tolerances_of;
+use crate::tolerances::Judged;
 
 fn record_error(py: Python<'_>, error: &RecordError) -> PyErr {
     let (kind, fields) = match error {
@@ -69,13 +69,13 @@ impl PyRecorder {
             None => None,
         };
         let options = RecorderOptions {
-            tolerances: tolerances_of(
-                py,
+            tolerances: Judged {
                 robot_extent_m,
                 world_frames,
                 tolerances_file,
                 tolerances_json,
-            )?,
+            }
+            .tolerances(py)?,
             probe_m,
             world_frame,
             evidence_json,

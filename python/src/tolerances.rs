@@ -40,14 +40,33 @@ fn tolerance_error(py: Python<'_>, error: &check::ToleranceFileError) -> PyErr {
     raise::<ToleranceError>(py, kind, error.to_string(), fields)
 }
 
-/// The defaults, then the file's fields, then the dict's, then the two flags (the CLI's
-/// order: a flag wins over the file).
-pub(crate) fn tolerances_of(
+/// The tolerance arguments of the native functions that judge: the dict
+/// `frame_audit._options.tolerance_kwargs` builds, one argument `judged`.
+#[derive(Debug, Default, FromPyObject)]
+#[pyo3(from_item_all)]
+pub(crate) struct Judged {
+    pub robot_extent_m: Option<f64>,
+    pub world_frames: Vec<String>,
+    pub tolerances_file: Option<PathBuf>,
+    pub tolerances_json: Option<String>,
+}
+
+impl Judged {
+    /// The defaults, then the file's fields, then the dict's, then the two flags (the
+    /// CLI's order: a flag wins over the file).
+    pub(crate) fn tolerances(self, py: Python<'_>) -> PyResult<Tolerances> {
+        tolerances_of(py, self)
+    }
+}
+
+fn tolerances_of(
     py: Python<'_>,
-    robot_extent_m: Option<f64>,
-    world_frames: Vec<String>,
-    tolerances_file: Option<PathBuf>,
-    tolerances_json: Option<String>,
+    Judged {
+        robot_extent_m,
+        world_frames,
+        tolerances_file,
+        tolerances_json,
+    }: Judged,
 ) -> PyResult<Tolerances> {
     let mut tolerances = match &tolerances_file {
         Some(path) => check::read_tolerances(path, &Tolerances::default())
